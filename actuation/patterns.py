@@ -1,0 +1,173 @@
+"""The paper's surface-strain fields and their conversion to per-segment curvature and axial strain.
+
+Every pattern is a small frozen dataclass, callable as ``pattern(s_bar, t_bar) -> strains`` where ``strains`` has
+shape ``(4, len(s_bar))`` in face order :data:`FACES` = (top, bottom, left, right); strains are dimensionless
+(extension positive).  ``t_bar = t / P`` is time in periods and may exceed 1 (patterns are periodic unless stated).
+Sign conventions are documented in :mod:`beamloco.actuation`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Protocol
+
+import numpy as np
+
+FACES = ("top", "bottom", "left", "right")
+TOP, BOTTOM, LEFT, RIGHT = range(4)
+
+
+class Pattern(Protocol):
+    """A surface-strain field: ``(s_bar, t_bar) -> strains[4, n]`` (faces in :data:`FACES` order)."""
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray: ...
+
+
+def _check(name: str, value: float, lo: float, hi: float, lo_open: bool = False, hi_open: bool = False) -> None:
+    ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
+    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and ok):
+        lb = "(" if lo_open else "["
+        rb = ")" if hi_open else "]"
+        raise ValueError(f"{name}={value!r} is outside the allowed range {lb}{lo}, {hi}{rb}")
+
+
+def triangle(t_bar: np.ndarray | float, rise: float = 0.5, fall: float = 0.5) -> np.ndarray:
+    """Periodic bend profile in [0, 1]: linear rise over ``rise`` periods, hold at 1, linear fall over ``fall``.
+
+    With the defaults this is Fig 1b's triangle: ``2 t_bar`` for ``t_bar < 0.5`` and ``2 (1 - t_bar)`` after.
+    The hold lasts ``1 - rise - fall`` periods; a ``fall`` shorter than ``rise`` is the quick release of Fig 3d
+    (release rate ``lambda = 1 / (fall P)``, full curvature per second) and a short ``rise`` the quick bend of Fig 3h.
+    """
+    tau = np.mod(np.asarray(t_bar, dtype=float), 1.0)
+    up = np.clip(tau / rise, 0.0, 1.0)
+    down = np.clip((1.0 - tau) / fall, 0.0, 1.0)
+    return np.minimum(up, down)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class BendPattern:
+    """Out-of-plane bending of the beam in two parts (Figs 1, 3, 4, 5).
+
+    The upper surface is extended by ``T(t)`` and the lower one contracted by ``-T(t)``; a part of length ``l`` bent
+    uniformly to central angle ``theta`` has curvature ``theta / l`` and therefore ``T = theta h / (2 l)``.
+    Fig 1 (crawling) is the special case ``theta_tail = theta_head = theta_max / 2``: the whole beam is an arc of
+    central angle ``theta(t) = 2 L T1 / h`` (see :func:`crawl_bend`).
+    """
+
+    theta_tail: float
+    """Maximum central angle of the tail part, ``0 <= s_bar < split`` (rad); the paper's theta_L-max."""
+    theta_head: float
+    """Maximum central angle of the head part, ``split <= s_bar <= 1`` (rad); the paper's theta_R-max."""
+    height: float
+    """Beam height h (m), used to convert the angle into surface strain."""
+    length: float
+    """Beam length L (m)."""
+    split: float = 0.5
+    """Where the tail part ends, as a fraction of L."""
+    rise: float = 0.5
+    """Duration of the bending ramp, in periods."""
+    fall: float = 0.5
+    """Duration of the unbending (release) ramp, in periods."""
+
+    def __post_init__(self) -> None:
+        _check("theta_tail", self.theta_tail, -4 * math.pi, 4 * math.pi)
+        _check("theta_head", self.theta_head, -4 * math.pi, 4 * math.pi)
+        _check("height", self.height, 0.0, math.inf, lo_open=True, hi_open=True)
+        _check("length", self.length, 0.0, math.inf, lo_open=True, hi_open=True)
+        _check("split", self.split, 0.0, 1.0, lo_open=True, hi_open=True)
+        _check("rise", self.rise, 0.0, 1.0, lo_open=True)
+        _check("fall", self.fall, 0.0, 1.0, lo_open=True)
+        if self.rise + self.fall > 1.0 + 1e-12:
+            raise ValueError(f"rise + fall = {self.rise + self.fall} exceeds one period")
+
+    def max_strain(self) -> np.ndarray:
+        """Peak upper-surface strain T_max of each part (tail, head)."""
+        parts = np.array([self.split, 1.0 - self.split]) * self.length
+        return np.array([self.theta_tail, self.theta_head]) * self.height / (2.0 * parts)
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        s_bar = np.asarray(s_bar, dtype=float)
+        t_tail, t_head = self.max_strain()
+        t1 = np.where(s_bar < self.split, t_tail, t_head) * triangle(t_bar, self.rise, self.fall)
+        strains = np.zeros((4, s_bar.size))
+        strains[TOP] = t1
+        strains[BOTTOM] = -t1
+        return strains
+
+
+def crawl_bend(theta_max: float, height: float, length: float) -> BendPattern:
+    """Fig 1: ``T1 = T_max 2 t_bar`` (then ``T_max 2 (1 - t_bar)``) with ``T_max = theta_max h / (2 L)``."""
+    return BendPattern(
+        theta_tail=theta_max / 2, theta_head=theta_max / 2, height=height, length=length, split=0.5
+    )
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class TravellingWave:
+    """Travelling sine wave of surface strain (Figs 2, 6, 7, 8, 12).
+
+    ``plane="yaw"`` drives the lateral faces (in-plane bending, slithering): the left face gets
+    ``T_max sin 2 pi (t_bar - n s_bar)`` and the right face ``-alpha T_max sin 2 pi (t_bar - n s_bar)``; the
+    centre-line curvature is ``kappa_yaw = -(1 + alpha) T_max / d * sin(...)``, i.e. the paper's
+    ``-kappa_max sin 2 pi (t_bar - s_bar)`` with ``kappa_max = 2 T_max / d`` for ``alpha = 1``.
+    ``plane="pitch"`` drives top (``+``) and bottom (``-alpha``) faces instead (out-of-plane wave, Fig 7).
+    The wave travels toward the head (+s) at ``L / (n P)``; ``direction=-1`` reverses it.
+    """
+
+    amplitude: float
+    """T_max, peak surface strain of the first face (dimensionless)."""
+    n_waves: float = 1.0
+    """Number of wavelengths along the body, n (wavelength L / n)."""
+    plane: str = "yaw"
+    """"yaw" (lateral faces, in-plane bending) or "pitch" (top/bottom faces, out-of-plane bending)."""
+    alpha: float = 1.0
+    """Amplitude ratio of the second face, 0 <= alpha <= 1 (Fig 6a); alpha < 1 shifts the neutral plane."""
+    direction: int = 1
+    """+1: wave travels tail -> head (cyan -> orange); -1: head -> tail."""
+
+    def __post_init__(self) -> None:
+        _check("amplitude", self.amplitude, -1.0, 1.0)
+        _check("n_waves", self.n_waves, 0.0, 50.0, lo_open=True)
+        _check("alpha", self.alpha, 0.0, 1.0)
+        if self.plane not in ("yaw", "pitch"):
+            raise ValueError(f"plane={self.plane!r} must be 'yaw' or 'pitch'")
+        if self.direction not in (1, -1):
+            raise ValueError(f"direction={self.direction!r} must be +1 or -1")
+
+    def wave(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        """``sin 2 pi (t_bar - direction n s_bar)``."""
+        return np.sin(2.0 * np.pi * (t_bar - self.direction * self.n_waves * np.asarray(s_bar, dtype=float)))
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        w = self.amplitude * self.wave(s_bar, t_bar)
+        strains = np.zeros((4, w.size))
+        first, second = (LEFT, RIGHT) if self.plane == "yaw" else (TOP, BOTTOM)
+        strains[first] = w
+        strains[second] = -self.alpha * w
+        return strains
+
+
+def surface_to_curvature(strains: np.ndarray, height: float, width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Convert face strains ``[4, n]`` into ``(kappa_pitch, kappa_yaw, eps_axial)`` per point.
+
+    A linear strain field over the section, ``eps(y, z) = eps_axial + kappa_pitch z - kappa_yaw y``, evaluated at
+    the faces ``z = +-h/2`` (top/bottom) and ``y = +-d/2`` (left/right), gives
+    ``kappa_pitch = (eps_top - eps_bottom) / h`` (1/m), ``kappa_yaw = (eps_right - eps_left) / d`` (1/m) and
+    ``eps_axial`` = the mean over the faces that carry strain (a pair of opposite faces with equal and opposite
+    strain gives zero).
+    """
+    strains = np.asarray(strains, dtype=float)
+    if strains.ndim != 2 or strains.shape[0] != 4:
+        raise ValueError(f"strains must have shape (4, n) in face order {FACES}, got {strains.shape}")
+    if not (height > 0 and width > 0):
+        raise ValueError(f"height={height} and width={width} must be positive")
+    kappa_pitch = (strains[TOP] - strains[BOTTOM]) / height
+    kappa_yaw = (strains[RIGHT] - strains[LEFT]) / width
+    vertical = 0.5 * (strains[TOP] + strains[BOTTOM])
+    lateral = 0.5 * (strains[LEFT] + strains[RIGHT])
+    v_on = np.any(strains[[TOP, BOTTOM]] != 0.0, axis=0)
+    l_on = np.any(strains[[LEFT, RIGHT]] != 0.0, axis=0)
+    count = v_on.astype(float) + l_on.astype(float)
+    eps_axial = np.where(count > 0, (vertical * v_on + lateral * l_on) / np.maximum(count, 1.0), 0.0)
+    return kappa_pitch, kappa_yaw, eps_axial

@@ -1,0 +1,328 @@
+"""The one environment class: every beamloco mode is a :class:`BeamEnv` built from a :class:`ModeSpec`."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from beamloco.envs.beam import build_model, edge_offsets
+from beamloco.envs.gait import gait_targets
+from beamloco.envs.modes import ModeSpec, make_spec
+
+# MuJoCo warnings that mean the physics can no longer be trusted; they end the episode (truncated=True).
+FATAL_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_CONTACTFULL,
+    mujoco.mjtWarning.mjWARN_CNSTRFULL,
+    mujoco.mjtWarning.mjWARN_INERTIA,
+)
+
+
+class BeamEnv(gymnasium.Env):
+    """A soft elastic beam (chain of N rigid segments) driven by surface-strain patterns, for one paper mode.
+
+    Create through Gymnasium, with flat overrides of the mode's :class:`~beamloco.envs.modes.ModeSpec` fields or of
+    its pattern's fields::
+
+        env = gymnasium.make("beamloco/Slither-v0", poisson=0.3, n_waves=3, n_segments=40)
+
+    Bad values raise ``ValueError`` naming the parameter and its allowed range.
+
+    **Action space** (``action_mode``):
+
+    * ``"curvature"`` (default): ``Box(-1, 1, (n_dofs * (N - 1),))``, the spontaneous curvature (or axial strain)
+      target of every joint, for each DOF of the mode in order, tail to head; +-1 is the material's limit
+      ``2 strain_limit / h`` (1/m; ``strain_limit`` for axial).  The beam's own stiffness pulls each joint toward it.
+    * ``"gait"``: ``Box(-1, 1, (3,))`` = (amplitude, rate, bias): the paper pattern scaled by ``1 + amplitude``,
+      played at ``2**rate`` times its frequency, plus a uniform curvature ``bias * strain_limit / h`` on the first
+      DOF (steering).  The zero action is the paper gait.
+
+    The paper's open-loop gait is ``beamloco.paper_gait(env)``.
+
+    **Observation** (float64): joint curvatures / strains normalised by the action limit (n_dofs * (N-1)); their
+    rates times the period over the same limit (n_dofs * (N-1)); centre-of-mass velocity in the heading frame
+    (forward, lateral, vertical; m/s); yaw rate (rad/s); centre-of-mass height (m); the gravity direction in the
+    tail segment's frame (3); the gait phase as (sin, cos) of 2 pi t / P (2).
+
+    **Reward** = ``reward_forward + reward_ctrl`` (both in ``info``):
+    ``reward_forward = forward_reward_weight * (x_com(t+dt) - x_com(t)) / dt`` (m/s along the beam's initial axis,
+    positive toward the head) and ``reward_ctrl = -ctrl_cost_weight * sum(action**2)``.
+
+    **Starting state**: the straight beam resting on the ground along +x, head at ``x = +L/2``, at rest, with uniform
+    noise of ``reset_noise_scale`` on joint angles (rad) and on the horizontal position (m); raised by
+    ``init_height``.
+
+    **Episode end**: never terminates; the time limit comes only from ``max_episode_steps`` (registered as the
+    mode's ``episode_cycles``).  A MuJoCo warning (divergence, bad accelerations, full contact buffers) or a
+    non-finite state truncates the episode (``truncated=True``, ``info["physics_warning"]`` names it).
+
+    **Measurements**: :meth:`measurements` (named, SI).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(
+        self,
+        mode: str | ModeSpec = "Slither",
+        render_mode: str | None = None,
+        action_mode: str = "curvature",
+        render_width: int = 640,
+        render_height: int = 480,
+        **overrides: Any,
+    ) -> None:
+        self.mode = make_spec(mode, **overrides)
+        if action_mode not in ("curvature", "gait"):
+            raise ValueError(f"action_mode={action_mode!r} must be 'curvature' or 'gait'")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} must be None or 'rgb_array'")
+        self.action_mode = action_mode
+        self.render_mode = render_mode
+        self._render_size = (int(render_height), int(render_width))
+        self.mjspec, self.layout = build_model(self.mode)
+        self.model = self.mjspec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / self.mode.control_dt))}
+        self._resolve_ids()
+
+        spec = self.mode
+        n_act = self.model.nu
+        if action_mode == "curvature":
+            self.action_space = spaces.Box(-1.0, 1.0, (n_act,), dtype=np.float32)
+        else:
+            self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
+        obs_dim = 2 * n_act + 3 + 1 + 1 + 3 + 2
+        self.observation_space = spaces.Box(-np.inf, np.inf, (obs_dim,), dtype=np.float64)
+        self._renderer: mujoco.Renderer | None = None
+        self._phase = 0.0
+        self._com0 = np.zeros(3)
+        self._heading0 = 0.0
+        self._warnings0 = np.zeros(len(FATAL_WARNINGS), dtype=int)
+        self._ctrl_rate_scale = spec.period / self.ctrl_limit
+
+    # ------------------------------------------------------------------------------------------------ model ids
+    def _resolve_ids(self) -> None:
+        m, spec, n = self.model, self.mode, self.mode.n_segments
+        self._seg_body = np.array([m.body(f"seg{i}").id for i in range(n)])
+        self._root_body = self._seg_body[0]
+        root = m.joint("root")
+        self._root_qpos = int(m.jnt_qposadr[root.id])
+        self._root_dof = int(m.jnt_dofadr[root.id])
+        self._joint_qpos = np.array(
+            [m.jnt_qposadr[m.joint(f"{d}{i}").id] for d in spec.dofs for i in range(1, n)], dtype=int
+        )
+        self._joint_dof = np.array(
+            [m.jnt_dofadr[m.joint(f"{d}{i}").id] for d in spec.dofs for i in range(1, n)], dtype=int
+        )
+        self.ctrl_limit = self.model.actuator_ctrlrange[:, 1].copy()
+        self._ds = self.layout.ds
+        if spec.contact == "edges":
+            self._edge_l = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
+            self._edge_r = np.array([m.geom(f"edgeR{i}").id for i in range(n)])
+            self._edge_z0 = m.geom_pos[self._edge_l, 2].copy()
+            self._yaw_slice = self._dof_slice("yaw")
+            self._axial_slice = self._dof_slice("axial")
+
+    def _dof_slice(self, dof: str) -> slice | None:
+        if dof not in self.mode.dofs:
+            return None
+        k = self.mode.dofs.index(dof)
+        n1 = self.mode.n_segments - 1
+        return slice(k * n1, (k + 1) * n1)
+
+    # ------------------------------------------------------------------------------------------- gym interface
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        m, d, spec = self.model, self.data, self.mode
+        mujoco.mj_resetData(m, d)
+        noise = spec.reset_noise_scale
+        if noise > 0:
+            d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
+            d.qpos[self._root_qpos : self._root_qpos + 2] += self.np_random.uniform(-noise, noise, 2)
+        self._phase = 0.0
+        self._update_contact_geometry()
+        mujoco.mj_forward(m, d)
+        self._com0 = self.com().copy()
+        self._heading0 = self.heading()
+        self._warnings0 = self._warning_counts()
+        return self._get_obs(), self._info()
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != self.action_space.shape:
+            raise ValueError(f"action has shape {action.shape}, expected {self.action_space.shape}")
+        if not np.all(np.isfinite(action)):
+            bad = np.flatnonzero(~np.isfinite(action))
+            raise ValueError(f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}")
+        action = np.clip(action, -1.0, 1.0)
+        m, d, spec = self.model, self.data, self.mode
+        d.ctrl[:] = self._ctrl_from_action(action)
+        x_before = self.com()[0]
+        self._update_contact_geometry()
+        mujoco.mj_step(m, d, nstep=spec.frame_skip)
+        x_after = self.com()[0]
+
+        reward_forward = spec.forward_reward_weight * (x_after - x_before) / spec.control_dt
+        reward_ctrl = -spec.ctrl_cost_weight * float(np.sum(action * action))
+        warnings = self._new_warnings()
+        truncated = bool(warnings)
+        if truncated:
+            reward_forward = 0.0
+        info = self._info()
+        info.update(reward_forward=reward_forward, reward_ctrl=reward_ctrl)
+        if warnings:
+            info["physics_warning"] = warnings
+        obs = self._get_obs()
+        if truncated:
+            obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
+        return obs, reward_forward + reward_ctrl, False, truncated, info
+
+    def _ctrl_from_action(self, action: np.ndarray) -> np.ndarray:
+        if self.action_mode == "curvature":
+            return action * self.ctrl_limit
+        spec = self.mode
+        amp, rate, bias = action
+        self._phase += spec.control_dt / spec.period * 2.0**rate
+        ctrl = gait_targets(spec, self.layout.joint_s_bar, self._phase, scale=1.0 + amp)
+        n1 = spec.n_segments - 1
+        ctrl[:n1] += 0.5 * bias * self.ctrl_limit[:n1]
+        return np.clip(ctrl, -self.ctrl_limit, self.ctrl_limit)
+
+    def _update_contact_geometry(self) -> None:
+        """Poisson edge heights from the current shape (once per control step, vectorised)."""
+        if self.mode.contact != "edges":
+            return
+        q = self.data.qpos[self._joint_qpos] / self._ds
+        n = self.mode.n_segments
+        kappa = np.zeros(n)
+        if self._yaw_slice is not None:
+            kappa = _joint_to_segment(q[self._yaw_slice])
+        eps = np.zeros(n) if self._axial_slice is None else _joint_to_segment(q[self._axial_slice])
+        down_l, down_r = edge_offsets(kappa, eps, self.mode)
+        self.model.geom_pos[self._edge_l, 2] = self._edge_z0 - down_l
+        self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
+
+    def _warning_counts(self) -> np.ndarray:
+        return np.array([self.data.warning[w].number for w in FATAL_WARNINGS], dtype=int)
+
+    def _new_warnings(self) -> list[str]:
+        counts = self._warning_counts()
+        new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
+        self._warnings0 = counts
+        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
+            new.append("non-finite state")
+        return new
+
+    def _get_obs(self) -> np.ndarray:
+        d, spec = self.data, self.mode
+        q = d.qpos[self._joint_qpos] / self._ds / self.ctrl_limit
+        qd = d.qvel[self._joint_dof] / self._ds * self._ctrl_rate_scale
+        vel = self.com_velocity()
+        c, s = math.cos(self.heading()), math.sin(self.heading())
+        v_local = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
+        yaw_rate = d.qvel[self._root_dof + 5]
+        gravity_local = d.xmat[self._root_body].reshape(3, 3)[2, :]  # world z in the tail frame
+        phase = 2.0 * math.pi * d.time / spec.period
+        return np.concatenate(
+            [q, qd, v_local, [yaw_rate, self.com()[2]], gravity_local, [math.sin(phase), math.cos(phase)]]
+        )
+
+    def _info(self) -> dict:
+        return {"time": float(self.data.time), "x_com": float(self.com()[0]), "displacement": self.displacement()}
+
+    # -------------------------------------------------------------------------------------------- measurements
+    def com(self) -> np.ndarray:
+        """Centre of mass of the beam (m, world)."""
+        return self.data.subtree_com[self._root_body]
+
+    def com_velocity(self) -> np.ndarray:
+        """Centre-of-mass velocity of the beam (m/s, world)."""
+        mujoco.mj_subtreeVel(self.model, self.data)
+        return self.data.subtree_linvel[self._root_body].copy()
+
+    def head(self) -> np.ndarray:
+        """Position of the head end (s = L) of the beam's centre line (m)."""
+        b = self._seg_body[-1]
+        return self.data.xpos[b] + self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
+
+    def tail(self) -> np.ndarray:
+        """Position of the tail end (s = 0) of the beam's centre line (m)."""
+        b = self._seg_body[0]
+        return self.data.xpos[b] - self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
+
+    def heading(self) -> float:
+        """Yaw (rad) of the tail-to-head axis, 0 along +x."""
+        v = self.head() - self.tail()
+        return math.atan2(v[1], v[0])
+
+    def displacement(self) -> float:
+        """Centre-of-mass displacement (m) since reset along the initial axis (+x, toward the head)."""
+        return float(self.com()[0] - self._com0[0])
+
+    def cycles(self) -> float:
+        """Elapsed gait periods."""
+        return self.data.time / self.mode.period
+
+    def measurements(self) -> dict[str, Any]:
+        """Named measurements (SI): time (s), com / head / tail (m, xyz), heading (rad), heading_change (rad,
+        unwrapped is up to the caller), displacement (m, +x), lateral (m, +y), cycles, efficiency (eta = |displacement|
+        per cycle / body length), height (m, centre of mass), speed (m/s, mean along +x)."""
+        t = float(self.data.time)
+        cyc = self.cycles()
+        disp = self.displacement()
+        com = self.com().copy()
+        return {
+            "time": t,
+            "com": com,
+            "head": self.head().copy(),
+            "tail": self.tail().copy(),
+            "heading": self.heading(),
+            "heading_change": _wrap(self.heading() - self._heading0),
+            "displacement": disp,
+            "lateral": float(com[1] - self._com0[1]),
+            "cycles": cyc,
+            "efficiency": abs(disp) / cyc / self.mode.length if cyc > 0 else 0.0,
+            "height": float(com[2]),
+            "speed": disp / t if t > 0 else 0.0,
+        }
+
+    # --------------------------------------------------------------------------------------------------- render
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            h, w = self._render_size
+            self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, w)
+            self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, h)
+            self._renderer = mujoco.Renderer(self.model, height=h, width=w)
+            self._camera = mujoco.MjvCamera()
+            self._camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+            self._camera.elevation = -35.0
+            self._camera.azimuth = 90.0
+            self._camera.distance = 1.6 * self.mode.length
+        self._camera.lookat[:] = self.com()
+        self._renderer.update_scene(self.data, self._camera)
+        return self._renderer.render()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _joint_to_segment(per_joint: np.ndarray) -> np.ndarray:
+    """Per-segment value from the N-1 joint values: mean of the two neighbouring joints (one at the ends)."""
+    out = np.empty(per_joint.size + 1)
+    out[0], out[-1] = per_joint[0], per_joint[-1]
+    out[1:-1] = 0.5 * (per_joint[:-1] + per_joint[1:])
+    return out
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
