@@ -256,6 +256,12 @@ class BeamEnv(gymnasium.Env):
         b = self._seg_body[0]
         return self.data.xpos[b] - self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
 
+    def lowest_point(self) -> float:
+        """Height (m) of the lowest corner of any segment box; > 0 means the beam is off the ground."""
+        rot = self.data.xmat[self._seg_body].reshape(-1, 3, 3)
+        half = np.array([0.5 * self._ds, 0.5 * self.mode.width, 0.5 * self.mode.height])
+        return float(np.min(self.data.xpos[self._seg_body, 2] - np.abs(rot[:, 2, :]) @ half))
+
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x."""
         v = self.head() - self.tail()
