@@ -32,16 +32,22 @@ def _check(name: str, value: float, lo: float, hi: float, lo_open: bool = False,
         raise ValueError(f"{name}={value!r} is outside the allowed range {lb}{lo}, {hi}{rb}")
 
 
-def triangle(t_bar: np.ndarray | float, rise: float = 0.5, fall: float = 0.5) -> np.ndarray:
+def triangle(
+    t_bar: np.ndarray | float, rise: float = 0.5, fall: float = 0.5, hold: float | None = None
+) -> np.ndarray:
     """Periodic bend profile in [0, 1]: linear rise over ``rise`` periods, hold at 1, linear fall over ``fall``.
 
     With the defaults this is Fig 1b's triangle: ``2 t_bar`` for ``t_bar < 0.5`` and ``2 (1 - t_bar)`` after.
-    The hold lasts ``1 - rise - fall`` periods; a ``fall`` shorter than ``rise`` is the quick release of Fig 3d
-    (release rate ``lambda = 1 / (fall P)``, full curvature per second) and a short ``rise`` the quick bend of Fig 3h.
+    ``hold=None`` holds for ``1 - rise - fall`` periods, so the fall ends with the period; a given ``hold`` starts the
+    fall at ``rise + hold`` and keeps the profile at 0 (flat) from ``rise + hold + fall`` to the end of the period.
+    A ``fall`` shorter than ``rise`` is the quick release of Fig 3d (release rate ``lambda = 1 / (fall P)``, full
+    curvature per second; ``hold=0`` releases as soon as the full bend is reached) and a short ``rise`` the quick
+    bend of Fig 3h.
     """
     tau = np.mod(np.asarray(t_bar, dtype=float), 1.0)
+    end = 1.0 if hold is None else rise + hold + fall
     up = np.clip(tau / rise, 0.0, 1.0)
-    down = np.clip((1.0 - tau) / fall, 0.0, 1.0)
+    down = np.clip((end - tau) / fall, 0.0, 1.0)
     return np.minimum(up, down)
 
 
@@ -68,7 +74,10 @@ class BendPattern:
     rise: float = 0.5
     """Duration of the bending ramp, in periods."""
     fall: float = 0.5
-    """Duration of the unbending (release) ramp, in periods."""
+    """Duration of the unbending (release) ramp, in periods; release rate ``lambda = 1 / (fall P)`` (1/s)."""
+    hold: float | None = None
+    """Time at full bend before the release starts, in periods; None = ``1 - rise - fall`` (the release ends with
+    the period).  With a given hold the beam stays flat from ``rise + hold + fall`` to the end of the period."""
 
     def __post_init__(self) -> None:
         _check("theta_tail", self.theta_tail, -4 * math.pi, 4 * math.pi)
@@ -80,6 +89,11 @@ class BendPattern:
         _check("fall", self.fall, 0.0, 1.0, lo_open=True)
         if self.rise + self.fall > 1.0 + 1e-12:
             raise ValueError(f"rise + fall = {self.rise + self.fall} exceeds one period")
+        if self.hold is not None:
+            _check("hold", self.hold, 0.0, 1.0)
+            total = self.rise + self.hold + self.fall
+            if total > 1.0 + 1e-12:
+                raise ValueError(f"rise + hold + fall = {total:g} exceeds one period")
 
     def max_strain(self) -> np.ndarray:
         """Peak upper-surface strain T_max of each part (tail, head)."""
@@ -89,7 +103,7 @@ class BendPattern:
     def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
         s_bar = np.asarray(s_bar, dtype=float)
         t_tail, t_head = self.max_strain()
-        t1 = np.where(s_bar < self.split, t_tail, t_head) * triangle(t_bar, self.rise, self.fall)
+        t1 = np.where(s_bar < self.split, t_tail, t_head) * triangle(t_bar, self.rise, self.fall, self.hold)
         strains = np.zeros((4, s_bar.size))
         strains[TOP] = t1
         strains[BOTTOM] = -t1

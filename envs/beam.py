@@ -124,6 +124,8 @@ def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, 
         pos = [-spec.length / 2 + ds / 2, 0.0, z0] if i == 0 else [ds, 0.0, 0.0]
         body = parent.add_body(name=f"{prefix}seg{i}", pos=pos)
         body.explicitinertial = True
+        body.ipos = [0.0, 0.0, 0.0]  # MjSpec otherwise copies the body's pos into ipos
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.mass = m_body
         body.inertia = _box_inertia(m_body, ds, d, h)
         if i == 0:
@@ -156,6 +158,8 @@ def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, 
             k_foot = m_body * GRAVITY / spec.foot_sink
             foot = body.add_body(name=f"{prefix}foot{i}", pos=[0.0, 0.0, 0.0])
             foot.explicitinertial = True
+            foot.ipos = [0.0, 0.0, 0.0]
+            foot.iquat = [1.0, 0.0, 0.0, 0.0]
             foot.mass = m_foot
             foot.inertia = _box_inertia(m_foot, ds, d, lay.edge_radius * 2)
             foot.add_joint(
@@ -168,7 +172,8 @@ def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, 
                 springref=-spec.foot_sink,
             )
             r = lay.edge_radius
-            for side, y in (("L", d / 2 - r), ("R", -(d / 2 - r))):
+            # sphere centres on the lateral faces: the contact point under each sphere is exactly at y = +-d/2
+            for side, y in (("L", d / 2), ("R", -d / 2)):
                 foot.add_geom(
                     name=f"{prefix}edge{side}{i}",
                     type=mujoco.mjtGeom.mjGEOM_SPHERE,

@@ -300,21 +300,14 @@ class BeamEnv(gymnasium.Env):
 
     # --------------------------------------------------------------------------------------------------- render
     def render(self):
+        """An RGB frame ``(render_height, render_width, 3)`` (uint8) from a camera that tracks the centre of mass, or
+        None unless ``render_mode="rgb_array"``.  Off-screen through ``MUJOCO_GL`` (EGL by default); see
+        :mod:`beamloco.envs.render`."""
         if self.render_mode != "rgb_array":
             return None
-        if self._renderer is None:
-            h, w = self._render_size
-            self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, w)
-            self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, h)
-            self._renderer = mujoco.Renderer(self.model, height=h, width=w)
-            self._camera = mujoco.MjvCamera()
-            self._camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-            self._camera.elevation = -35.0
-            self._camera.azimuth = 90.0
-            self._camera.distance = 1.6 * self.mode.length
-        self._camera.lookat[:] = self.com()
-        self._renderer.update_scene(self.data, self._camera)
-        return self._renderer.render()
+        from beamloco.envs.render import render_env
+
+        return render_env(self)
 
     def close(self) -> None:
         if self._renderer is not None:

@@ -255,15 +255,18 @@ _add(
         tail_friction=0.05,
         dofs=("pitch",),
         contact="body",
+        # theta_max = pi: the paper gives none for Fig 1; the arch holds there (at pi/2 it sags onto the ground).
         pattern=crawl_bend(math.pi, height=0.05, length=1.0),
-        period=1.0,
+        # P = 2 s (the paper's period for Figs 3h and 5): quasi-static P >= 4 s gives eta ~ 0 (unbending undoes
+        # bending), P <= 2 s crawls with eta 0.11-0.21 (scripts/sweep_crawl_period.py, results/crawl_period.md).
+        period=2.0,
         timestep=0.0005,
         frame_skip=20,
         episode_cycles=8.0,
         settle_cycles=1.0,
         checks=(
             Check("displacement", ">", 0.0, paper="moves toward the high-friction (right) end"),
-            Check("efficiency", "~", 0.2, tol=0.15, paper="eta ~ 0.2 (Sec 3.1.1)"),
+            Check("efficiency", "~", 0.2, tol=0.1, paper="eta ~ 0.2 (Sec 3.1.1)"),
         ),
         paper_result="crawls toward the high-friction end, eta ~ 0.2",
     )

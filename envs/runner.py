@@ -74,6 +74,8 @@ def run_paper_gait(
     max_height = env.com()[2]
     max_clearance = -math.inf
     x_settle = env.com()[0]
+    com_settle = env.com().copy()
+    mean_dir = np.zeros(2)
     warnings: list[str] = []
     wall = 0.0
     if on_frame:
@@ -91,6 +93,9 @@ def run_paper_gait(
         max_clearance = max(max_clearance, env.lowest_point())
         if k + 1 == settle_step:
             x_settle = com[0]
+            com_settle = com.copy()
+        if k + 1 > settle_step:
+            mean_dir += (math.cos(h), math.sin(h))
         if on_frame and (k + 1) % frame_every == 0:
             on_frame(env)
         if truncated:
@@ -99,10 +104,13 @@ def run_paper_gait(
     m = env.measurements()
     steady_cycles = max(m["cycles"] - spec.settle_cycles, 1e-12)
     steady = float(env.com()[0] - x_settle)
+    along = mean_dir / max(float(np.linalg.norm(mean_dir)), 1e-300)
+    steady_heading = float((env.com() - com_settle)[:2] @ along)
     metrics = {
         "displacement": steady,
         "efficiency": abs(steady) / steady_cycles / spec.length,
         "speed": steady / (steady_cycles * spec.period),
+        "speed_heading": steady_heading / (steady_cycles * spec.period),
         "total_displacement": m["displacement"],
         "heading_change": turned,
         "max_height": float(max_height),
