@@ -107,8 +107,54 @@ def segment_friction(spec: ModeSpec) -> np.ndarray:
     return mu
 
 
-def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, prefix: str = "") -> BeamLayout:
-    """Add the beam of ``spec`` to ``mj`` (straight along +x, centred on the origin, resting on z = 0)."""
+SECOND_BEAM_PREFIX = "beam2_"
+"""Name prefix of the second beam's elements (bodies ``beam2_seg<i>``, joints ``beam2_pitch<i>``, ...)."""
+
+
+def rest_shape(spec: ModeSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Stress-free planar shape of the beam: segment centres ``(N, 2)`` (m, xy) and tangent angles ``(N,)`` (rad).
+
+    A straight beam lies along +x centred on the origin.  With ``rest_curvature_yaw = k`` neighbouring segments are
+    turned by ``k ds`` about the vertical axis: an arc whose chord is along +x (tail tangent at ``-k L / 2``), with the
+    mean of the segment centres at the origin.
+    """
+    n, ds = spec.n_segments, spec.segment_length
+    k = spec.rest_curvature_yaw
+    if k == 0.0:
+        x = -spec.length / 2 + ds / 2 + ds * np.arange(n)
+        return np.stack([x, np.zeros(n)], axis=1), np.zeros(n)
+    angles = k * ds * (np.arange(n) - (n - 1) / 2)
+    tangents = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    # centre i+1 = centre i + (ds / 2) (t_i + t_{i+1})
+    steps = 0.5 * ds * (tangents[:-1] + tangents[1:])
+    centres = np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+    return centres - centres.mean(axis=0), angles
+
+
+def _zquat(angle: float) -> list[float]:
+    return [math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)]
+
+
+def add_beam(
+    mj: mujoco.MjSpec,
+    spec: ModeSpec,
+    rgba: np.ndarray | None = None,
+    prefix: str = "",
+    *,
+    parent: mujoco.MjsBody | None = None,
+    root_index: int = 0,
+    root_pos: list[float] | None = None,
+    root_hinge: dict | None = None,
+) -> BeamLayout:
+    """Add the beam of ``spec`` to ``mj``: by default its stress-free shape (:func:`rest_shape`) centred on the
+    origin, resting on z = 0, with a free joint ``<prefix>root`` on segment 0.
+
+    The kinematic tree grows from segment ``root_index`` toward both ends; the joint between segments ``i - 1`` and
+    ``i`` is always named ``<prefix><dof><i>`` and has the same sign convention whichever of the two is the parent.
+    ``parent`` / ``root_pos`` (in the parent's frame) / ``root_hinge`` (``dict(pos=..., axis=...)`` in the root
+    segment's frame) attach the root segment to another body through a hinge ``<prefix>link`` instead of a free
+    joint.
+    """
     lay = layout(spec)
     n, ds, h, d = lay.n, lay.ds, spec.height, spec.width
     mu = segment_friction(spec)
@@ -119,27 +165,60 @@ def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, 
     z0 = h / 2 + spec.init_height
     if rgba is None:
         rgba = body_colours(n)
-    parent = mj.worldbody
-    for i in range(n):
-        pos = [-spec.length / 2 + ds / 2, 0.0, z0] if i == 0 else [ds, 0.0, 0.0]
-        body = parent.add_body(name=f"{prefix}seg{i}", pos=pos)
+    if not 0 <= root_index < n:
+        raise ValueError(f"root_index={root_index} must be in [0, {n - 1}]")
+    if root_index > 0 and "axial" in spec.dofs:
+        raise ValueError("a beam rooted at an inner segment (root_index > 0) supports hinge DOFs only, not 'axial'")
+    centres, angles = rest_shape(spec)
+    turn = spec.rest_curvature_yaw * ds  # rest rotation of each segment about z relative to its tail-side neighbour
+    bodies: dict[int, mujoco.MjsBody] = {}
+    r = root_index
+    for i in [*range(r, n), *range(r - 1, -1, -1)]:
+        if i == r:
+            host = mj.worldbody if parent is None else parent
+            pos = [float(centres[r, 0]), float(centres[r, 1]), z0] if root_pos is None else list(root_pos)
+            quat = _zquat(float(angles[r])) if parent is None else [1.0, 0.0, 0.0, 0.0]
+        elif i > r:  # grows toward the head: joint at the child's tail end
+            host, side = bodies[i - 1], 1.0
+        else:  # grows toward the tail: joint at the child's head end
+            host, side = bodies[i + 1], -1.0
+        if i != r:
+            a = side * turn
+            pos = [side * (ds / 2 + ds / 2 * math.cos(a)), side * ds / 2 * math.sin(a), 0.0]
+            quat = _zquat(a)
+        body = host.add_body(name=f"{prefix}seg{i}", pos=pos)
+        if quat != [1.0, 0.0, 0.0, 0.0]:
+            body.quat = quat
+        bodies[i] = body
         body.explicitinertial = True
         body.ipos = [0.0, 0.0, 0.0]  # MjSpec otherwise copies the body's pos into ipos
         body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.mass = m_body
         body.inertia = _box_inertia(m_body, ds, d, h)
-        if i == 0:
+        if i == r and root_hinge is None:
             body.add_freejoint(name=f"{prefix}root")
+        elif i == r:
+            body.add_joint(name=f"{prefix}link", type=mujoco.mjtJoint.mjJNT_HINGE, **root_hinge)
         else:
-            for dof in spec.dofs:
+            # The joint between i-1 and i is named by i.  Its axes are the beam's material axes at the joint, i.e.
+            # halfway between the two segments' rest orientations: the relative rotation of a head-ward child is
+            # Q(turn / 2) J_1(q_1) ... J_n(q_n) Q(turn / 2) (Q: rest turn about z), second-order accurate for a
+            # pre-curved beam (with the joint axes of the child frame, Q(turn) J_1 ... J_n, a pre-curved beam bent
+            # out of plane turned at half the converged rate at N = 40).  A tail-ward child (side = -1) carries the
+            # inverse, Q(-turn) prod_k R(-Q(turn / 2) a_k, q_k): the same joints in reverse order, axes negated, so
+            # q keeps its meaning (curvature * ds) whichever segment is the parent.
+            dofs = spec.dofs if side > 0 else spec.dofs[::-1]
+            c, s_ = math.cos(-side * turn / 2), math.sin(-side * turn / 2)
+            for dof in dofs:
                 k = lay.stiffness(dof, spec.young)
                 jtype = mujoco.mjtJoint.mjJNT_SLIDE if dof == "axial" else mujoco.mjtJoint.mjJNT_HINGE
-                axis = {"pitch": [0, 1, 0], "yaw": [0, 0, 1], "axial": [1, 0, 0]}[dof]
+                axis = np.array({"pitch": [0.0, 1.0, 0.0], "yaw": [0.0, 0.0, 1.0], "axial": [1.0, 0.0, 0.0]}[dof])
+                axis = side * np.array([c * axis[0] - s_ * axis[1], s_ * axis[0] + c * axis[1], axis[2]])
                 body.add_joint(
-                    name=f"{prefix}{dof}{i}",
+                    name=f"{prefix}{dof}{i if side > 0 else i + 1}",
                     type=jtype,
-                    axis=axis,
-                    pos=[-ds / 2, 0.0, 0.0],
+                    axis=axis.tolist(),
+                    pos=[-side * ds / 2, 0.0, 0.0],
                     damping=k * spec.damping_time,
                 )
         body.add_geom(
@@ -186,7 +265,6 @@ def add_beam(mj: mujoco.MjSpec, spec: ModeSpec, rgba: np.ndarray | None = None, 
                     condim=3,
                     density=0.0,
                 )
-        parent = body
     # one position actuator per joint DOF, control = spontaneous curvature (1/m) or axial strain
     for dof in spec.dofs:
         limit = 2.0 * spec.strain_limit / (spec.height if dof == "pitch" else spec.width)
@@ -243,8 +321,53 @@ def edge_offsets(kappa_yaw: np.ndarray, eps_axial: np.ndarray, spec: ModeSpec) -
     return k * eps_left, k * eps_right
 
 
+def second_beam(spec: ModeSpec) -> ModeSpec | None:
+    """The second (sled) beam of ``spec`` as a beam spec of its own (length ``beam2_length``, the first beam's
+    segment length rounded to a whole number of segments), or None for a single beam."""
+    if spec.beam2_length is None:
+        return None
+    n2 = max(4, int(round(spec.n_segments * spec.beam2_length / spec.length)))
+    return dataclasses.replace(spec, length=spec.beam2_length, n_segments=n2, beam2_length=None)
+
+
+def link_segment(spec: ModeSpec, s_bar: float) -> tuple[int, float]:
+    """The segment holding arc-length station ``s_bar`` and the station's x in that segment's frame (m)."""
+    n, ds = spec.n_segments, spec.segment_length
+    k = min(int(s_bar * n), n - 1)
+    return k, s_bar * spec.length - (k + 0.5) * ds
+
+
+def add_second_beam(mj: mujoco.MjSpec, spec: ModeSpec) -> BeamLayout:
+    """The sled's second beam, parallel to the first at ``beam2_spacing`` on its -y side, tails aligned at
+    ``link_station = 0`` and middles at 0.5 (the station is at the same s/L on both beams).
+
+    The cross-link: the second beam's kinematic tree is rooted at its segment holding the station, which is a child
+    of the first beam's station segment through one hinge about the common lateral axis through both stations.  So
+    the link is exact (no constraint drift, no extra stiffness to choose), each beam bends to its own arch, and the
+    two beams share everything else: no relative yaw, roll, lift or slip at the station.
+    """
+    spec2 = second_beam(spec)
+    k1, x1 = link_segment(spec, spec.link_station)
+    k2, x2 = link_segment(spec2, spec.link_station)
+    host = mj.body(f"seg{k1}")
+    rgba = body_colours(spec2.n_segments)
+    rgba[:, :3] *= 0.7  # darker, to tell the beams apart
+    return add_beam(
+        mj,
+        spec2,
+        rgba=rgba,
+        prefix=SECOND_BEAM_PREFIX,
+        parent=host,
+        root_index=k2,
+        root_pos=[x1 - x2, -spec.beam2_spacing, 0.0],
+        root_hinge=dict(pos=[x2, 0.0, 0.0], axis=[0.0, 1.0, 0.0]),
+    )
+
+
 def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout]:
-    """The MjSpec of a mode: ground scene + beam + options (compiled by the caller)."""
+    """The MjSpec of a mode: ground scene + beam (+ the sled's second beam) + options (compiled by the caller).
+
+    The returned layout is the first beam's."""
     from beamloco.envs.scenes import add_scene
 
     mj = mujoco.MjSpec()
@@ -252,4 +375,6 @@ def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout]:
     configure_options(mj, spec)
     add_scene(mj, spec)
     lay = add_beam(mj, spec)
+    if spec.beam2_length is not None:
+        add_second_beam(mj, spec)
     return mj, lay

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from beamloco.envs.beam import build_model, edge_offsets
+from beamloco.envs.beam import SECOND_BEAM_PREFIX, build_model, edge_offsets, layout, second_beam
 from beamloco.envs.gait import gait_targets
 from beamloco.envs.modes import ModeSpec, make_spec
 
@@ -44,10 +44,14 @@ class BeamEnv(gymnasium.Env):
       played at ``2**rate`` times its frequency, plus a uniform curvature ``bias * strain_limit / h`` on the first
       DOF (steering).  The zero action is the paper gait.
 
+    A sled (``beam2_length`` set, Figs 5c-h) has a second beam whose actuators are not in the action: they follow
+    the first beam's command at the same s/L, scaled to ``beam2_load`` times its central angles (0: passive).
+
     The paper's open-loop gait is ``beamloco.paper_gait(env)``.
 
-    **Observation** (float64): joint curvatures / strains normalised by the action limit (n_dofs * (N-1)); their
-    rates times the period over the same limit (n_dofs * (N-1)); centre-of-mass velocity in the heading frame
+    **Observation** (float64): joint curvatures / strains normalised by the action limit, every actuated joint (a
+    sled's second beam included; n_dofs * (N-1) for one beam); their rates times the period over the same limit;
+    centre-of-mass velocity in the heading frame
     (forward, lateral, vertical; m/s); yaw rate (rad/s); centre-of-mass height (m); the gravity direction in the
     tail segment's frame (3); the gait phase as (sin, cos) of 2 pi t / P (2).
 
@@ -55,7 +59,8 @@ class BeamEnv(gymnasium.Env):
     ``reward_forward = forward_reward_weight * (x_com(t+dt) - x_com(t)) / dt`` (m/s along the beam's initial axis,
     positive toward the head) and ``reward_ctrl = -ctrl_cost_weight * sum(action**2)``.
 
-    **Starting state**: the straight beam resting on the ground along +x, head at ``x = +L/2``, at rest, with uniform
+    **Starting state**: the straight beam (or the arc of ``rest_curvature_yaw``, chord along +x; a sled's second beam
+    parallel on the -y side) resting on the ground along +x, head at ``x = +L/2``, at rest, with uniform
     noise of ``reset_noise_scale`` on joint angles (rad) and on the horizontal position (m); raised by
     ``init_height``.
 
@@ -94,7 +99,7 @@ class BeamEnv(gymnasium.Env):
         spec = self.mode
         n_act = self.model.nu
         if action_mode == "curvature":
-            self.action_space = spaces.Box(-1.0, 1.0, (n_act,), dtype=np.float32)
+            self.action_space = spaces.Box(-1.0, 1.0, (self.ctrl_limit.size,), dtype=np.float32)
         else:
             self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         obs_dim = 2 * n_act + 3 + 1 + 1 + 3 + 2
@@ -104,24 +109,37 @@ class BeamEnv(gymnasium.Env):
         self._com0 = np.zeros(3)
         self._heading0 = 0.0
         self._warnings0 = np.zeros(len(FATAL_WARNINGS), dtype=int)
-        self._ctrl_rate_scale = spec.period / self.ctrl_limit
+        self._ctrl_rate_scale = spec.period / self._act_limit
 
     # ------------------------------------------------------------------------------------------------ model ids
     def _resolve_ids(self) -> None:
         m, spec, n = self.model, self.mode, self.mode.n_segments
         self._seg_body = np.array([m.body(f"seg{i}").id for i in range(n)])
-        self._root_body = self._seg_body[0]
         root = m.joint("root")
+        self._root_body = int(m.jnt_bodyid[root.id])  # the tree's root: its subtree is the whole body
         self._root_qpos = int(m.jnt_qposadr[root.id])
         self._root_dof = int(m.jnt_dofadr[root.id])
-        self._joint_qpos = np.array(
-            [m.jnt_qposadr[m.joint(f"{d}{i}").id] for d in spec.dofs for i in range(1, n)], dtype=int
-        )
-        self._joint_dof = np.array(
-            [m.jnt_dofadr[m.joint(f"{d}{i}").id] for d in spec.dofs for i in range(1, n)], dtype=int
-        )
-        self.ctrl_limit = self.model.actuator_ctrlrange[:, 1].copy()
+        # every actuated joint, in actuator order (first beam: each DOF tail to head; then the second beam)
+        act_joint = m.actuator_trnid[:, 0]
+        self._joint_qpos = m.jnt_qposadr[act_joint].astype(int)
+        self._joint_dof = m.jnt_dofadr[act_joint].astype(int)
+        self._act_limit = self.model.actuator_ctrlrange[:, 1].copy()
         self._ds = self.layout.ds
+        self._joint_ds = np.full(m.nu, self._ds)  # joint coordinate / ds = curvature (or strain)
+        # the sled's second beam: its segments and the fixed map from the first beam's command to its actuators
+        spec2 = second_beam(spec)
+        n_drive = len(spec.dofs) * (n - 1)
+        self._all_seg_body = self._seg_body
+        self._follow: np.ndarray | None = None
+        if spec2 is not None:
+            n2 = spec2.n_segments
+            body2 = [m.body(f"{SECOND_BEAM_PREFIX}seg{i}").id for i in range(n2)]
+            self._all_seg_body = np.concatenate([self._seg_body, body2])
+            lay2 = layout(spec2)
+            self._follow = _follower_map(spec, self.layout.joint_s_bar, lay2.joint_s_bar)
+            self._joint_ds[n_drive:] = lay2.ds
+        self.ctrl_limit = self._act_limit[:n_drive].copy()
+        """Limits (physical units) of the actuators the action drives: the first beam's; +-1 maps to these."""
         if spec.contact == "edges":
             self._edge_l = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
             self._edge_r = np.array([m.geom(f"edgeR{i}").id for i in range(n)])
@@ -162,7 +180,11 @@ class BeamEnv(gymnasium.Env):
             raise ValueError(f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}")
         action = np.clip(action, -1.0, 1.0)
         m, d, spec = self.model, self.data, self.mode
-        d.ctrl[:] = self._ctrl_from_action(action)
+        ctrl = self._ctrl_from_action(action)
+        if self._follow is not None:  # the second beam follows the first beam's command (``beam2_load``)
+            lim = self._act_limit[ctrl.size :]
+            ctrl = np.concatenate([ctrl, np.clip(self._follow @ ctrl, -lim, lim)])
+        d.ctrl[:] = ctrl
         x_before = self.com()[0]
         self._update_contact_geometry()
         mujoco.mj_step(m, d, nstep=spec.frame_skip)
@@ -221,8 +243,8 @@ class BeamEnv(gymnasium.Env):
 
     def _get_obs(self) -> np.ndarray:
         d, spec = self.data, self.mode
-        q = d.qpos[self._joint_qpos] / self._ds / self.ctrl_limit
-        qd = d.qvel[self._joint_dof] / self._ds * self._ctrl_rate_scale
+        q = d.qpos[self._joint_qpos] / self._joint_ds / self._act_limit
+        qd = d.qvel[self._joint_dof] / self._joint_ds * self._ctrl_rate_scale
         vel = self.com_velocity()
         c, s = math.cos(self.heading()), math.sin(self.heading())
         v_local = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
@@ -257,10 +279,25 @@ class BeamEnv(gymnasium.Env):
         return self.data.xpos[b] - self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
 
     def lowest_point(self) -> float:
-        """Height (m) of the lowest corner of any segment box; > 0 means the beam is off the ground."""
-        rot = self.data.xmat[self._seg_body].reshape(-1, 3, 3)
+        """Height (m) of the lowest corner of any segment box (of both beams of a sled); > 0 means the beam is off the
+        ground."""
+        rot = self.data.xmat[self._all_seg_body].reshape(-1, 3, 3)
         half = np.array([0.5 * self._ds, 0.5 * self.mode.width, 0.5 * self.mode.height])
-        return float(np.min(self.data.xpos[self._seg_body, 2] - np.abs(rot[:, 2, :]) @ half))
+        return float(np.min(self.data.xpos[self._all_seg_body, 2] - np.abs(rot[:, 2, :]) @ half))
+
+    def ground_contacts(self) -> int:
+        """Number of active contacts between the body and the scene (geoms of the world body: floor, walls, ...);
+        0 means airborne."""
+        d = self.data
+        if d.ncon == 0:
+            return 0
+        bodies = self.model.geom_bodyid[d.contact.geom[: d.ncon]]
+        return int(np.count_nonzero(np.any(bodies == 0, axis=1)))
+
+    def segment_quaternions(self) -> np.ndarray:
+        """World orientation (w, x, y, z) of every segment, shape (N, 4) (both beams of a sled: first beam, then the
+        second).  Segment axes: local x = tangent toward the head, y = lateral (left), z = up when lying flat."""
+        return self.data.xquat[self._all_seg_body].copy()
 
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x."""
@@ -313,6 +350,28 @@ class BeamEnv(gymnasium.Env):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+def _follower_map(spec: ModeSpec, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
+    """Linear map from the first beam's actuator command to the second beam's (``beam2_load``).
+
+    Per DOF, the second beam's joint at ``s2`` gets the first beam's command linearly interpolated at the same s/L,
+    times ``beam2_load``; bending commands are also scaled by ``L1 / L2`` so that a part of the second beam bends to
+    ``beam2_load`` times the central angle of the same part of the first beam (the "same loading theta_max" of
+    Fig 5c for beams of different lengths).
+    """
+    n1, n2 = s1.size, s2.size
+    interp = np.zeros((n2, n1))
+    for j, s in enumerate(s2):
+        k = int(np.clip(np.searchsorted(s1, s) - 1, 0, n1 - 2))
+        w = float(np.clip((s - s1[k]) / (s1[k + 1] - s1[k]), 0.0, 1.0))
+        interp[j, k], interp[j, k + 1] = 1.0 - w, w
+    ratio = spec.length / spec.beam2_length
+    blocks = [interp * spec.beam2_load * (1.0 if dof == "axial" else ratio) for dof in spec.dofs]
+    out = np.zeros((len(blocks) * n2, len(blocks) * n1))
+    for b, block in enumerate(blocks):
+        out[b * n2 : (b + 1) * n2, b * n1 : (b + 1) * n1] = block
+    return out
 
 
 def _joint_to_segment(per_joint: np.ndarray) -> np.ndarray:

@@ -79,6 +79,26 @@ class ModeSpec:
     """Poisson's ratio nu, in (-1, 0.5).  Sets which edge of a bend touches the ground (``contact="edges"``)."""
     damping_time: float = 0.01
     """Kelvin-Voigt retardation time tau (s): joint damping = stiffness * tau (material viscosity)."""
+    rest_curvature_yaw: float = 0.0
+    """In-plane curvature of the stress-free beam (1/m, + = counter-clockwise seen from above, tail to head): the beam
+    is built as an arc of central angle ``rest_curvature_yaw * L`` lying on the ground, chord along +x, its segments
+    pre-rotated about the vertical axis (Fig 5a); 0 = straight.  ``|rest_curvature_yaw| L`` must stay below 2 pi."""
+
+    # --- second, parallel beam (the "sled" of Figs 5c-h) --------------------------------------------------------
+    beam2_length: float | None = None
+    """Length (m) of a second beam lying parallel to the first on its right (-y) side; None = a single beam.  It has
+    the first beam's section, material, friction layout and segment length, and is joined to it by one rigid
+    cross-link (see ``link_station``)."""
+    beam2_spacing: float = 0.15
+    """Lateral distance (m) between the two beams' centre lines; must exceed ``width`` (no overlap)."""
+    beam2_load: float = 1.0
+    """Loading of the second beam relative to the first: its actuators get the first beam's command (at the same
+    s/L) scaled so that its central angles are ``beam2_load`` times the first beam's (theta_Lower / theta_Upper of
+    Fig 5; 0 leaves it passive)."""
+    link_station: float = 0.5
+    """Where the cross-link joins the beams, as s/L on each beam (0 = tails, 0.5 = middles, 1 = heads).  The link is
+    rigid except for a hinge about the common lateral axis, so each beam bends to its own arch while the two stay
+    parallel and transmit yaw, roll, lift and thrust to each other."""
 
     # --- contact and friction ------------------------------------------------------------------------------------
     friction: float = 0.4
@@ -144,6 +164,8 @@ class ModeSpec:
     """The paper's expected outcome, checked by ``beamloco reproduce``."""
     paper_result: str = ""
     """The paper's result in words, for the report table."""
+    notes: str = ""
+    """The choices made where the paper gives no value, why, and what the outcome does when they change."""
 
     def __post_init__(self) -> None:
         for name, (lo, hi, lo_open, hi_open) in _RANGES.items():
@@ -169,6 +191,20 @@ class ModeSpec:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
         if bad or len(set(self.dofs)) != len(self.dofs):
             raise ValueError(f"dofs={self.dofs!r} must be distinct entries of {DOFS}")
+        if abs(self.rest_curvature_yaw) * self.length >= 2 * math.pi:
+            raise ValueError(
+                f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam by "
+                f"{abs(self.rest_curvature_yaw) * self.length:.3g} rad; it must stay below 2 pi (= a closed ring)"
+            )
+        if self.beam2_length is not None:
+            if self.beam2_spacing <= self.width:
+                raise ValueError(
+                    f"beam2_spacing={self.beam2_spacing:g} m must exceed width={self.width:g} m (the beams would overlap)"
+                )
+            if self.rest_curvature_yaw != 0.0:
+                raise ValueError("a second beam (beam2_length) with rest_curvature_yaw != 0 is not supported")
+            if self.contact != "body":
+                raise ValueError(f"a second beam (beam2_length) needs contact='body', got contact={self.contact!r}")
         if self.contact_timeconst < 2 * self.timestep and self.integrator != "discrete":
             raise ValueError(
                 f"contact_timeconst={self.contact_timeconst:g} s must be >= 2 * timestep={2 * self.timestep:g} s "
@@ -204,6 +240,11 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "young": (1e3, 1e10, False, False),
     "poisson": (-1.0, 0.5, True, True),
     "damping_time": (0.0, 1.0, False, False),
+    "rest_curvature_yaw": (-1e3, 1e3, False, False),
+    "beam2_length": (0.0, 100.0, True, False),
+    "beam2_spacing": (0.0, 10.0, True, False),
+    "beam2_load": (-10.0, 10.0, False, False),
+    "link_station": (0.0, 1.0, False, False),
     "friction": (0.0, 10.0, False, False),
     "tail_friction": (0.0, 10.0, False, False),
     "head_friction": (0.0, 10.0, False, False),
@@ -299,6 +340,324 @@ _add(
 )
 
 
+# ------------------------------------------------------------------------------------------------------------------
+# Section 3.1: modes built on the crawling beam (Figs 3-5).  Every one is the Crawl beam of the paper's Sec 3.1
+# (L = 1 m, h = d = 0.05 m, mu_1 = 0.05 on the tail end, mu_2 = 0.4, self-contact 0.4: touching boxes use the larger
+# of their coefficients, 0.4) with the Crawl material (E = 1e7 Pa, rho = 1100 kg/m^3, damping time 0.01 s) and two
+# numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_release.py prints the
+# sensitivities quoted below):
+# * N = 40 segments: Rise's eta was 0.38 / 0.47 / 0.51 / 0.51 / 0.52 at N = 20 / 30 / 40 / 60 / 80 (a 20-sided
+#   polygon rolls differently from the curled arc); JumpBackward's eta 0.68 / 0.77 / 0.82 at N = 20 / 40 / 80.
+# * contact time constant 2.5 ms (Crawl: 5 ms): JumpBackward's 1.1 m high landing sank 13 mm into the floor at 5 ms
+#   and 2 mm at 2.5 ms, with the same outcome (eta 0.78 / 0.77); dt = 0.5 ms resolves it in 5 steps.
+# Half angles theta_tail / theta_head are the paper's theta_L-max / theta_R-max (tail = left end, head = right end).
+
+_SEC31_MATERIAL = (
+    "Material as Crawl (E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s; the paper gives none); N = 40, contact time "
+    "constant 2.5 ms (convergence and landing penetration, see envs/modes.py)."
+)
+
+
+def _sec31(**fields: Any) -> ModeSpec:
+    """A section 3.1 mode: the common beam, material, friction and numerics above, plus ``fields``."""
+    common: dict[str, Any] = dict(
+        length=1.0,
+        height=0.05,
+        width=0.05,
+        n_segments=40,
+        young=1.0e7,
+        density=1100.0,
+        poisson=0.3,
+        damping_time=0.01,
+        friction=0.4,
+        tail_friction=0.05,
+        self_friction=0.4,
+        dofs=("pitch",),
+        contact="body",
+        timestep=0.0005,
+        frame_skip=20,
+        contact_timeconst=0.002,
+    )
+    common.update(fields)
+    return ModeSpec(**common)
+
+
+_PI = math.pi
+_H = 0.05  # section height of the Sec 3.1 beams (m)
+_RELEASE = 0.025
+"""Default quick release of Figs 3d-g: over 0.025 P = 0.1 s at P = 4 s (release rate lambda = 10 full curvatures per
+second), half the beam's first free-free bending period (2 pi / (22.4 sqrt(E I / (rho A L^4))) = 0.20 s): as quick as
+the material itself can unbend.  JumpForward's eta vs lambda is in results/release_sweep.md."""
+
+_add(
+    _sec31(
+        name="Rise",
+        figure="Fig 3a-c",
+        description="rising: left half bent to 7pi/6, right half to 5pi/6; the head rises off the ground on unbending",
+        pattern=BendPattern(theta_tail=7 * _PI / 6, theta_head=5 * _PI / 6, height=_H, length=1.0),
+        period=4.0,
+        episode_cycles=3.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("displacement", ">", 0.0, paper="moves toward the head (right)"),
+            Check("efficiency", ">", 0.5, paper="eta > 0.5: over half a body length per cycle (Sec 3.1.1)"),
+            Check("max_head_height", ">", 1.5 * _H, paper="the head (right end) rises off the ground on unbending"),
+        ),
+        paper_result="head rises on unbending; eta > 0.5",
+        notes=_SEC31_MATERIAL
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured eta = 0.53 per cycle (N = 20 / 80: 0.38 / 0.52); it"
+        " depends on the material: 0.60 / 0.43 / 0.43 at E = 3e6 / 2e7 / 3e7 Pa (the paper's eta > 0.5 holds only"
+        " for the softer ones), 0.54 / 0.41 at tau = 0.003 / 0.03 s, and on the period: 0.70 / 0.15 at P = 2 / 8 s."
+        "  With a shorter mu_1 end (end_fraction 0.05 instead of 0.1) the same loading turns the beam over"
+        " instead: the rise/turn-over boundary of Sec 3.1.2 (results/modes31_sensitivity.md).",
+    )
+)
+
+
+def _jump_pattern(theta_tail: float, theta_head: float) -> BendPattern:
+    """Figs 3d-g: bend over half the period, release at once (``hold = 0``) over ``_RELEASE``, then lie flat."""
+    return BendPattern(
+        theta_tail=theta_tail, theta_head=theta_head, height=_H, length=1.0, rise=0.5, hold=0.0, fall=_RELEASE
+    )
+
+
+_add(
+    _sec31(
+        name="JumpForward",
+        figure="Fig 3d-e",
+        description="jumping forward: bend to 7pi/6 (left) and pi/2 (right), then release the curvature quickly",
+        pattern=_jump_pattern(7 * _PI / 6, _PI / 2),
+        period=4.0,
+        episode_cycles=3.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("airborne_time", ">", 0.0, paper="leaves the ground"),
+            Check("displacement", ">", 0.0, paper="lands forward"),
+            Check("efficiency", "~", 2.0, tol=0.5, paper="eta ~ 2 (Fig 3e)"),
+        ),
+        paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
+        notes=_SEC31_MATERIAL
+        + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
+        " 0.5 s per jump, 0.48 m clear of the ground, lands forward with eta = 0.33, NOT the paper's ~2: the curled"
+        " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx / vz ="
+        " 0.2 / 2.2 m/s).  eta stays 0.17-0.55 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
+        " 0.025-0.1 L; a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
+        " (results/release_sweep.md).",
+    )
+)
+
+_add(
+    _sec31(
+        name="JumpBackward",
+        figure="Fig 3f-g",
+        description="jumping backward: the mirror of JumpForward (pi/2 left, 7pi/6 right), friction unchanged",
+        pattern=_jump_pattern(_PI / 2, 7 * _PI / 6),
+        period=4.0,
+        episode_cycles=3.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("airborne_time", ">", 0.0, paper="leaves the ground"),
+            Check("displacement", "<", 0.0, paper="lands backward despite the friction asymmetry"),
+        ),
+        paper_result="jumps off the ground and lands backward despite mu_1 < mu_2",
+        notes=_SEC31_MATERIAL
+        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.78 per cycle, 1.1 m high,"
+        " take-off vx / vz = -1.45 / 3.84 m/s: the curled right half pushes off on the mu_2 = 0.4 head, and the beam"
+        " somersaults once in the air (flip 2 pi), the flipping the paper avoids forward with theta_R = pi / 2."
+        "  Backward at every lambda tried (1.25-100 / s; eta 0.06-1.17, not monotonic), with one somersault per"
+        " jump for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
+    )
+)
+
+_HOP_RISE = 0.025
+"""Fig 3h's quick bend from flat: over 0.025 P = 0.05 s at P = 2 s (the beam needs ~0.25 s to follow it)."""
+
+_add(
+    _sec31(
+        name="Hop",
+        figure="Fig 3h-i",
+        description="hopping: quick bend from flat to pi/6 + pi/6 with a high-friction (mu_2 = 1) 'claw'",
+        pattern=BendPattern(theta_tail=_PI / 6, theta_head=_PI / 6, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),
+        friction=1.0,
+        period=2.0,
+        episode_cycles=4.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("takeoff_vx", ">", 0.0, paper="forward speed before leaving the ground"),
+            Check("takeoff_vz", ">", 0.0, paper="upward speed before leaving the ground"),
+            Check("airborne_time", ">", 0.0, paper="jumps off the ground"),
+            Check("displacement", ">", 0.0, paper="jumps forward"),
+        ),
+        paper_result="forward and upward speed from the quick bend, then leaves the ground (forward jump)",
+        notes=_SEC31_MATERIAL
+        + " mu_2 = 1.0 is the paper's mu_2 (all but the mu_1 = 0.05 tail end; the bent arch touches only at its ends,"
+        " so it is the right end's 'claw').  Quick bend over 0.05 s (_HOP_RISE), hold, slow unbending over P / 2."
+        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.49 m/s upward and 0.17 m/s forward, but the beam"
+        " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
+        " centre of mass never decelerates faster than g.  It hops from E ~ 1.5e7 Pa: 3 mm / 29 mm / 61 mm clear and"
+        " 0.06 / 0.08 / 0.12 m forward per hop at E = 1.5e7 / 2e7 / 3e7 Pa (take-off vx, vz = 0.50, 1.01 m/s at"
+        " 3e7) -- a stiffer material than the one Rise's eta > 0.5 needs (results/modes31_sensitivity.md).",
+    )
+)
+
+_add(
+    _sec31(
+        name="TurnOverLeft",
+        figure="Fig 4a-c",
+        description="turning over to the left: left half bent to 7pi/6, right half to pi",
+        pattern=BendPattern(theta_tail=7 * _PI / 6, theta_head=_PI, height=_H, length=1.0),
+        period=4.0,
+        episode_cycles=1.0,
+        settle_cycles=0.0,
+        checks=(Check("flip", "~", -_PI, tol=0.5, paper="turns over to the left (orientation changes by pi)"),),
+        paper_result="turns over to the left",
+        notes=_SEC31_MATERIAL
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the tail (flip -pi, N = 20 /"
+        " 40 / 80 alike) and lies upside down, head now pointing back; the centre of mass ends 0.30 m forward.  At"
+        " E = 3e6 Pa it does not turn over (crawls 0.68 m instead).  One cycle per episode: the upside-down beam"
+        " then curls the other way.",
+    )
+)
+
+_add(
+    _sec31(
+        name="TurnOverRight",
+        figure="Fig 4d-e",
+        description="turning over to the right: left half bent to pi, right half to 7pi/6",
+        pattern=BendPattern(theta_tail=_PI, theta_head=7 * _PI / 6, height=_H, length=1.0),
+        period=4.0,
+        episode_cycles=1.0,
+        settle_cycles=0.0,
+        checks=(Check("flip", "~", _PI, tol=0.5, paper="turns over to the right (orientation changes by pi)"),),
+        paper_result="turns over to the right",
+        notes=_SEC31_MATERIAL
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the head (flip +pi, at every"
+        " N and E tried, 3e6-3e7 Pa), landing 1.13 m forward.  One cycle per episode, as TurnOverLeft.",
+    )
+)
+
+_add(
+    _sec31(
+        name="CurvedTurn",
+        figure="Fig 5a-b",
+        description="turning of a beam with in-plane (horizontal) initial curvature under out-of-plane bending",
+        rest_curvature_yaw=1.0,
+        pattern=crawl_bend(2 * _PI / 3, height=_H, length=1.0),
+        period=2.0,
+        episode_cycles=20.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("heading_change", "<", 0.0, paper="turns along a curved path (direction not given; here: clockwise, "
+                  "toward the convex side of the counter-clockwise arc)"),
+            # "dozens of cycles" for 90 deg read as more than one dozen and fewer than a hundred: a band of rates
+            Check(
+                "turn_rate",
+                "~",
+                -math.radians(0.5 * (90.0 / 12.0 + 90.0 / 100.0)),
+                tol=math.radians(0.5 * (90.0 / 12.0 - 90.0 / 100.0)),
+                paper="90 deg takes dozens of cycles (here: 12 to 100 cycles, 0.9-7.5 deg per cycle)",
+            ),
+        ),
+        paper_result="turns along a curved path; 90 deg takes dozens of cycles and large space",
+        notes=_SEC31_MATERIAL
+        + " Pre-curvature (paper: none given): rest_curvature_yaw = 1 /m, an arc of 1 rad (57 deg), clearly curved;"
+        " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
+        " toward the convex side, 4.9 deg per cycle (90 deg in 18 cycles, 98 deg in the 20-cycle episode), turning"
+        " radius 0.52 m; N = 20 / 40 / 80: 4.98 / 4.88 / 4.81 deg per cycle (joint axes at the segments' mid"
+        " orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
+        " and turns < 0.25 deg per cycle the other way; above it the arch, its middle outside the line between its"
+        " end contacts, tips 22-80 deg onto its side while bending and turns 16 / 6.6 / 4.9 / 3.3 / 2.1 deg per"
+        " cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",
+    )
+)
+
+# The sled (Figs 5c-h): two parallel beams, beam 1 = the paper's "upper" beam (+y), beam 2 = "lower" (-y), joined by
+# one rigid cross-link between their middles (hinge about the lateral axis only, see ModeSpec.link_station).
+_SLED = dict(beam2_spacing=0.3, link_station=0.5, period=2.0)
+_SLED_NOTES = (
+    _SEC31_MATERIAL
+    + " Sled (paper: 'two connected parallel beams'): beam 1 = upper (+y), beam 2 = lower, 0.3 m apart, joined by one"
+    " rigid cross-link between their middles, free only to pitch about the common lateral axis (beam 2's tree hangs"
+    " from beam 1's middle segment: exact, no constraint to tune).  One link, since two would fight whenever the"
+    " beams bend to different chords; at the middles, since of the three stations tried only there all three sled"
+    " behaviours appear (tails: the long/short sled turns 0.24 deg per cycle; heads: no roll-over).  The middle link"
+    " holds both middles at one height, so arches of different height tilt the sled; of the spacings tried (0.15, 0.2,"
+    " 0.3, 0.5 m) 0.3 m is the widest at which the (fast-material) roll-over still occurs, and at 0.15 m the"
+    " differently loaded sled tips onto its side"
+    " (results/modes31_sensitivity.md).  Beam 2's actuators follow beam 1's command at the same s/L, scaled to"
+    " beam2_load times its central angles."
+)
+
+_add(
+    _sec31(
+        name="SledTurnLength",
+        figure="Fig 5c-d",
+        description="sled of a long (1 m) and a short (0.5 m) parallel beam, both bent to theta = pi: turns",
+        pattern=crawl_bend(_PI, height=_H, length=1.0),
+        beam2_length=0.5,
+        beam2_load=1.0,
+        episode_cycles=10.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("heading_change", "<", 0.0, paper="turns (toward the short, slower beam)"),
+            Check("turn_rate", "<", -math.radians(90.0 / 24.0), paper="turns faster than the curved beam, which "
+                  "needs dozens of cycles for 90 deg: here read as under two dozen"),
+        ),
+        paper_result="turns, faster in time and space than the in-plane curved beam",
+        notes=_SLED_NOTES
+        + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
+        "  Measured: turns clockwise toward the short beam, 11.8 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.9)"
+        " on a 0.38 m radius (CurvedTurn: 0.52 m), tilting up to 29 deg; 11.3 / 10.0 deg per cycle with a 0.25 /"
+        " 0.75 m short beam.",
+        **_SLED,
+    )
+)
+
+_add(
+    _sec31(
+        name="SledTurnLoad",
+        figure="Fig 5e-f",
+        description="sled of two equal beams bent to theta_Upper = pi and theta_Lower = 2pi/3: turns",
+        pattern=crawl_bend(_PI, height=_H, length=1.0),
+        beam2_length=1.0,
+        beam2_load=2.0 / 3.0,
+        episode_cycles=15.0,
+        settle_cycles=1.0,
+        checks=(
+            Check("heading_change", "<", 0.0, paper="turns (toward the less loaded, slower lower beam)"),
+            Check("turn_rate", "<", -math.radians(90.0 / 24.0), paper="turns faster than the curved beam, which "
+                  "needs dozens of cycles for 90 deg: here read as under two dozen"),
+        ),
+        paper_result="turns, faster in time and space than the in-plane curved beam",
+        notes=_SLED_NOTES
+        + "  Measured: turns clockwise toward the less loaded beam, 6.4 deg per cycle (90 deg in 14 cycles; CurvedTurn:"
+        " 4.9) -- faster in time, but on a 0.63 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
+        " tilts up to 21 deg.  Equal loading (beam2_load = 1) goes straight.",
+        **_SLED,
+    )
+)
+
+_add(
+    _sec31(
+        name="SledRollOver",
+        figure="Fig 5g-h",
+        description="sled of two equal beams, the upper one bent quickly to 2pi/3, the lower one not: rolls over",
+        pattern=BendPattern(theta_tail=_PI / 3, theta_head=_PI / 3, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),
+        beam2_length=1.0,
+        beam2_load=0.0,
+        episode_cycles=1.0,
+        settle_cycles=0.0,
+        checks=(Check("roll", "~", _PI, tol=0.5, paper="rolls over in the lateral direction (over the lower beam)"),),
+        paper_result="rolls over laterally under quick loading of one beam",
+        notes=_SLED_NOTES
+        + "  Quick loading as Hop's quick bend (0.05 s).  Measured at E = 1e7 Pa: the sled tilts up to 50 deg over the"
+        " lower beam and falls back -- it does NOT roll over.  It rolls over (roll +pi, the upper side over the"
+        " lower beam) at E = 3e7 Pa (not at 2e7), at spacings 0.15-0.3 m (not at 0.5 m), and only with the middle"
+        " link: like Hop, the beam must bend faster than the Crawl material allows.",
+        **_SLED,
+    )
+)
+
 def _pattern_fields(pattern: Any) -> set[str]:
     return {f.name for f in dataclasses.fields(pattern)} if dataclasses.is_dataclass(pattern) else set()
 
@@ -306,7 +665,7 @@ def _pattern_fields(pattern: Any) -> set[str]:
 def override_keys(name: str) -> list[str]:
     """Every flat keyword :func:`make_spec` accepts for mode ``name``."""
     base = MODES[name]
-    fixed = {"name", "figure", "description", "pattern", "checks", "paper_result"}
+    fixed = {"name", "figure", "description", "pattern", "checks", "paper_result", "notes"}
     keys = [f.name for f in dataclasses.fields(ModeSpec) if f.name not in fixed]
     keys += sorted(_pattern_fields(base.pattern) - {"height", "length"})
     return keys

@@ -1,4 +1,4 @@
-"""Off-screen rendering of a :class:`~beamloco.envs.beam_env.BeamEnv`: tracking camera, text overlay, MP4, contact sheet.
+"""Off-screen rendering of a :class:`~beamloco.envs.beam_env.BeamEnv`: tracking camera, overlay, MP4, contact sheet.
 
 Everything here is generic over modes: the camera reads the beam's length and plane of motion from the
 :class:`~beamloco.envs.modes.ModeSpec`, so a mode added to the registry is filmed with no extra code.
@@ -9,17 +9,20 @@ fails, :class:`FrameRenderer` raises :class:`RenderBackendError` with the packag
 backend is made when ``mujoco`` is first imported and cannot be changed in the same process: the command line
 (``beamloco.cli``) therefore re-runs itself under ``MUJOCO_GL=osmesa`` when EGL fails (see :func:`probe_backend`).
 
-Cost (Mesa llvmpipe, 2 CPU cores, 640x480, no shadows): ~50 frames/s to render, ~9 ms/frame to encode.  Nothing here
-runs unless a frame is asked for: a run without video never creates a GL context.
+Cost (Mesa llvmpipe, 2 shared CPU cores, 640x480, no shadows): 20-50 ms per frame to draw, ~2-9 ms to encode.  A run
+without video never creates a GL context; a filmed run records states while it steps and draws them afterwards
+(:class:`VideoRecorder`), so filming does not change the measured simulation speed.
 """
 
 from __future__ import annotations
 
 import ctypes.util
+import dataclasses
 import math
 import os
 import pathlib
-from typing import TYPE_CHECKING, Any, Sequence
+import time
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import imageio.v2 as imageio
 import mujoco
@@ -58,16 +61,29 @@ def osmesa_available() -> bool:
 
 
 def _backend_help(backend: str, error: BaseException) -> str:
+    what = "no EGL or OSMesa library was found" if backend in ("disable", "disabled", "off", "false", "0") else (
+        f"{type(error).__name__}: {error}")
     return (
-        f"off-screen rendering through MUJOCO_GL={backend or '(unset)'} failed: {type(error).__name__}: {error}. "
-        f"Install Mesa's EGL (Debian: apt-get install {DEBIAN_EGL_PACKAGES}) or OSMesa (apt-get install "
-        f"{DEBIAN_OSMESA_PACKAGES}, then set MUJOCO_GL=osmesa before starting Python), or run without video"
+        f"off-screen rendering through MUJOCO_GL={backend or '(unset)'} failed ({what}). Install Mesa's EGL (Debian: "
+        f"apt-get install {DEBIAN_EGL_PACKAGES}) or OSMesa (apt-get install {DEBIAN_OSMESA_PACKAGES}, then set "
+        "MUJOCO_GL=osmesa before starting Python), or run without video"
     )
 
 
-def _font_scale(height: int) -> int:
-    """MuJoCo font scale (percent) for ``mjFONT_BIG`` text ~1/20 of the frame height (100 at 480 pixels)."""
-    return int(np.clip(50 * round(height / 240.0), 50, 300))
+# (font, scale %, height in pixels of a two-line overlay) as measured with MuJoCo 4.0.1; scale 50 draws as 100
+_FONTS = (
+    (mujoco.mjtFont.mjFONT_NORMAL, 100, 51),
+    (mujoco.mjtFont.mjFONT_NORMAL, 150, 71),
+    (mujoco.mjtFont.mjFONT_NORMAL, 200, 89),
+    (mujoco.mjtFont.mjFONT_BIG, 150, 123),
+    (mujoco.mjtFont.mjFONT_BIG, 200, 157),
+)
+
+
+def _overlay_font(height: int) -> tuple[mujoco.mjtFont, int]:
+    """The largest overlay font whose two lines take at most 16 % of the frame height (the smallest otherwise)."""
+    fitting = [(font, scale) for font, scale, h in _FONTS if h <= 0.16 * height]
+    return fitting[-1] if fitting else _FONTS[0][:2]
 
 
 class FrameRenderer:
@@ -94,7 +110,8 @@ class FrameRenderer:
 
             self._gl = gl_context.GLContext(self.width, self.height)
             self._gl.make_current()
-            self._con = mujoco.MjrContext(model, _font_scale(self.height))
+            self._font, scale = _overlay_font(self.height)
+            self._con = mujoco.MjrContext(model, scale)
         except Exception as err:  # noqa: BLE001 - any failure here means "no usable GL", reported with a fix
             self.close()
             raise RenderBackendError(_backend_help(backend, err)) from err
@@ -113,7 +130,7 @@ class FrameRenderer:
         mujoco.mjr_render(self._rect, self.scene, self._con)
         if title:
             mujoco.mjr_overlay(
-                mujoco.mjtFont.mjFONT_BIG, mujoco.mjtGridPos.mjGRID_TOPLEFT, self._rect, title, "", self._con
+                self._font, mujoco.mjtGridPos.mjGRID_TOPLEFT, self._rect, title, "", self._con
             )
         mujoco.mjr_readPixels(self._buffer, None, self._rect, self._con)
         return np.flipud(self._buffer).copy()  # OpenGL rows run bottom to top
@@ -153,20 +170,23 @@ class TrackingCamera:
 
     The azimuth is fixed (the beam's initial axis, +x = toward the head, runs left to right in the frame), so the
     floor grid shows the motion.  The look-at point follows the centre of mass with a first-order lag of
-    ``follow_time`` (s): steady motion shows as the beam drifting ahead of the frame centre by ``speed *
-    follow_time``, while within-cycle wobble of the centre of mass does not shake the picture.  Out-of-plane modes
-    (no in-plane ``yaw`` DOF) are filmed from the side, in-plane modes from higher up so the body's shape is visible.
+    ``follow_time`` (s), but never more than ``max_lag`` (m) behind it: within-cycle wobble of the centre of mass
+    does not shake the picture, steady motion shows as the beam running slightly ahead of the frame centre, and a
+    jump or a fast roll cannot leave the frame.  Out-of-plane modes (no in-plane ``yaw`` DOF) are filmed from the
+    side, in-plane modes from higher up so the body's shape is visible.
     """
 
-    def __init__(self, spec: ModeSpec, follow_time: float | None = None) -> None:
+    def __init__(self, spec: ModeSpec, follow_time: float = 0.3, max_lag: float | None = None) -> None:
         self.spec = spec
-        self.follow_time = float(np.clip(spec.period, 0.2, 2.0)) if follow_time is None else float(follow_time)
+        self.follow_time = float(follow_time)
         """Time constant (s) of the look-at point's lag behind the centre of mass."""
+        self.max_lag = 0.2 * spec.length if max_lag is None else float(max_lag)
+        """Largest distance (m) between the look-at point and the centre of mass."""
         in_plane = "yaw" in spec.dofs
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.camera.azimuth = 90.0  # looking along +y: world +x is image right
-        self.camera.elevation = -50.0 if in_plane else -20.0
+        self.camera.elevation = -50.0 if in_plane else -25.0  # -25: the horizon stays above the frame
         self.camera.distance = 1.0 * spec.length + 10.0 * spec.height
         self._time: float | None = None
 
@@ -178,7 +198,12 @@ class TrackingCamera:
         else:
             dt = time - self._time
             alpha = 1.0 - math.exp(-dt / self.follow_time) if self.follow_time > 0 else 1.0
-            self.camera.lookat[:] += alpha * (target - self.camera.lookat)
+            lookat = self.camera.lookat + alpha * (target - self.camera.lookat)
+            lag = target - lookat
+            dist = float(np.linalg.norm(lag))
+            if dist > self.max_lag:
+                lookat = target - lag * (self.max_lag / dist)
+            self.camera.lookat[:] = lookat
         self._time = time
         return self.camera
 
@@ -213,13 +238,33 @@ def render_env(env: BeamEnv, title: str | None = None) -> np.ndarray:
     return view.render(env, title)
 
 
+@dataclasses.dataclass(frozen=True)
+class _Snapshot:
+    """The state needed to draw one frame: time (s), positions, mocap poses; ``repeat`` video frames, ``key``: also
+    a contact-sheet frame."""
+
+    time: float
+    qpos: np.ndarray
+    mocap_pos: np.ndarray
+    mocap_quat: np.ndarray
+    repeat: int
+    key: bool
+
+
 class VideoRecorder:
     """``on_frame`` callback for :func:`~beamloco.envs.runner.run_paper_gait` that films the run.
 
     Frames are taken at simulation times ``j * playback / fps`` (so the video plays ``playback`` times faster than
-    real time, whatever the control step), the overlay shows the mode, the time and the gait cycle.  With ``path``
+    real time, whatever the control step); the overlay shows the mode, the time and the gait cycle.  With ``path``
     None no video is written; ``keyframe_times`` (s) picks the frames kept in :attr:`keyframes` for a contact sheet.
-    Call :meth:`close` to finish the file.
+
+    During the run it only *records* the state (``qpos``, mocap poses, time) when a frame is due, which costs
+    microseconds; :meth:`close` (after the run) draws and encodes the frames from those states.  So filming never
+    competes with the simulation for the CPU (on two cores, rendering and encoding alongside the stepping halved the
+    measured simulation speed), and the real-time factor of a filmed run is the same as without video.  Pass it with
+    ``frame_every=1``: it is then asked every step, and each frame (the last included) is the first step at or after
+    its time.  Everything drawn must follow from ``qpos`` (true of the beam and its scenes; the Poisson edge
+    spheres, whose model positions change between steps, are invisible).
     """
 
     def __init__(
@@ -240,60 +285,79 @@ class VideoRecorder:
         self.frame_dt = playback / self.fps
         """Simulated time (s) between two video frames."""
         self.n_frames = 0
-        """Frames written to the video so far."""
+        """Frames in the video (counted while recording; written by :meth:`close`)."""
         self.keyframes: list[tuple[float, np.ndarray]] = []
-        """``(time, frame)`` for each of ``keyframe_times`` reached so far."""
+        """``(time, frame)`` for each of ``keyframe_times`` reached (filled by :meth:`close`)."""
+        self.render_seconds = 0.0
+        """Wall time (s) spent drawing and encoding in :meth:`close`."""
         self._key_times = sorted(float(t) for t in keyframe_times)
-        self._writer: Any = None
-        self.frame_shape: tuple[int, ...] | None = None
-
-    def frame_every(self, control_dt: float) -> int:
-        """How many environment steps of ``control_dt`` (s) may pass between two calls without missing a frame."""
-        return max(1, int(math.floor(self.frame_dt / control_dt + 1e-9)))
+        self._snapshots: list[_Snapshot] = []
+        self._env: BeamEnv | None = None
 
     def _due(self, time: float) -> int:
         return int(math.floor(time / self.frame_dt + 1e-6)) + 1 - self.n_frames
 
     def __call__(self, env: BeamEnv) -> None:
-        time = float(env.data.time)
-        due = self._due(time) if self.path is not None else 0
+        t = float(env.data.time)
+        due = self._due(t) if self.path is not None else 0
         tol = 0.5 * self.frame_dt  # a keyframe may come half a video frame early (the run's last step)
-        key_due = bool(self._key_times) and time >= self._key_times[0] - tol
+        key_due = bool(self._key_times) and t >= self._key_times[0] - tol
         if due <= 0 and not key_due:
             return
-        frame = render_env(env, overlay_title(self.spec, time))
-        if key_due:
-            while self._key_times and time >= self._key_times[0] - tol:
-                self._key_times.pop(0)
-            self.keyframes.append((time, frame))
-        if due > 0:
-            self._write(frame, due)
+        while key_due and self._key_times and t >= self._key_times[0] - tol:
+            self._key_times.pop(0)
+        d = env.data
+        self._env = env
+        self._snapshots.append(
+            _Snapshot(t, d.qpos.copy(), d.mocap_pos.copy(), d.mocap_quat.copy(), max(due, 0), key_due)
+        )
+        self.n_frames += max(due, 0)
 
-    def _write(self, frame: np.ndarray, repeat: int) -> None:
-        if self._writer is None:
-            h, w = frame.shape[:2]
-            if h % 2 or w % 2:
-                raise ValueError(f"video frame size {w}x{h} must be even (H.264 with yuv420p)")
-            assert self.path is not None
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._writer = imageio.get_writer(
-                self.path,
-                fps=self.fps,
-                codec="libx264",
-                quality=7,
-                macro_block_size=2,
-                ffmpeg_log_level="error",
-                output_params=["-movflags", "+faststart"],
-            )
-            self.frame_shape = frame.shape
-        for _ in range(repeat):  # a control step longer than a video frame: hold the picture
-            self._writer.append_data(frame)
-            self.n_frames += 1
+    def close(self, progress: Callable[[int, int], None] | None = None) -> None:
+        """Draw the recorded frames, write the MP4 (if ``path``) and fill :attr:`keyframes`.  Idempotent.
 
-    def close(self) -> None:
-        if self._writer is not None:
-            self._writer.close()
-            self._writer = None
+        ``progress(done, total)`` is called after each drawn frame."""
+        env, snapshots = self._env, self._snapshots
+        self._snapshots, self._env = [], None
+        if env is None or not snapshots:
+            return
+        t0 = time.perf_counter()
+        height, width = getattr(env, "_render_size", (DEFAULT_HEIGHT, DEFAULT_WIDTH))
+        if self.path is not None and (height % 2 or width % 2):
+            raise ValueError(f"video frame size {width}x{height} must be even (H.264 with yuv420p)")
+        view = BeamView(env, height, width)
+        writer: Any = None
+        model, data = env.model, env.data
+        try:
+            if self.path is not None and any(s.repeat for s in snapshots):
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                writer = imageio.get_writer(
+                    self.path,
+                    fps=self.fps,
+                    codec="libx264",
+                    quality=7,
+                    macro_block_size=2,
+                    ffmpeg_log_level="error",
+                    output_params=["-movflags", "+faststart"],
+                )
+            for i, snap in enumerate(snapshots):
+                data.time = snap.time
+                data.qpos[:] = snap.qpos
+                data.mocap_pos[:] = snap.mocap_pos
+                data.mocap_quat[:] = snap.mocap_quat
+                mujoco.mj_fwdPosition(model, data)  # kinematics and centre of mass of the recorded state
+                frame = view.render(env, overlay_title(self.spec, snap.time))
+                if snap.key:
+                    self.keyframes.append((snap.time, frame))
+                for _ in range(snap.repeat):  # a control step longer than a video frame: hold the picture
+                    writer.append_data(frame)
+                if progress is not None:
+                    progress(i + 1, len(snapshots))
+        finally:
+            if writer is not None:
+                writer.close()
+            view.close()
+            self.render_seconds += time.perf_counter() - t0
 
 
 def keyframe_times(spec: ModeSpec, duration: float, n: int = 4) -> list[float]:

@@ -59,7 +59,9 @@ def run_paper_gait(
     settling time), ``efficiency`` (|displacement| per cycle / L), ``speed`` (m/s); whole-run metrics:
     ``total_displacement`` (m), ``heading_change`` (rad, unwrapped, + = counter-clockwise), ``max_height`` (m, highest
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
-    ``lateral`` (m).  ``on_frame(env)`` is called every ``frame_every`` steps (for video).
+    ``lateral`` (m); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off
+    velocity, head height, penetration, turning rate and radius).  ``on_frame(env)`` is called every ``frame_every``
+    steps (for video).
     """
     env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, **overrides)
     spec = env.mode
@@ -78,6 +80,7 @@ def run_paper_gait(
     mean_dir = np.zeros(2)
     warnings: list[str] = []
     wall = 0.0
+    tracker = MotionTracker(env)
     if on_frame:
         on_frame(env)
     for k in range(n_steps):
@@ -91,6 +94,7 @@ def run_paper_gait(
         heading = h
         max_height = max(max_height, com[2])
         max_clearance = max(max_clearance, env.lowest_point())
+        tracker.update(env)
         if k + 1 == settle_step:
             x_settle = com[0]
             com_settle = com.copy()
@@ -118,5 +122,131 @@ def run_paper_gait(
         "lateral": m["lateral"],
         "cycles": m["cycles"],
     }
+    metrics.update(tracker.metrics(turned, m["cycles"]))
     env.close()
     return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(traj))
+
+
+_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
+AIRBORNE_CLEARANCE = 1e-3
+"""Clearance (m) above which a body without scene contact counts as airborne: the soft contact lets a crawling beam
+lose contact for single steps at micrometre heights, which is not leaving the ground."""
+
+
+def _quat_rotvec(q: np.ndarray) -> np.ndarray:
+    """Rotation vectors (axis * angle, rad) of unit quaternions ``(n, 4)`` (w, x, y, z), angles in [0, pi]."""
+    q = np.where(q[:, :1] < 0.0, -q, q)
+    v = q[:, 1:]
+    norm = np.linalg.norm(v, axis=1)
+    angle = 2.0 * np.arctan2(norm, q[:, 0])
+    scale = np.where(norm > 1e-12, angle / np.maximum(norm, 1e-300), 2.0)
+    return v * scale[:, None]
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of quaternion arrays ``(n, 4)``."""
+    w1, x1, y1, z1 = a.T
+    w2, x2, y2, z2 = b.T
+    return np.stack(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ],
+        axis=1,
+    )
+
+
+class MotionTracker:
+    """Whole-run body-motion measurements, updated once per environment step (vectorised, no per-mode code).
+
+    Rotation of the body: every step, the rotation of each segment since the previous step (world frame, from the
+    segment quaternions) is averaged over the segments and projected on a horizontal frame that follows the body's
+    yaw.  Summed over the run this gives
+
+    * ``flip`` (rad): rotation about the body's lateral axis; + turns the top toward the head (turning over to the
+      right, forward), - toward the tail (to the left).  About +-pi for a beam that turned over once.
+    * ``roll`` (rad): rotation about the body's longitudinal axis; + lifts the left (+y) side over the right side.
+    * ``yaw`` (rad): rotation about the vertical, + counter-clockwise.
+    * ``max_roll`` (rad): the largest ``|roll|`` reached during the run (how far a body that did not roll over
+      tilted).
+
+    The mean over segments removes the shape change once the beam has returned to its shape (bending and unbending
+    cancel), so at the end of whole cycles these are rigid-body rotations, unwrapped (two turns over read 2 pi).
+
+    Ground contact: ``airborne_time`` (s, total time with no contact with the scene and every box corner higher than
+    :data:`AIRBORNE_CLEARANCE` above z = 0, sampled per step),
+    ``max_flight`` (s, the longest such interval), ``takeoff_vx`` / ``takeoff_vz`` (m/s, centre-of-mass velocity
+    along +x and up at the first step without contact; NaN if it never leaves the ground), ``max_rise_speed`` (m/s,
+    highest upward centre-of-mass velocity, airborne or not) and ``forward_speed_at_max_rise`` (m/s, along +x then).  ``max_head_height`` (m,
+    highest point of the head end's centre line; h/2 at rest), ``max_penetration`` (m, deepest box corner below the
+    ground).  Turning: ``turn_rate`` (rad per cycle, from the run's unwrapped ``heading_change``), ``path_length``
+    (m, centre-of-mass path in the ground plane sampled once per cycle), ``turn_radius`` (m, path length per radian
+    of heading change; inf if it does not turn).
+    """
+
+    def __init__(self, env: BeamEnv) -> None:
+        self._dt = env.mode.control_dt
+        self._period = env.mode.period
+        self._quat = env.segment_quaternions()
+        self._yaw0 = env.heading()
+        self.flip = self.roll = self.yaw = self.max_roll = 0.0
+        self.airborne_time = self.max_flight = self._flight = 0.0
+        self.takeoff = (math.nan, math.nan)
+        self.max_head_height = float(env.head()[2])
+        self.max_rise_speed = (0.0, 0.0)
+        self.max_penetration = max(0.0, -env.lowest_point())
+        self._next_cycle = 1
+        self._last_xy = env.com()[:2].copy()
+        self.path_length = 0.0
+
+    def update(self, env: BeamEnv) -> None:
+        quat = env.segment_quaternions()
+        # world-frame rotation of each segment over the step: q_now * conj(q_before)
+        step = _quat_rotvec(_quat_mul(quat, self._quat * _CONJ)).mean(axis=0)
+        self._quat = quat
+        psi = self._yaw0 + self.yaw
+        self.flip += float(step @ np.array([-math.sin(psi), math.cos(psi), 0.0]))
+        self.roll += float(step @ np.array([math.cos(psi), math.sin(psi), 0.0]))
+        self.yaw += float(step[2])
+        self.max_roll = max(self.max_roll, abs(self.roll))
+        if env.ground_contacts() == 0 and env.lowest_point() > AIRBORNE_CLEARANCE:
+            if math.isnan(self.takeoff[0]):
+                v = env.com_velocity()
+                self.takeoff = (float(v[0]), float(v[2]))
+            self.airborne_time += self._dt
+            self._flight += self._dt
+            self.max_flight = max(self.max_flight, self._flight)
+        else:
+            self._flight = 0.0
+        self.max_head_height = max(self.max_head_height, float(env.head()[2]))
+        v = env.com_velocity()
+        if v[2] > self.max_rise_speed[1]:
+            self.max_rise_speed = (float(v[0]), float(v[2]))
+        self.max_penetration = max(self.max_penetration, -env.lowest_point())
+        if env.data.time >= self._next_cycle * self._period - 0.5 * self._dt:
+            xy = env.com()[:2].copy()
+            self.path_length += float(np.linalg.norm(xy - self._last_xy))
+            self._last_xy = xy
+            self._next_cycle += 1
+
+    def metrics(self, heading_change: float, cycles: float) -> dict[str, float]:
+        """The tracked metrics; ``heading_change`` (rad, unwrapped) and ``cycles`` come from the run."""
+        return {
+            "flip": self.flip,
+            "roll": self.roll,
+            "yaw": self.yaw,
+            "max_roll": self.max_roll,
+            "airborne_time": self.airborne_time,
+            "max_flight": self.max_flight,
+            "takeoff_vx": self.takeoff[0],
+            "takeoff_vz": self.takeoff[1],
+            "max_head_height": self.max_head_height,
+            "max_rise_speed": self.max_rise_speed[1],
+            "forward_speed_at_max_rise": self.max_rise_speed[0],
+            "max_penetration": self.max_penetration,
+            "turn_rate": heading_change / cycles if cycles > 0 else 0.0,
+            "path_length": self.path_length,
+            "turn_radius": self.path_length / abs(heading_change) if heading_change != 0.0 else math.inf,
+        }

@@ -1,0 +1,136 @@
+"""JumpForward / JumpBackward (Figs 3d-g): the jump against the curvature release rate lambda (and what limits eta).
+
+The paper gives no release rate ("released quickly").  The pattern bends over half the period (P = 4 s), releases at
+once over ``fall`` periods and lies flat for the rest: lambda = 1 / (fall P), full curvature per second.  The default
+``fall = 0.025`` (0.1 s, lambda = 10 / s) is half the beam's first free-free bending period (0.20 s at E = 1e7 Pa): as
+quick as the material itself can unbend.  Also shown: the jump against the length of the low-friction tail end
+(``end_fraction``: where the curled left half pushes off) and against the Young's modulus.
+
+    python scripts/sweep_release.py [--cycles 2] [--out results/release_sweep.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+
+from beamloco.envs.modes import MODES
+from beamloco.envs.runner import run_paper_gait
+
+FALLS = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.005, 0.0025)
+END_FRACTIONS = (0.025, 0.05, 0.1)
+YOUNG = (3e6, 1e7, 3e7)
+
+
+def measure(name: str, cycles: float, **over) -> dict:
+    """One run; per-cycle figures from the steady cycles (the first is discarded, ``settle_cycles = 1``)."""
+    r = run_paper_gait(name, cycles=cycles, **over)
+    m, spec = r.metrics, r.spec
+    steady = max(cycles - spec.settle_cycles, 1e-12)
+    signed_eta = math.copysign(m["efficiency"], m["displacement"])
+    return dict(
+        mode=name,
+        fall=spec.pattern.fall,
+        release_s=spec.pattern.fall * spec.period,
+        lam=1.0 / (spec.pattern.fall * spec.period),
+        end_fraction=spec.end_fraction,
+        young=spec.young,
+        eta=signed_eta,
+        airborne_per_cycle=m["airborne_time"] / cycles,
+        clearance=m["max_clearance"],
+        takeoff_vx=m["takeoff_vx"],
+        takeoff_vz=m["takeoff_vz"],
+        flip_per_cycle=m["flip"] / cycles,
+        penetration_mm=1e3 * m["max_penetration"],
+        warnings=r.warnings,
+        rtf=r.real_time_factor,
+        steady_cycles=steady,
+    )
+
+
+def _row(r: dict, first: str) -> str:
+    vx = "-" if math.isnan(r["takeoff_vx"]) else f"{r['takeoff_vx']:+.2f}"
+    vz = "-" if math.isnan(r["takeoff_vz"]) else f"{r['takeoff_vz']:+.2f}"
+    return (
+        f"| {first} | {r['eta']:+.3f} | {r['airborne_per_cycle']:.2f} | {r['clearance']:.3f} | {vx} | {vz} "
+        f"| {r['flip_per_cycle'] / math.pi:+.2f} | {r['penetration_mm']:.1f} | {','.join(r['warnings']) or '-'} "
+        f"| {r['rtf']:.1f} |"
+    )
+
+
+HEADER = (
+    "signed eta | airborne (s / cycle) | max clearance (m) | take-off vx (m/s) | take-off vz (m/s) "
+    "| flips / cycle (pi) | max penetration (mm) | warnings | real-time factor |"
+)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cycles", type=float, default=2.0)
+    ap.add_argument("--falls", type=float, nargs="*", default=FALLS)
+    ap.add_argument("--out", default="results/release_sweep.md")
+    args = ap.parse_args(argv)
+    default_fall = MODES["JumpForward"].pattern.fall
+    rows: dict[str, list[dict]] = {"release": [], "end_fraction": [], "young": []}
+    for name in ("JumpForward", "JumpBackward"):
+        for fall in args.falls:
+            rows["release"].append(measure(name, args.cycles, fall=fall))
+    for ef in END_FRACTIONS:
+        rows["end_fraction"].append(measure("JumpForward", args.cycles, end_fraction=ef))
+    for e in YOUNG:
+        rows["young"].append(measure("JumpForward", args.cycles, young=e))
+
+    lines = [
+        "# JumpForward / JumpBackward: the jump against the release rate (paper: eta ~ 2 forward, Fig 3e)",
+        "",
+        f"`python scripts/sweep_release.py --cycles {args.cycles:g}`.  P = 4 s; the beam bends over 2 s, releases at "
+        "once over `fall` periods, then lies flat.  eta = steady displacement per cycle / L (first cycle discarded; "
+        "+ = forward, toward the head); take-off velocity = centre of mass at the first step off the ground; flips = "
+        "rotation about the lateral axis (+ = top toward the head).  Default: "
+        f"fall = {default_fall:g} (lambda = {1 / (default_fall * 4.0):g} / s).",
+        "",
+        "## Release rate",
+        "",
+        f"| mode | fall (periods) | release (s) | lambda (1/s) | {HEADER}",
+        "|---|---|---|---|" + "---|" * 9,
+    ]
+    for r in rows["release"]:
+        mark = " (default)" if r["fall"] == default_fall else ""
+        lines.append(_row(r, f"{r['mode']} | {r['fall']:g}{mark} | {r['release_s']:.3g} | {r['lam']:.3g}"))
+    lines += [
+        "",
+        "## JumpForward: length of the low-friction tail end (default 0.1 L)",
+        "",
+        "The curled left half pushes off near s = 0.09 L: inside a 0.1 L mu_1 = 0.05 end, outside a shorter one.",
+        "",
+        f"| end_fraction | {HEADER}",
+        "|---|" + "---|" * 9,
+    ]
+    lines += [_row(r, f"{r['end_fraction']:g}") for r in rows["end_fraction"]]
+    lines += ["", "## JumpForward: Young's modulus (default 1e7 Pa)", "", f"| E (Pa) | {HEADER}", "|---|" + "---|" * 9]
+    lines += [_row(r, f"{r['young']:g}") for r in rows["young"]]
+    lines += [
+        "",
+        "Reading: a quicker release throws the beam higher (until the release is faster than the beam can unbend, "
+        "~0.1 s), but forward eta stays at 0.17-0.55 against the paper's ~2 at every rate, tail length and "
+        "material tried.  The ground pushes the beam forward only through friction, so the take-off vx / vz stays "
+        "below the friction coefficient of the contacts that push: 0.09 forward, where the curled left half "
+        "pushes off mostly on the mu_1 = 0.05 end (0.14 when that end is shortened to 0.025 L), 0.38 backward, "
+        "where the curled right half pushes off on the mu_2 = 0.4 head and the beam flies back, somersaulting.  A "
+        "2 m flight (eta = 2) needs vx vz = g: with vx <= 0.4 vz that is vz >= 5 m/s (an apex 1.25 m up), against "
+        "2.2-2.9 m/s forward and 3.8-4.2 m/s backward here.",
+        "",
+    ]
+    text = "\n".join(lines)
+    out = pathlib.Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    out.with_suffix(".json").write_text(json.dumps(rows, indent=1, default=str))
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,67 @@
+"""The benchmark harness on a tiny setting: ladder construction, measurement, analysis, writing and the CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from beamloco import bench
+from beamloco.envs.modes import MODES
+
+
+@pytest.mark.parametrize("name", list(MODES))
+def test_ladder_holds_control_period_and_includes_default(name: str) -> None:
+    spec = MODES[name]
+    settings = bench.ladder(name)
+    assert any(s.is_default(spec) for s in settings)
+    for s in settings:
+        if not s.extra and s.timestep <= spec.control_dt:
+            assert s.timestep * s.frame_skip == pytest.approx(spec.control_dt, rel=0.3)
+        assert s.n_segments / s.timestep <= bench.MAX_RELATIVE_COST * spec.n_segments / spec.timestep * (1 + 1e-9)
+
+
+def test_analysis_picks_cheapest_within_tolerance() -> None:
+    settings = [bench.Setting(10, 0.002, 10), bench.Setting(20, 0.002, 10), bench.Setting(40, 0.001, 20)]
+    rows = [
+        {"label": "a", "value": 0.8, "real_time_factor": 50.0, "warnings": []},  # 20 % off: excluded
+        {"label": "b", "value": 0.97, "real_time_factor": 10.0, "warnings": []},  # 3 % off: the cheapest converged
+        {"label": "c", "value": 1.0, "real_time_factor": 2.0, "warnings": []},  # finest
+    ]
+    res = bench.analyse("Slither", rows, settings)
+    assert res["finest"] == "c" and res["recommended"] == "b"
+    assert rows[1]["error_finest"] == pytest.approx(0.03)
+    assert math.isfinite(rows[0]["error_formula"])  # Slither has a paper formula
+
+
+def test_speed_error_end_to_end(tmp_path) -> None:
+    res = bench.speed_error(["Crawl"], segments=(10,), timesteps=(0.002, 0.004), variants=False, cycles=1.5,
+                            progress=False)
+    paths = bench.write_speed_error(res, tmp_path, plot=False)
+    data = json.loads(paths["json"].read_text())
+    crawl = data["modes"]["Crawl"]
+    assert sum(r["recommended"] for r in crawl["rows"]) == 1
+    assert sum(r["default"] for r in crawl["rows"]) == 1  # the default is always measured
+    assert all(r["value"] is not None for r in crawl["rows"])
+    text = paths["md"].read_text()
+    assert "## Crawl" in text and "**default**" in text and "**recommended**" in text
+
+
+def test_cli_main_writes_results(tmp_path) -> None:
+    rc = bench.main(["speed-error", "--modes", "Crawl", "--segments", "10", "--timesteps-ms", "4", "--no-variants",
+                     "--cycles", "1.5", "--no-plot", "--out", str(tmp_path)])
+    assert rc == 0
+    assert (tmp_path / "speed_error.md").exists() and (tmp_path / "speed_error.json").exists()
+
+
+def test_env_overhead_and_batch_on_tiny_runs() -> None:
+    r = bench.env_overhead("Crawl", steps=20, repeats=1)
+    assert 0.1 < r["ratio"] <= 1.5 and r["raw_us_per_step"] > 0
+    b = bench.batch_speedup("Slither", ({"poisson": -0.3}, {"poisson": 0.3}), cycles=0.05, nthread=2, repeats=1)
+    assert b["bit_identical"], b["max_abs_diff_qpos_vs_sequential"]
+
+
+def test_unknown_mode_is_refused() -> None:
+    with pytest.raises(ValueError, match="unknown mode"):
+        bench.speed_error(["NoSuchMode"], progress=False)

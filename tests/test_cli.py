@@ -1,0 +1,217 @@
+"""The ``beamloco`` command line, run in-process through ``main([...])``: list, run, reproduce, bad input.
+
+Physics-free where the point is the plumbing (a fake runner), real but short runs of Crawl elsewhere.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import beamloco
+from beamloco import cli
+from beamloco.envs.modes import MODES
+from beamloco.envs.runner import RunResult
+
+REPO = pathlib.Path(beamloco.__file__).resolve().parent
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith("beamloco: error: ")
+    return err[0]
+
+
+# ------------------------------------------------------------------------------------------------------ list
+def test_list_shows_every_registered_mode(capsys):
+    assert cli.main(["list"]) == 0
+    out = capsys.readouterr().out
+    for spec in MODES.values():
+        assert spec.env_id in out and spec.figure in out and spec.description in out
+        assert cli.headline_settings(spec) in out
+
+
+def test_list_verbose_shows_every_override_key(capsys):
+    assert cli.main(["list", "-v"]) == 0
+    out = capsys.readouterr().out
+    assert "poisson = " in out and "episode_cycles = " in out
+
+
+def test_python_dash_m_and_help():
+    proc = subprocess.run([sys.executable, "-m", "beamloco", "list"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert all(name in proc.stdout for name in MODES)
+    proc = subprocess.run([sys.executable, "-m", "beamloco", "--help"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and "reproduce" in proc.stdout
+
+
+def test_console_script_is_installed():
+    exe = shutil.which("beamloco", path=str(pathlib.Path(sys.executable).parent))
+    if exe is None:
+        pytest.skip("package not installed with its console script in this interpreter's bin/")
+    proc = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and beamloco.__version__ in proc.stdout
+
+
+# ---------------------------------------------------------------------------------------------- input parsing
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [
+        ("20", 20),
+        ("-0.3", -0.3),
+        ("1e7", 1e7),
+        ("pi/2", math.pi / 2),
+        ("none", None),
+        ("True", True),
+        ("false", False),
+        ("pitch,yaw", ("pitch", "yaw")),
+        ("0.1,0.2", (0.1, 0.2)),
+        ("Newton", "Newton"),
+    ],
+)
+def test_parse_value(text, value):
+    assert cli.parse_value(text) == value
+    assert type(cli.parse_value(text)) is type(value)
+
+
+def test_mode_names_are_case_insensitive_and_accept_gym_ids():
+    for name, spec in MODES.items():
+        assert cli.resolve_mode(name.lower()) == name
+        assert cli.resolve_mode(spec.env_id) == name
+
+
+# ----------------------------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["run", "NoSuchMode"],
+        ["reproduce", "--modes", "Crawl", "NoSuchMode", "--no-video"],
+        ["run", "Crawl", "--set", "no_such_key=1"],
+        ["reproduce", "--modes", "Crawl", "--no-video", "--set", "no_such_key=1"],
+        ["run", "Crawl", "--set", "poisson=0.7"],
+        ["run", "Crawl", "--set", "n_segments=many"],
+        ["run", "Crawl", "--set", "poisson"],
+        ["run", "Crawl", "--width", "33"],
+        ["run", "Crawl", "--cycles", "-1"],
+        ["frobnicate"],
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(argv, capsys, tmp_path):
+    if argv[0] == "reproduce":
+        argv = [*argv, "--out", str(tmp_path / "out")]
+    t0 = time.perf_counter()
+    assert cli.main(argv) == 2
+    assert time.perf_counter() - t0 < 5.0, "bad input must be rejected before anything runs"
+    line = _one_line_error(capsys)
+    if "poisson=0.7" in argv:
+        assert "poisson" in line and "0.5" in line
+    if any("no_such_key" in a for a in argv):
+        assert "no_such_key" in line
+    if "NoSuchMode" in argv:
+        assert "NoSuchMode" in line and "Crawl" in line
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_input_exit_code_from_a_shell():
+    proc = subprocess.run(
+        [sys.executable, "-m", "beamloco", "run", "Crawl", "--set", "poisson=0.7"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and proc.stderr.startswith("beamloco: error:")
+
+
+# ------------------------------------------------------------------------------------------------------- run
+def test_run_prints_the_measurements(capsys):
+    code = cli.main(["run", "Crawl", "--cycles", "2"])
+    out = capsys.readouterr().out
+    assert code in (0, 1)
+    for word in ("displacement", "efficiency eta", "heading change", "height", "real time"):
+        assert word in out, word
+    assert out.strip().splitlines()[-1] == ("PASS" if code == 0 else "FAIL")
+
+
+def test_run_applies_overrides(capsys):
+    assert cli.main(["run", "Crawl", "--seconds", "1", "--set", "n_segments=10", "tail_friction=0.4"]) in (0, 1)
+    out = capsys.readouterr().out
+    assert "n_segments=10" in out and "tail_friction=0.4" in out and "= 1.00 s simulated" in out
+
+
+# ------------------------------------------------------------------------------------------------- reproduce
+def test_reproduce_crawl_without_video_is_fast_and_complete(tmp_path):
+    out = tmp_path / "results"
+    t0 = time.perf_counter()
+    code = cli.main(["reproduce", "--modes", "Crawl", "--no-video", "--out", str(out), "--no-progress"])
+    elapsed = time.perf_counter() - t0
+    assert elapsed < 60.0, f"reproduce --modes Crawl --no-video took {elapsed:.1f} s"
+    doc = json.loads((out / "results.json").read_text())
+    (entry,) = doc["modes"]
+    assert entry["id"] == "beamloco/Crawl-v0" and entry["figure"] == MODES["Crawl"].figure
+    assert entry["video"] is None and not list(out.glob("*.mp4")) and not (out / "contact_sheet.png").exists()
+    assert {c["metric"] for c in entry["checks"]} == {c.metric for c in MODES["Crawl"].checks}
+    for c in entry["checks"]:
+        assert set(c) >= {"metric", "expected", "measured", "pass"}
+    assert entry["sim_seconds"] == pytest.approx(MODES["Crawl"].episode_seconds, rel=1e-6)
+    assert entry["real_time_factor"] > 0 and entry["wall_seconds"] > 0
+    assert entry["settings"]["episode_cycles"] == MODES["Crawl"].episode_cycles
+    assert code == (0 if doc["passed"] else 1) and doc["passed"] == entry["passed"]
+    report = (out / "REPORT.md").read_text()
+    header = "| Mode | Paper figure | Paper's result | Measured | Pass/fail | Real-time factor | Video |"
+    assert header in report
+    row = next(line for line in report.splitlines() if line.startswith("| Crawl |"))
+    assert ("pass" if entry["passed"] else "FAIL") in row and "Fig 1" in row
+
+
+def _fake_runner(failing: str):
+    """A stand-in for run_paper_gait: instant, ``failing`` raises, every other mode passes its checks."""
+
+    def fake(mode, *, cycles=None, seed=0, on_frame=None, frame_every=1, **overrides):
+        spec = MODES[mode]
+        if mode == failing:
+            raise RuntimeError("simulated crash")
+        metrics = {}
+        for c in spec.checks:
+            metrics[c.metric] = c.value + (1.0 if c.op == ">" else -1.0 if c.op == "<" else 0.0)
+        return RunResult(spec, metrics, 0.5, cycles * spec.period, [], np.zeros((2, 3)))
+
+    return fake
+
+
+def test_a_failing_mode_is_reported_and_never_hides_the_others(tmp_path, monkeypatch, capsys):
+    failing = next(iter(MODES))
+    monkeypatch.setattr(cli, "run_paper_gait", _fake_runner(failing))
+    out = tmp_path / "results"
+    code = cli.main(["reproduce", "--no-video", "--out", str(out), "--cycles", "2"])
+    assert code == 1
+    doc = json.loads((out / "results.json").read_text())
+    assert [e["name"] for e in doc["modes"]] == list(MODES)
+    by_name = {e["name"]: e for e in doc["modes"]}
+    assert not by_name[failing]["passed"] and "simulated crash" in by_name[failing]["error"]
+    assert all(e["passed"] for n, e in by_name.items() if n != failing)
+    report = (out / "REPORT.md").read_text()
+    for name in MODES:
+        assert any(line.startswith(f"| {name} |") for line in report.splitlines())
+    assert "simulated crash" in report and "**FAIL**" in report
+    assert "simulated crash" in capsys.readouterr().err  # the traceback is shown
+
+
+def test_reproduce_exit_code_0_when_everything_passes(tmp_path, monkeypatch):
+    monkeypatch.setattr(cli, "run_paper_gait", _fake_runner(failing=""))
+    assert cli.main(["reproduce", "--no-video", "--out", str(tmp_path), "--no-progress"]) == 0
+    assert json.loads((tmp_path / "results.json").read_text())["n_passed"] == len(MODES)
+
+
+def test_makefile_and_ci_use_the_two_commands():
+    makefile = (REPO / "Makefile").read_text()
+    assert "reproduce:" in makefile and "test:" in makefile
+    assert "python3 -m venv" in makefile or "-m venv" in makefile
+    assert "beamloco reproduce" in makefile and "pytest" in makefile

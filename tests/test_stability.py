@@ -1,0 +1,279 @@
+"""Stability on hard cases: every registered mode, each case with an outcome that can fail.
+
+Each case asserts a finite state, no MuJoCo warning (``data.warning`` counters, surfaced by ``BeamEnv`` as
+``info["physics_warning"]`` with ``truncated=True``), kinetic energy below a physical bound and bounded ground
+penetration.  The energy bound is the elastic energy every actuated joint can be given by one full reversal of its
+target, ``sum 2 k a^2`` (a = the joint's target limit), plus the potential energy of lifting the whole beam by its
+drop height and its own length: a blow-up exceeds it by orders of magnitude (10^4-10^13 J against ~10^3 J).
+
+Fast cases run in the normal ``pytest``; the heavy ones are marked ``long`` (``pytest --long``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import gymnasium
+import mujoco
+import numpy as np
+import pytest
+
+import beamloco  # noqa: F401  (registers the envs)
+from beamloco.envs.beam import GRAVITY
+from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.gait import paper_gait
+from beamloco.envs.modes import MODES, make_spec
+
+MODE_NAMES = list(MODES)
+PENETRATION_LIMIT = 0.010
+"""Deepest ground penetration (m) accepted on any case (the beam is 50 mm thick)."""
+
+
+@dataclasses.dataclass
+class Outcome:
+    truncated: bool
+    warnings: list[str]
+    finite: bool
+    seconds: float
+    ke_max: float
+    ke_final: float
+    penetration_max: float
+    clearance_max: float
+    energy_bound: float
+    com_final: np.ndarray
+
+    def assert_clean(self, penetration_limit: float = PENETRATION_LIMIT) -> None:
+        assert not self.truncated and not self.warnings, f"physics warning after {self.seconds:.3f} s: {self.warnings}"
+        assert self.finite, "non-finite observation"
+        assert self.ke_max <= self.energy_bound, f"kinetic energy {self.ke_max:.4g} J > bound {self.energy_bound:.4g} J"
+        assert self.penetration_max <= penetration_limit, f"penetration {1e3 * self.penetration_max:.1f} mm"
+
+
+def energy_bound(env: BeamEnv) -> float:
+    """sum over actuated joints of 2 k a^2, plus m g (init_height + L) (J)."""
+    m, spec = env.model, env.mode
+    # each actuator has gain kp on its length (the joint's curvature q/ds) and target limit a: a target reversal
+    # stores at most 0.5 kp (2a)^2
+    kp, a = m.actuator_gainprm[:, 0], m.actuator_ctrlrange[:, 1]
+    elastic = float(np.sum(2.0 * kp * a**2))
+    mass = float(np.sum(m.body_mass))
+    return elastic + mass * GRAVITY * (spec.init_height + spec.length)
+
+
+def play(env: BeamEnv, seconds: float, policy: str = "gait", seed: int = 0) -> Outcome:
+    """Step ``env`` for ``seconds`` under the paper gait, zero action (``"zero"``) or max-amplitude random actions
+    (``"random"``: every target +-1 at random, new each control step)."""
+    env.model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    obs, _ = env.reset(seed=seed)
+    gait = paper_gait(env)
+    rng = np.random.default_rng(seed)
+    n = int(round(seconds / env.mode.control_dt))
+    ke_max, pen, clear = 0.0, 0.0, -math.inf
+    truncated, warnings, finite = False, [], True
+    for _ in range(n):
+        if policy == "gait":
+            action = gait(obs)
+        elif policy == "zero":
+            action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+        else:
+            action = rng.choice([-1.0, 1.0], env.action_space.shape).astype(env.action_space.dtype)
+        obs, reward, terminated, truncated, info = env.step(action)
+        finite = finite and bool(np.all(np.isfinite(obs)) and math.isfinite(reward))
+        if truncated:
+            warnings = list(info.get("physics_warning", ["truncated without a named warning"]))
+            break
+        d = env.data
+        ke_max = max(ke_max, float(d.energy[1]))
+        if d.ncon:
+            pen = max(pen, -float(np.min(d.contact.dist[: d.ncon])))
+        clear = max(clear, env.lowest_point())
+    return Outcome(
+        truncated=truncated,
+        warnings=warnings,
+        finite=finite,
+        seconds=float(env.data.time),
+        ke_max=ke_max,
+        ke_final=float(env.data.energy[1]),
+        penetration_max=pen,
+        clearance_max=clear,
+        energy_bound=energy_bound(env),
+        com_final=env.com().copy(),
+    )
+
+
+def _frame_skip(name: str, timestep: float) -> int:
+    """Frame skip that keeps the mode's control period at ``timestep``."""
+    return max(1, int(round(MODES[name].control_dt / timestep)))
+
+
+# -------------------------------------------------------------------------------------- refusal and truncation
+@pytest.mark.parametrize(
+    "override, word",
+    [
+        ({"timestep": 0.02}, "timestep"),
+        ({"young": 1e11}, "young"),
+        ({"n_segments": 401}, "n_segments"),
+        ({"frame_skip": 0}, "frame_skip"),
+        ({"integrator": "implicitfast", "timestep": 0.004, "contact_timeconst": 0.005}, "contact_timeconst"),
+    ],
+)
+@pytest.mark.parametrize("name", MODE_NAMES)
+def test_out_of_range_settings_are_refused(name: str, override: dict, word: str) -> None:
+    with pytest.raises(ValueError, match=word):
+        gymnasium.make(MODES[name].env_id, **override)
+
+
+@pytest.mark.parametrize("name", MODE_NAMES)
+@pytest.mark.parametrize("field, value", [("qvel", 1e12), ("qpos", math.nan)])
+def test_physics_warning_truncates_with_clean_output(name: str, field: str, value: float) -> None:
+    """A diverged state is reported (truncated=True, info names the warning), never returned as garbage."""
+    env = BeamEnv(name)
+    obs, _ = env.reset(seed=0)
+    getattr(env.data, field)[-1] = value
+    obs, reward, terminated, truncated, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    assert truncated and not terminated
+    assert info["physics_warning"], info
+    assert np.all(np.isfinite(obs)) and math.isfinite(reward)
+
+
+# --------------------------------------------------------------------------------- the limits each mode accepts
+TIMESTEP_CANDIDATES = (0.01, 0.005, 0.004, 0.0025, 0.002, 0.00125, 0.001, 0.0005, 0.00025)
+
+
+def largest_timestep(name: str, **over) -> float:
+    """The largest timestep of :data:`TIMESTEP_CANDIDATES` that the spec of ``name`` accepts (with ``over``)."""
+    for dt in TIMESTEP_CANDIDATES:
+        try:
+            make_spec(name, timestep=dt, frame_skip=_frame_skip(name, dt), **over)
+        except ValueError:
+            continue
+        return dt
+    raise AssertionError(f"{name}: no timestep accepted")
+
+
+@pytest.mark.parametrize("name", MODE_NAMES)
+@pytest.mark.parametrize(
+    "case",
+    ["stiffest", "largest_timestep", "stiffest_and_largest_timestep"],
+)
+def test_accepted_limits_run_clean(name: str, case: str, request: pytest.FixtureRequest) -> None:
+    """The stiffest material (young = 1e10 Pa) and the largest timestep the spec accepts run one gait period
+    cleanly; beyond them the spec refuses (test above)."""
+    over: dict = {}
+    if "stiffest" in case:
+        over["young"] = 1e10
+    if "timestep" in case:
+        dt = largest_timestep(name, **over)
+        over.update(timestep=dt, frame_skip=_frame_skip(name, dt))
+        if dt > MODES[name].contact_timeconst / 2:
+            # MuJoCo clamps the contact time constant to 2 * timestep (refsafe): at 10 ms a landing sinks 33-47 mm
+            request.applymarker(pytest.mark.xfail(
+                strict=False,
+                reason=f"spec accepts timestep={dt:g} > contact_timeconst / 2 = {MODES[name].contact_timeconst / 2:g}: "
+                "MuJoCo silently raises the contact time constant to 2 dt; proposed: refuse it (README_bench.md)",
+            ))
+    env = BeamEnv(name, **over)
+    play(env, MODES[name].period).assert_clean()
+
+
+# ------------------------------------------------------------------------------------------- fast bend release
+@pytest.mark.parametrize("fall", [0.02, 0.005])
+def test_fast_bend_release_jumps_cleanly(fall: float) -> None:
+    """Fig 3d loading: tail half to 7 pi / 6, head half to pi / 2, released in ``fall`` periods of P = 4 s."""
+    env = BeamEnv("Crawl", theta_tail=7 * math.pi / 6, theta_head=math.pi / 2, period=4.0, fall=fall)
+    out = play(env, 4.0)
+    out.assert_clean()
+
+
+# -------------------------------------------------------------------------------------------------- drop test
+@pytest.mark.parametrize("name", MODE_NAMES)
+def test_drop_from_20cm_lands_and_rests(name: str) -> None:
+    """A straight beam dropped from 0.2 m: kinetic energy never exceeds the potential energy released (no source but
+    gravity), penetration stays bounded, and it comes to rest lying on the ground."""
+    env = BeamEnv(name, init_height=0.2, reset_noise_scale=0.0)
+    out = play(env, 1.5, policy="zero")
+    out.assert_clean()
+    mass = float(np.sum(env.model.body_mass))
+    assert out.ke_max <= 1.02 * mass * GRAVITY * 0.2 + 1e-3, out.ke_max
+    assert out.ke_final < 1e-3 * mass * GRAVITY * 0.2, f"still moving: {out.ke_final:.3g} J"
+    assert abs(out.com_final[2] - 0.5 * env.mode.height) < 0.005, out.com_final
+
+
+# ------------------------------------------------------------------------------------------ random max actions
+_CRAWL_XFAIL = dict(
+    reason="Crawl default: instantaneous +-1 target reversals at E = 1e7 pump energy through the ground contact "
+    "(bounded without contact) -- BADQACC at 1.6 s (seed 0) or a silent blow-up, 30 kJ and 26 m high (seed 3); "
+    "a 20 ms first-order activation filter on the actuators fixes it (README_bench.md, Stability)",
+)
+_CURVED_XFAIL = dict(
+    reason="CurvedTurn default (E = 1e7, pitch, body contact, as Crawl): BADQACC within 6 ms of bang-bang actions "
+    "(seeds 0, 3); the 20 ms activation filter fixes it (README_bench.md, Stability)",
+)
+RANDOM_XFAIL = {
+    ("Crawl", 0): _CRAWL_XFAIL,
+    ("Crawl", 3): _CRAWL_XFAIL,
+    ("CurvedTurn", 0): _CURVED_XFAIL,
+    ("CurvedTurn", 3): _CURVED_XFAIL,
+}
+"""Known failures of the defaults at 3 s, to be removed with the fix (strict: a fix makes the test XPASS and fail)."""
+RANDOM_XFAIL_30S = dict(
+    reason="defaults: Slither BADQACC at 7.3-7.9 s (seeds 3, 0), Crawl as at 3 s; an activation filter of 20 ms "
+    "(Slither) / 50 ms (Crawl) passes all four (README_bench.md, Stability)",
+)
+
+
+def _random_params(seconds: float, strict: bool = True) -> list:
+    out = []
+    for name in MODE_NAMES:
+        for seed in (0, 3):
+            known = RANDOM_XFAIL.get((name, seed)) if strict else RANDOM_XFAIL_30S
+            marks = [pytest.mark.xfail(strict=strict, reason=known["reason"])] if known else []
+            out.append(pytest.param(name, seed, seconds, marks=marks, id=f"{name}-seed{seed}-{seconds:g}s"))
+    return out
+
+
+@pytest.mark.parametrize("name, seed, seconds", _random_params(3.0))
+def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
+    """Every target +-1 at random, new each control step: the most energy an action sequence can inject.  The beam
+    jumps and lands hard, so the penetration limit is half its thickness (its centre line stays above the ground);
+    energy, warnings and finiteness as everywhere."""
+    env = BeamEnv(name)
+    play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, strict=False))
+def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
+    env = BeamEnv(name)
+    play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+
+
+# ------------------------------------------------------------------------------------------------ N = 80 segments
+def test_80_segments_crawl_one_period() -> None:
+    play(BeamEnv("Crawl", n_segments=80), MODES["Crawl"].period).assert_clean()
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", MODE_NAMES)
+def test_80_segments_full_episode(name: str) -> None:
+    spec = MODES[name]
+    play(BeamEnv(name, n_segments=80), spec.episode_seconds).assert_clean()
+
+
+# ------------------------------------------------------------------------------------------------ heavy variants
+@pytest.mark.long
+@pytest.mark.parametrize("name", MODE_NAMES)
+def test_drop_with_gait_running(name: str) -> None:
+    play(BeamEnv(name, init_height=0.2), 2 * MODES[name].period).assert_clean()
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", MODE_NAMES)
+def test_largest_timestep_full_episode(name: str) -> None:
+    spec = MODES[name]
+    dt = largest_timestep(name, young=1e10)
+    if dt > spec.contact_timeconst / 2:
+        pytest.xfail(f"timestep={dt:g} > contact_timeconst / 2 (MuJoCo clamps the time constant; see above)")
+    env = BeamEnv(name, young=1e10, timestep=dt, frame_skip=_frame_skip(name, dt))
+    play(env, spec.episode_seconds).assert_clean()
