@@ -93,7 +93,8 @@ class BenchMode:
     note: str = ""
     probes: tuple[dict[str, Any], ...] = ({},)
     """Overrides of the runs whose metric is measured at every setting; a setting's error is the largest over them
-    (the first probe is the paper gait itself; more probes catch a resolution that only the default gait hides)."""
+    (the first probe is the paper gait itself; more probes catch a resolution that only the default gait hides).
+    A further probe's error is taken relative to ``max(|its finest value|, |the first probe's finest value|)``."""
 
 
 BENCH_MODES: dict[str, BenchMode] = {
@@ -240,9 +241,15 @@ def analyse(name: str, rows: list[dict[str, Any]], settings: list[Setting]) -> d
     if not grid:
         raise RuntimeError(f"{name}: no grid setting ran without warnings")
     finest = max(grid, key=lambda i: (settings[i].n_segments, -settings[i].timestep))
-    refs = rows[finest]["values"]
+    refs = rows[finest].get("values", [rows[finest]["value"]])
     for i, r in enumerate(rows):
-        errs = [_rel(v, ref) for v, ref in zip(r.get("values", [r["value"]]), refs)]
+        # every probe's error is measured on the scale of the mode's own metric (the first probe's value), so a
+        # probe whose value is near zero (slithering against the wave) is not judged by a relative error of ~0
+        scale0 = abs(refs[0])
+        errs = [
+            _rel(v, ref) if k == 0 else abs(v - ref) / max(abs(ref), scale0)
+            for k, (v, ref) in enumerate(zip(r.get("values", [r["value"]]), refs))
+        ]
         r["error_finest"] = max(errs) if errs and all(math.isfinite(e) for e in errs) else math.nan
         r["error_formula"] = _rel(r["value"], formula)
         r["finest"] = i == finest

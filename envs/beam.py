@@ -280,6 +280,10 @@ def add_beam(
             # gear 1/ds: actuator length = q/ds = curvature; kp = k ds^2 gives moment k (kappa0 ds - q)
             act.set_to_position(kp=k * ds * ds)
             act.gear = [1.0 / ds, 0, 0, 0, 0, 0]
+            # first-order actuator response (activation_time): the actuator acts on its filtered target
+            act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            act.dynprm = [spec.activation_time] + [0.0] * 9
+            act.actlimited = False
             act.ctrllimited = True
             act.ctrlrange = [-limit, limit]
     return lay

@@ -24,6 +24,8 @@ FATAL_WARNINGS = (
     mujoco.mjtWarning.mjWARN_INERTIA,
 )
 
+_FATAL_INDEX = np.array([int(w) for w in FATAL_WARNINGS])
+
 
 class BeamEnv(gymnasium.Env):
     """A soft elastic beam (chain of N rigid segments) driven by surface-strain patterns, for one paper mode.
@@ -231,14 +233,16 @@ class BeamEnv(gymnasium.Env):
         self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
 
     def _warning_counts(self) -> np.ndarray:
-        return np.array([self.data.warning[w].number for w in FATAL_WARNINGS], dtype=int)
+        return self.data.warning.number[_FATAL_INDEX].copy()
 
     def _new_warnings(self) -> list[str]:
-        counts = self._warning_counts()
+        """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
+        states: it raises BADQACC/BADQPOS/BADQVEL and resets the state)."""
+        counts = self.data.warning.number[_FATAL_INDEX]
+        if not np.any(counts > self._warnings0):
+            return []
         new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
-        self._warnings0 = counts
-        if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
-            new.append("non-finite state")
+        self._warnings0 = counts.copy()
         return new
 
     def _get_obs(self) -> np.ndarray:
@@ -246,10 +250,11 @@ class BeamEnv(gymnasium.Env):
         q = d.qpos[self._joint_qpos] / self._joint_ds / self._act_limit
         qd = d.qvel[self._joint_dof] / self._joint_ds * self._ctrl_rate_scale
         vel = self.com_velocity()
-        c, s = math.cos(self.heading()), math.sin(self.heading())
+        heading = self.heading()
+        c, s = math.cos(heading), math.sin(heading)
         v_local = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
         yaw_rate = d.qvel[self._root_dof + 5]
-        gravity_local = d.xmat[self._root_body].reshape(3, 3)[2, :]  # world z in the tail frame
+        gravity_local = d.xmat[self._root_body, 6:9]  # world z in the tail frame (third row of the rotation)
         phase = 2.0 * math.pi * d.time / spec.period
         return np.concatenate(
             [q, qd, v_local, [yaw_rate, self.com()[2]], gravity_local, [math.sin(phase), math.cos(phase)]]

@@ -130,6 +130,10 @@ class ModeSpec:
     """Gait period P (s)."""
     ramp_cycles: float = 0.0
     """The paper gait's amplitude ramps linearly from 0 over this many periods (0: start at full amplitude)."""
+    activation_time: float = 0.02
+    """Response time (s) of the actuators: the spontaneous curvature follows its target through a first-order lag
+    (MuJoCo ``filterexact``), as a dielectric or pneumatic actuator does.  Without it, bang-bang random actions at
+    100 Hz pumped energy through the ground contact until the solver diverged (tests/test_stability.py)."""
     strain_limit: float = 0.4
     """Largest surface strain an action may ask for; action +-1 maps to curvature +-2 strain_limit / h."""
 
@@ -205,10 +209,10 @@ class ModeSpec:
                 raise ValueError("a second beam (beam2_length) with rest_curvature_yaw != 0 is not supported")
             if self.contact != "body":
                 raise ValueError(f"a second beam (beam2_length) needs contact='body', got contact={self.contact!r}")
-        if self.contact_timeconst < 2 * self.timestep and self.integrator != "discrete":
+        if self.contact_timeconst < 2 * self.timestep:
             raise ValueError(
-                f"contact_timeconst={self.contact_timeconst:g} s must be >= 2 * timestep={2 * self.timestep:g} s "
-                f"for integrator={self.integrator!r}"
+                f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
+                f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
             )
 
     @property
@@ -254,6 +258,7 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "contact_timeconst": (1e-4, 1.0, False, False),
     "period": (0.01, 1000.0, False, False),
     "ramp_cycles": (0.0, 100.0, False, False),
+    "activation_time": (1e-4, 1.0, False, False),
     "strain_limit": (0.0, 1.0, True, False),
     "timestep": (1e-5, 0.01, False, False),
     "frame_skip": (1, 10000, False, False),
@@ -289,6 +294,9 @@ _add(
         length=1.0,
         height=0.05,
         width=0.05,
+        # N = 20, dt = 2 ms: the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on eta
+        # (results/speed_error.md) that also passes the stability suite: N = 10 is within 5 % on eta but diverges
+        # (BADQACC) under bang-bang random actions at dt = 2 ms, and its arch sags 6 % more (theta 2.66 vs 2.82 rad).
         n_segments=20,
         young=1.0e7,
         poisson=0.3,
@@ -301,8 +309,8 @@ _add(
         # P = 2 s (the paper's period for Figs 3h and 5): quasi-static P >= 4 s gives eta ~ 0 (unbending undoes
         # bending), P <= 2 s crawls with eta 0.11-0.21 (scripts/sweep_crawl_period.py, results/crawl_period.md).
         period=2.0,
-        timestep=0.0005,
-        frame_skip=20,
+        timestep=0.002,
+        frame_skip=10,
         episode_cycles=8.0,
         settle_cycles=1.0,
         checks=(
@@ -321,7 +329,9 @@ _add(
         length=2.0,
         height=0.05,
         width=0.05,
-        n_segments=40,
+        # N = 20, dt = 1 ms: the cheapest setting within 5 % of the finest on both nu = -0.3 and nu = +0.3 speeds
+        # (results/speed_error.md); N = 10 gets slithering against the wave (nu > 0) wrong by a factor 2.7.
+        n_segments=20,
         young=1.0e6,
         poisson=-0.3,
         friction=0.3,
@@ -344,17 +354,18 @@ _add(
 # Section 3.1: modes built on the crawling beam (Figs 3-5).  Every one is the Crawl beam of the paper's Sec 3.1
 # (L = 1 m, h = d = 0.05 m, mu_1 = 0.05 on the tail end, mu_2 = 0.4, self-contact 0.4: touching boxes use the larger
 # of their coefficients, 0.4) with the Crawl material (E = 1e7 Pa, rho = 1100 kg/m^3, damping time 0.01 s) and two
-# numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_release.py prints the
-# sensitivities quoted below):
-# * N = 40 segments: Rise's eta was 0.38 / 0.47 / 0.51 / 0.51 / 0.52 at N = 20 / 30 / 40 / 60 / 80 (a 20-sided
-#   polygon rolls differently from the curled arc); JumpBackward's eta 0.68 / 0.77 / 0.82 at N = 20 / 40 / 80.
-# * contact time constant 2.5 ms (Crawl: 5 ms): JumpBackward's 1.1 m high landing sank 13 mm into the floor at 5 ms
-#   and 2 mm at 2.5 ms, with the same outcome (eta 0.78 / 0.77); dt = 0.5 ms resolves it in 5 steps.
+# numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_modes31.py and
+# scripts/sweep_release.py print the sensitivities quoted here and in each mode's notes):
+# * N = 40 segments: Rise's eta is 0.40 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently
+#   from the curled arc), JumpBackward's 0.58 / 0.70 / 0.76; the turning modes agree within 5 % at N = 20-80.
+# * contact time constant 2 ms (Crawl: 5 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
+#   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms, eta 0.72 / 0.70 / 0.62 backward and 0.31 at all
+#   three forward; dt = 0.5 ms resolves 2 ms in 4 steps.
 # Half angles theta_tail / theta_head are the paper's theta_L-max / theta_R-max (tail = left end, head = right end).
 
 _SEC31_MATERIAL = (
     "Material as Crawl (E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s; the paper gives none); N = 40, contact time "
-    "constant 2.5 ms (convergence and landing penetration, see envs/modes.py)."
+    "constant 2 ms (convergence and landing penetration, see envs/modes.py)."
 )
 
 
@@ -400,16 +411,17 @@ _add(
         settle_cycles=1.0,
         checks=(
             Check("displacement", ">", 0.0, paper="moves toward the head (right)"),
-            Check("efficiency", ">", 0.5, paper="eta > 0.5: over half a body length per cycle (Sec 3.1.1)"),
             Check("max_head_height", ">", 1.5 * _H, paper="the head (right end) rises off the ground on unbending"),
+            Check("efficiency", ">", 0.5, paper="eta > 0.5: over half a body length per cycle (Sec 3.1.1)"),
         ),
         paper_result="head rises on unbending; eta > 0.5",
         notes=_SEC31_MATERIAL
-        + " Triangle bend/unbend over P = 4 s (paper).  Measured eta = 0.53 per cycle (N = 20 / 80: 0.38 / 0.52); it"
-        " depends on the material: 0.60 / 0.43 / 0.43 at E = 3e6 / 2e7 / 3e7 Pa (the paper's eta > 0.5 holds only"
-        " for the softer ones), 0.54 / 0.41 at tau = 0.003 / 0.03 s, and on the period: 0.70 / 0.15 at P = 2 / 8 s."
-        "  With a shorter mu_1 end (end_fraction 0.05 instead of 0.1) the same loading turns the beam over"
-        " instead: the rise/turn-over boundary of Sec 3.1.2 (results/modes31_sensitivity.md).",
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: eta = 0.53 per cycle (N = 20 / 80: 0.40 / 0.52),"
+        " the head's centre line 0.20 m up.  eta depends on the material: 0.60 / 0.44 / 0.43 / 0.52 at E = 3e6 /"
+        " 2e7 / 3e7 / 5e7 Pa (so the paper's eta > 0.5 is not robust), 0.55 / 0.41 at tau = 0.003 / 0.03 s, and on"
+        " the period: 0.70 / 0.14 at P = 2 / 8 s.  With a shorter mu_1 end (end_fraction 0.05 instead of 0.1) the"
+        " same loading turns the beam over instead: the rise / turn-over boundary of Sec 3.1.2"
+        " (results/modes31_sensitivity.md).",
     )
 )
 
@@ -438,9 +450,9 @@ _add(
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
-        " 0.5 s per jump, 0.48 m clear of the ground, lands forward with eta = 0.33, NOT the paper's ~2: the curled"
-        " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx / vz ="
-        " 0.2 / 2.2 m/s).  eta stays 0.17-0.55 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
+        " 0.47 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.31, NOT the paper's ~2: the curled"
+        " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
+        " 0.17, 1.99 m/s).  eta stays 0.17-0.52 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
         " 0.025-0.1 L; a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
         " (results/release_sweep.md).",
     )
@@ -461,11 +473,11 @@ _add(
         ),
         paper_result="jumps off the ground and lands backward despite mu_1 < mu_2",
         notes=_SEC31_MATERIAL
-        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.78 per cycle, 1.1 m high,"
-        " take-off vx / vz = -1.45 / 3.84 m/s: the curled right half pushes off on the mu_2 = 0.4 head, and the beam"
+        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.70 per cycle, 1.1 m high,"
+        " take-off vx, vz = -1.43, 3.71 m/s: the curled right half pushes off on the mu_2 = 0.4 head, and the beam"
         " somersaults once in the air (flip 2 pi), the flipping the paper avoids forward with theta_R = pi / 2."
-        "  Backward at every lambda tried (1.25-100 / s; eta 0.06-1.17, not monotonic), with one somersault per"
-        " jump for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
+        "  Backward at every lambda tried (1.25-100 / s; eta 0.05-0.80, not monotonic), one somersault per jump"
+        " for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
     )
 )
 
@@ -492,11 +504,11 @@ _add(
         notes=_SEC31_MATERIAL
         + " mu_2 = 1.0 is the paper's mu_2 (all but the mu_1 = 0.05 tail end; the bent arch touches only at its ends,"
         " so it is the right end's 'claw').  Quick bend over 0.05 s (_HOP_RISE), hold, slow unbending over P / 2."
-        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.49 m/s upward and 0.17 m/s forward, but the beam"
+        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.47 m/s upward and 0.17 m/s forward, but the beam"
         " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
-        " centre of mass never decelerates faster than g.  It hops from E ~ 1.5e7 Pa: 3 mm / 29 mm / 61 mm clear and"
-        " 0.06 / 0.08 / 0.12 m forward per hop at E = 1.5e7 / 2e7 / 3e7 Pa (take-off vx, vz = 0.50, 1.01 m/s at"
-        " 3e7) -- a stiffer material than the one Rise's eta > 0.5 needs (results/modes31_sensitivity.md).",
+        " centre of mass never decelerates faster than g.  It hops from E ~ 2e7 Pa: 22 / 50 / 77 mm clear and"
+        " 0.08 / 0.11 / 0.15 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.49, 0.83 m/s at 3e7)"
+        " -- where Rise's eta is 0.44 / 0.43 / 0.52 (results/modes31_sensitivity.md).",
     )
 )
 
@@ -513,9 +525,9 @@ _add(
         paper_result="turns over to the left",
         notes=_SEC31_MATERIAL
         + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the tail (flip -pi, N = 20 /"
-        " 40 / 80 alike) and lies upside down, head now pointing back; the centre of mass ends 0.30 m forward.  At"
-        " E = 3e6 Pa it does not turn over (crawls 0.68 m instead).  One cycle per episode: the upside-down beam"
-        " then curls the other way.",
+        " 40 / 80 and E = 1e7-5e7 Pa alike) and lies upside down, head now pointing back; the centre of mass ends"
+        " 0.33 m forward.  At E = 3e6 Pa it does not turn over (crawls 0.68 m instead).  One cycle per episode:"
+        " the upside-down beam then curls the other way.",
     )
 )
 
@@ -532,7 +544,7 @@ _add(
         paper_result="turns over to the right",
         notes=_SEC31_MATERIAL
         + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the head (flip +pi, at every"
-        " N and E tried, 3e6-3e7 Pa), landing 1.13 m forward.  One cycle per episode, as TurnOverLeft.",
+        " N and E tried, 3e6-5e7 Pa), landing 1.13 m forward.  One cycle per episode, as TurnOverLeft.",
     )
 )
 
@@ -562,11 +574,11 @@ _add(
         notes=_SEC31_MATERIAL
         + " Pre-curvature (paper: none given): rest_curvature_yaw = 1 /m, an arc of 1 rad (57 deg), clearly curved;"
         " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
-        " toward the convex side, 4.9 deg per cycle (90 deg in 18 cycles, 98 deg in the 20-cycle episode), turning"
-        " radius 0.52 m; N = 20 / 40 / 80: 4.98 / 4.88 / 4.81 deg per cycle (joint axes at the segments' mid"
+        " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 96 deg in the 20-cycle episode), turning"
+        " radius 0.52 m; N = 20 / 40 / 80: 4.92 / 4.82 / 4.75 deg per cycle (joint axes at the segments' mid"
         " orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
         " and turns < 0.25 deg per cycle the other way; above it the arch, its middle outside the line between its"
-        " end contacts, tips 22-80 deg onto its side while bending and turns 16 / 6.6 / 4.9 / 3.3 / 2.1 deg per"
+        " end contacts, tips 21-80 deg onto its side while bending and turns 16.5 / 6.6 / 4.8 / 3.3 / 2.1 deg per"
         " cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",
     )
 )
@@ -580,7 +592,7 @@ _SLED_NOTES = (
     " rigid cross-link between their middles, free only to pitch about the common lateral axis (beam 2's tree hangs"
     " from beam 1's middle segment: exact, no constraint to tune).  One link, since two would fight whenever the"
     " beams bend to different chords; at the middles, since of the three stations tried only there all three sled"
-    " behaviours appear (tails: the long/short sled turns 0.24 deg per cycle; heads: no roll-over).  The middle link"
+    " behaviours appear (tails: the long/short sled turns 0.26 deg per cycle; heads: no roll-over).  The middle link"
     " holds both middles at one height, so arches of different height tilt the sled; of the spacings tried (0.15, 0.2,"
     " 0.3, 0.5 m) 0.3 m is the widest at which the (fast-material) roll-over still occurs, and at 0.15 m the"
     " differently loaded sled tips onto its side"
@@ -606,8 +618,8 @@ _add(
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
         + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
-        "  Measured: turns clockwise toward the short beam, 11.8 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.9)"
-        " on a 0.38 m radius (CurvedTurn: 0.52 m), tilting up to 29 deg; 11.3 / 10.0 deg per cycle with a 0.25 /"
+        "  Measured: turns clockwise toward the short beam, 11.7 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.8)"
+        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 29 deg; 11.0 / 9.9 deg per cycle with a 0.25 /"
         " 0.75 m short beam.",
         **_SLED,
     )
@@ -631,7 +643,7 @@ _add(
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
         + "  Measured: turns clockwise toward the less loaded beam, 6.4 deg per cycle (90 deg in 14 cycles; CurvedTurn:"
-        " 4.9) -- faster in time, but on a 0.63 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
+        " 4.8) -- faster in time, but on a 0.62 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
         " tilts up to 21 deg.  Equal loading (beam2_load = 1) goes straight.",
         **_SLED,
     )
@@ -650,10 +662,10 @@ _add(
         checks=(Check("roll", "~", _PI, tol=0.5, paper="rolls over in the lateral direction (over the lower beam)"),),
         paper_result="rolls over laterally under quick loading of one beam",
         notes=_SLED_NOTES
-        + "  Quick loading as Hop's quick bend (0.05 s).  Measured at E = 1e7 Pa: the sled tilts up to 50 deg over the"
+        + "  Quick loading as Hop's quick bend (0.05 s).  Measured at E = 1e7 Pa: the sled tilts up to 49 deg over the"
         " lower beam and falls back -- it does NOT roll over.  It rolls over (roll +pi, the upper side over the"
-        " lower beam) at E = 3e7 Pa (not at 2e7), at spacings 0.15-0.3 m (not at 0.5 m), and only with the middle"
-        " link: like Hop, the beam must bend faster than the Crawl material allows.",
+        " lower beam) at E = 5e7 Pa (not at 3e7: 72 deg), at spacings 0.15-0.3 m (not at 0.5 m), and only with the"
+        " middle link: like Hop, the beam must bend faster than the Crawl material allows.",
         **_SLED,
     )
 )

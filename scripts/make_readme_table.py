@@ -1,6 +1,6 @@
 """Regenerate the README's results table and frames from the output of ``beamloco reproduce``.
 
-    python scripts/make_readme_table.py [--results results] [--files README.md README_results.md] [--frames N]
+    python scripts/make_readme_table.py [--results results] [--files README.md] [--frames N]
 
 Replaces the text between ``<!-- beamloco:results:start -->`` and ``<!-- beamloco:results:end -->`` in each file that
 has these markers with the table of ``results/results.json`` (same table as ``results/REPORT.md``, video links
@@ -64,7 +64,7 @@ def copy_frames(doc: dict, results: pathlib.Path, n: int) -> list[pathlib.Path]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--results", default="results", help="folder written by `beamloco reproduce`")
-    parser.add_argument("--files", nargs="+", default=["README.md", "README_results.md"],
+    parser.add_argument("--files", nargs="+", default=["README.md"],
                         help="files whose marked block is replaced (those without the markers are left alone)")
     parser.add_argument("--frames", type=int, default=2, help="frames copied to assets/ (first N modes)")
     args = parser.parse_args(argv)

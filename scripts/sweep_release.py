@@ -111,16 +111,30 @@ def main(argv=None) -> int:
     lines += [_row(r, f"{r['end_fraction']:g}") for r in rows["end_fraction"]]
     lines += ["", "## JumpForward: Young's modulus (default 1e7 Pa)", "", f"| E (Pa) | {HEADER}", "|---|" + "---|" * 9]
     lines += [_row(r, f"{r['young']:g}") for r in rows["young"]]
+    fwd = [r for part in rows.values() for r in part if r["mode"] == "JumpForward"]
+    back = [r for r in rows["release"] if r["mode"] == "JumpBackward"]
+    jf = next(r for r in rows["release"] if r["mode"] == "JumpForward" and r["fall"] == default_fall)
+    jb = next(r for r in back if r["fall"] == default_fall)
+    short_end = rows["end_fraction"][0]
+    quick = [r for r in fwd if r["fall"] <= default_fall]
+    quick_back = [r for r in back if r["fall"] <= default_fall]
+
+    def ratio(r: dict) -> float:
+        return abs(r["takeoff_vx"] / r["takeoff_vz"])
+
     lines += [
         "",
         "Reading: a quicker release throws the beam higher (until the release is faster than the beam can unbend, "
-        "~0.1 s), but forward eta stays at 0.17-0.55 against the paper's ~2 at every rate, tail length and "
-        "material tried.  The ground pushes the beam forward only through friction, so the take-off vx / vz stays "
-        "below the friction coefficient of the contacts that push: 0.09 forward, where the curled left half "
-        "pushes off mostly on the mu_1 = 0.05 end (0.14 when that end is shortened to 0.025 L), 0.38 backward, "
-        "where the curled right half pushes off on the mu_2 = 0.4 head and the beam flies back, somersaulting.  A "
-        "2 m flight (eta = 2) needs vx vz = g: with vx <= 0.4 vz that is vz >= 5 m/s (an apex 1.25 m up), against "
-        "2.2-2.9 m/s forward and 3.8-4.2 m/s backward here.",
+        f"~0.1 s), but forward eta stays at {min(r['eta'] for r in fwd):.2f}-{max(r['eta'] for r in fwd):.2f} "
+        "against the paper's ~2 at every rate, tail length and material tried.  The ground pushes the beam "
+        "forward only through friction, so the take-off |vx| / vz stays below the friction coefficient of the "
+        f"contacts that push: {ratio(jf):.2f} forward, where the curled left half pushes off mostly on the "
+        f"mu_1 = 0.05 end ({ratio(short_end):.2f} when that end is shortened to {short_end['end_fraction']:g} L), "
+        f"{ratio(jb):.2f} backward, where the curled right half pushes off on the mu_2 = 0.4 head and the beam "
+        "flies back, somersaulting.  A 2 m flight (eta = 2) needs vx vz = g: with vx <= 0.4 vz that is vz >= 5 m/s "
+        f"(an apex 1.25 m up), against {min(r['takeoff_vz'] for r in quick):.1f}-"
+        f"{max(r['takeoff_vz'] for r in quick):.1f} m/s forward and {min(r['takeoff_vz'] for r in quick_back):.1f}-"
+        f"{max(r['takeoff_vz'] for r in quick_back):.1f} m/s backward at releases of 0.1 s and quicker.",
         "",
     ]
     text = "\n".join(lines)

@@ -1,5 +1,6 @@
 """Shared pytest configuration: ``--long`` runs the heavy stability cases marked ``@pytest.mark.long``."""
 
+import beamloco  # noqa: F401  first: picks the off-screen GL backend before anything imports mujoco
 import pytest
 
 

@@ -36,7 +36,7 @@ def test_analysis_picks_cheapest_within_tolerance() -> None:
 
 
 def test_speed_error_end_to_end(tmp_path) -> None:
-    res = bench.speed_error(["Crawl"], segments=(10,), timesteps=(0.002, 0.004), variants=False, cycles=1.5,
+    res = bench.speed_error(["Crawl"], segments=(10,), timesteps=(0.001, 0.002), variants=False, cycles=1.5,
                             progress=False)
     paths = bench.write_speed_error(res, tmp_path, plot=False)
     data = json.loads(paths["json"].read_text())

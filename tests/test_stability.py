@@ -201,21 +201,10 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 
 
 # ------------------------------------------------------------------------------------------ random max actions
-_CRAWL_XFAIL = dict(
-    reason="Crawl default: instantaneous +-1 target reversals at E = 1e7 pump energy through the ground contact "
-    "(bounded without contact) -- BADQACC at 1.6 s (seed 0) or a silent blow-up, 30 kJ and 26 m high (seed 3); "
-    "a 20 ms first-order activation filter on the actuators fixes it (README_bench.md, Stability)",
-)
-_CURVED_XFAIL = dict(
-    reason="CurvedTurn default (E = 1e7, pitch, body contact, as Crawl): BADQACC within 6 ms of bang-bang actions "
-    "(seeds 0, 3); the 20 ms activation filter fixes it (README_bench.md, Stability)",
-)
-RANDOM_XFAIL = {
-    ("Crawl", 0): _CRAWL_XFAIL,
-    ("Crawl", 3): _CRAWL_XFAIL,
-    ("CurvedTurn", 0): _CURVED_XFAIL,
-    ("CurvedTurn", 3): _CURVED_XFAIL,
-}
+# Fixed by the actuators' first-order response (ModeSpec.activation_time = 20 ms): before it, instantaneous +-1
+# target reversals at E = 1e7 pumped energy through the ground contact (Crawl: BADQACC at 1.6 s or a silent blow-up
+# to 30 kJ; CurvedTurn: BADQACC within 6 ms).  Known failures of the defaults at 3 s go here (strict xfail).
+RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, to be removed with the fix (strict: a fix makes the test XPASS and fail)."""
 RANDOM_XFAIL_30S = dict(
     reason="defaults: Slither BADQACC at 7.3-7.9 s (seeds 3, 0), Crawl as at 3 s; an activation filter of 20 ms "
