@@ -671,7 +671,7 @@ def batch_speedup(
             for i, e in enumerate(envs):  # controls: the paper gait at mid control period, as paper_gait + step do
                 t_bar = (times[i] + 0.5 * e.mode.control_dt) / e.mode.period
                 u = np.clip(gait_targets(e.mode, e.layout.joint_s_bar, t_bar) / limit, -1.0, 1.0).astype(np.float32)
-                ctrl[i] = np.clip(u.astype(np.float64), -1.0, 1.0) * limit
+                ctrl[i] = e.actuator_controls(np.clip(u.astype(np.float64), -1.0, 1.0))
             hook(qpos)
             b.step(nstep=spec0.frame_skip)
         wall = time.perf_counter() - t0

@@ -182,11 +182,7 @@ class BeamEnv(gymnasium.Env):
             raise ValueError(f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}")
         action = np.clip(action, -1.0, 1.0)
         m, d, spec = self.model, self.data, self.mode
-        ctrl = self._ctrl_from_action(action)
-        if self._follow is not None:  # the second beam follows the first beam's command (``beam2_load``)
-            lim = self._act_limit[ctrl.size :]
-            ctrl = np.concatenate([ctrl, np.clip(self._follow @ ctrl, -lim, lim)])
-        d.ctrl[:] = ctrl
+        d.ctrl[:] = self.actuator_controls(action)
         x_before = self.com()[0]
         self._update_contact_geometry()
         mujoco.mj_step(m, d, nstep=spec.frame_skip)
@@ -206,6 +202,15 @@ class BeamEnv(gymnasium.Env):
         if truncated:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
         return obs, reward_forward + reward_ctrl, False, truncated, info
+
+    def actuator_controls(self, action: np.ndarray) -> np.ndarray:
+        """MuJoCo ``ctrl`` (physical units, every actuator) for a valid, clipped ``action``; a sled's second beam
+        follows the first beam's command (``beam2_load``).  In ``action_mode="gait"`` this advances the gait phase."""
+        ctrl = self._ctrl_from_action(action)
+        if self._follow is not None:
+            lim = self._act_limit[ctrl.size :]
+            ctrl = np.concatenate([ctrl, np.clip(self._follow @ ctrl, -lim, lim)])
+        return ctrl
 
     def _ctrl_from_action(self, action: np.ndarray) -> np.ndarray:
         if self.action_mode == "curvature":

@@ -311,6 +311,8 @@ _add(
         period=2.0,
         timestep=0.002,
         frame_skip=10,
+        # solver_iterations stays 50: 10 CG iterations were 1.3x faster at the same eta but diverged (BADQACC at
+        # 2.9 s) under bang-bang random actions (tests/test_stability.py)
         episode_cycles=8.0,
         settle_cycles=1.0,
         checks=(
@@ -342,6 +344,9 @@ _add(
         ramp_cycles=0.5,
         timestep=0.001,
         frame_skip=20,
+        # at most 10 CG iterations: 2.4x faster (12x real time), speed within 3.2 % of the finest
+        # (results/speed_error/speed_error.md: the recommended setting)
+        solver_iterations=10,
         episode_cycles=5.0,
         settle_cycles=1.0,
         checks=_slither_checks(),
