@@ -25,6 +25,9 @@ FATAL_WARNINGS = (
 )
 
 _FATAL_INDEX = np.array([int(w) for w in FATAL_WARNINGS])
+SPEED_LIMIT = 1.0e3
+"""Largest |qvel| entry (m/s or rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
+a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
 
 
 class BeamEnv(gymnasium.Env):
@@ -244,9 +247,12 @@ class BeamEnv(gymnasium.Env):
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
         states: it raises BADQACC/BADQPOS/BADQVEL and resets the state)."""
         counts = self.data.warning.number[_FATAL_INDEX]
-        if not np.any(counts > self._warnings0):
+        runaway = float(np.max(np.abs(self.data.qvel))) > SPEED_LIMIT
+        if not (runaway or np.any(counts > self._warnings0)):
             return []
         new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
+        if runaway:
+            new.append(f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged")
         self._warnings0 = counts.copy()
         return new
 

@@ -310,6 +310,8 @@ _add(
         # bending), P <= 2 s crawls with eta 0.11-0.21 (scripts/sweep_crawl_period.py, results/crawl_period.md).
         period=2.0,
         timestep=0.002,
+        # 20 ms control period; 40 ms would lift env/raw above 0.95 (eta -1.5 %) but let bang-bang random actions
+        # blow the beam up (tests/test_stability.py), so the overhead stays at ~0.92-0.94 (results/overhead.md)
         frame_skip=10,
         # solver_iterations stays 50: 10 CG iterations were 1.3x faster at the same eta but diverged (BADQACC at
         # 2.9 s) under bang-bang random actions (tests/test_stability.py)
@@ -408,6 +410,11 @@ the material itself can unbend.  JumpForward's eta vs lambda is in results/relea
 _add(
     _sec31(
         name="Rise",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=40,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 3a-c",
         description="rising: left half bent to 7pi/6, right half to 5pi/6; the head rises off the ground on unbending",
         pattern=BendPattern(theta_tail=7 * _PI / 6, theta_head=5 * _PI / 6, height=_H, length=1.0),
@@ -520,6 +527,11 @@ _add(
 _add(
     _sec31(
         name="TurnOverLeft",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 4a-c",
         description="turning over to the left: left half bent to 7pi/6, right half to pi",
         pattern=BendPattern(theta_tail=7 * _PI / 6, theta_head=_PI, height=_H, length=1.0),
@@ -539,6 +551,11 @@ _add(
 _add(
     _sec31(
         name="TurnOverRight",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 4d-e",
         description="turning over to the right: left half bent to pi, right half to 7pi/6",
         pattern=BendPattern(theta_tail=_PI, theta_head=7 * _PI / 6, height=_H, length=1.0),
@@ -556,6 +573,8 @@ _add(
 _add(
     _sec31(
         name="CurvedTurn",
+        # N = 40, dt = 0.5 ms: N = 20, dt = 1 ms is within 5 % of the finest on the turn rate
+        # (results/speed_error_sec31/speed_error.md) but diverges under bang-bang random actions (stability suite)
         figure="Fig 5a-b",
         description="turning of a beam with in-plane (horizontal) initial curvature under out-of-plane bending",
         rest_curvature_yaw=1.0,
@@ -608,6 +627,11 @@ _SLED_NOTES = (
 _add(
     _sec31(
         name="SledTurnLength",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 5c-d",
         description="sled of a long (1 m) and a short (0.5 m) parallel beam, both bent to theta = pi: turns",
         pattern=crawl_bend(_PI, height=_H, length=1.0),
@@ -633,6 +657,11 @@ _add(
 _add(
     _sec31(
         name="SledTurnLoad",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.0005,
+        frame_skip=20,
         figure="Fig 5e-f",
         description="sled of two equal beams bent to theta_Upper = pi and theta_Lower = 2pi/3: turns",
         pattern=crawl_bend(_PI, height=_H, length=1.0),

@@ -141,3 +141,14 @@ def test_measurements_keys_and_units():
     assert m["head"][0] == pytest.approx(0.5, abs=0.01)
     assert abs(m["heading"]) < 0.01
     assert m["com"][2] == pytest.approx(0.025, abs=0.002)
+
+
+def test_runaway_velocity_truncates_with_named_warning():
+    """A diverging solution that MuJoCo's own 1e10 check misses still ends the episode, with a clear reason."""
+    env = gymnasium.make("beamloco/Crawl-v0")
+    env.reset(seed=0)
+    env.unwrapped.data.qvel[0] = 5e3  # m/s: far beyond anything physical here
+    obs, reward, terminated, truncated, info = env.step(np.zeros(env.action_space.shape))
+    assert truncated and not terminated
+    assert any("velocity above" in w for w in info["physics_warning"])
+    assert np.all(np.isfinite(obs)) and reward == info["reward_forward"] + info["reward_ctrl"]

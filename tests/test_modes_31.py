@@ -158,18 +158,19 @@ def test_sled_structure_and_follower_loading() -> None:
     env.reset(seed=0)
     m, spec = env.model, env.mode
     spec2 = second_beam(spec)
-    assert spec2.length == 0.5 and spec2.n_segments == 20
+    n, n2 = spec.n_segments, spec.n_segments // 2  # the short beam keeps the segment length
+    assert spec2.length == 0.5 and spec2.n_segments == n2
     link = m.joint("beam2_link")
     assert link.type == mujoco.mjtJoint.mjJNT_HINGE and np.allclose(link.axis, [0, 1, 0])
-    assert m.nu == 39 + 19 and env.action_space.shape == (39,)
+    assert m.nu == (n - 1) + (n2 - 1) and env.action_space.shape == (n - 1,)
     assert env.observation_space.shape == (2 * m.nu + 10,)
-    mid1, mid2 = env.data.xpos[m.body("seg20").id], env.data.xpos[m.body("beam2_seg10").id]
+    mid1, mid2 = env.data.xpos[m.body(f"seg{n // 2}").id], env.data.xpos[m.body(f"beam2_seg{n2 // 2}").id]
     assert mid2[1] - mid1[1] == pytest.approx(-0.3, abs=3e-3) and abs(mid2[0] - mid1[0]) < 0.03
     # the whole sled is one tree: its centre of mass includes both beams
     total = float(np.sum(m.body_mass[1:]))
     assert m.body_subtreemass[env._root_body] == pytest.approx(total)
-    env.step(np.full(39, 0.5, dtype=np.float32))
-    c1, c2 = env.data.ctrl[:39], env.data.ctrl[39:]
+    env.step(np.full(n - 1, 0.5, dtype=np.float32))
+    c1, c2 = env.data.ctrl[: n - 1], env.data.ctrl[n - 1 :]
     np.testing.assert_allclose(c2, 2.0 * c1[0], rtol=1e-12)  # uniform command, L1 / L2 = 2
     env = BeamEnv("SledRollOver")
     env.reset(seed=0)
@@ -223,7 +224,10 @@ def test_turn_over(name: str, sign: float) -> None:
     """Fig 4: the body turns over once, about its lateral axis, toward the tail (left) or the head (right)."""
     m = run(name, 1.0)
     assert m["flip"] == pytest.approx(sign * math.pi, abs=0.3)
-    assert abs(abs(m["heading_change"]) - math.pi) < 0.3  # the head now points the other way
+    # the head now points the other way (wrapped: the tail-to-head axis passes through the vertical during the flip,
+    # so the unwrapped heading may count an extra turn)
+    wrapped = (m["heading_change"] + math.pi) % (2 * math.pi) - math.pi
+    assert abs(abs(wrapped) - math.pi) < 0.3
     assert abs(m["roll"]) < 0.1
 
 
