@@ -709,40 +709,19 @@ def batch_speedup(
 
 
 class _EdgeHook:
-    """The Poisson edge update of :meth:`BeamEnv._update_contact_geometry`, vectorised over a batch's simulations."""
+    """The Poisson edge update between control steps of a batch: each simulation's own
+    :meth:`BeamEnv._update_contact_geometry` on the batch's current ``qpos`` (one implementation, ~10 us each)."""
 
     def __init__(self, envs: Sequence[BeamEnv]) -> None:
         self.envs = envs
-        e0 = envs[0]
-        self.active = e0.mode.contact == "edges"
-        if not self.active:
-            return
-        self.jq = e0._joint_qpos
-        self.ds = e0._ds
-        self.yaw = e0._yaw_slice
-        self.axial = e0._axial_slice
-        self.half = np.array([0.5 * e.mode.width for e in envs])[:, None]
-        self.k = np.array([-e.mode.poisson * 0.5 * e.mode.height for e in envs])[:, None]
-
-    @staticmethod
-    def _to_segment(per_joint: np.ndarray) -> np.ndarray:
-        out = np.empty((per_joint.shape[0], per_joint.shape[1] + 1))
-        out[:, 0], out[:, -1] = per_joint[:, 0], per_joint[:, -1]
-        out[:, 1:-1] = 0.5 * (per_joint[:, :-1] + per_joint[:, 1:])
-        return out
+        self.active = envs[0].mode.contact == "edges"
 
     def __call__(self, qpos: np.ndarray) -> None:
         if not self.active:
             return
-        q = qpos[:, self.jq] / self.ds
-        n = q.shape[1] // len(self.envs[0].mode.dofs) + 1
-        kappa = np.zeros((q.shape[0], n)) if self.yaw is None else self._to_segment(q[:, self.yaw])
-        eps = np.zeros((q.shape[0], n)) if self.axial is None else self._to_segment(q[:, self.axial])
-        down_l = self.k * (eps - kappa * self.half)
-        down_r = self.k * (eps + kappa * self.half)
         for i, e in enumerate(self.envs):
-            e.model.geom_pos[e._edge_l, 2] = e._edge_z0 - down_l[i]
-            e.model.geom_pos[e._edge_r, 2] = e._edge_z0 - down_r[i]
+            e.data.qpos[:] = qpos[i]
+            e._update_contact_geometry()
 
 
 def overhead_markdown(res: dict[str, Any]) -> str:
