@@ -333,8 +333,7 @@ _add(
         length=2.0,
         height=0.05,
         width=0.05,
-        # N = 20, dt = 1 ms: the cheapest setting within 5 % of the finest on both nu = -0.3 and nu = +0.3 speeds
-        # (results/speed_error.md); N = 10 gets slithering against the wave (nu > 0) wrong by a factor 2.7.
+        # N = 20: N = 10 gets slithering against the wave (nu > 0) wrong by a factor 2.7 (results/speed_error/).
         n_segments=20,
         young=1.0e6,
         poisson=-0.3,
@@ -344,10 +343,11 @@ _add(
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="yaw"),
         period=4.0,
         ramp_cycles=0.5,
+        # dt = 1 ms, at most 10 CG iterations: within 5 % of the finest on both the nu = -0.3 and nu = +0.3 speeds
+        # (results/speed_error/speed_error.md), ~11x real time.  dt = 2 ms is also within 5 % there (4.6 %) and
+        # 9 % faster, but misses the reference at T_max = 0.1 (0.080 c vs 0.102 c, tests/test_slither.py).
         timestep=0.001,
         frame_skip=20,
-        # at most 10 CG iterations: 2.4x faster (12x real time), speed within 3.2 % of the finest
-        # (results/speed_error/speed_error.md: the recommended setting)
         solver_iterations=10,
         episode_cycles=5.0,
         settle_cycles=1.0,
