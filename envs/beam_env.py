@@ -26,7 +26,7 @@ FATAL_WARNINGS = (
 
 _FATAL_INDEX = np.array([int(w) for w in FATAL_WARNINGS])
 SPEED_LIMIT = 1.0e3
-"""Largest |qvel| entry (m/s or rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
+"""Largest norm of qvel (m/s and rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
 
 
@@ -183,7 +183,7 @@ class BeamEnv(gymnasium.Env):
         if not np.all(np.isfinite(action)):
             bad = np.flatnonzero(~np.isfinite(action))
             raise ValueError(f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}")
-        action = np.clip(action, -1.0, 1.0)
+        action = np.minimum(np.maximum(action, -1.0), 1.0)
         m, d, spec = self.model, self.data, self.mode
         d.ctrl[:] = self.actuator_controls(action)
         x_before = self.com()[0]
@@ -247,8 +247,9 @@ class BeamEnv(gymnasium.Env):
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
         states: it raises BADQACC/BADQPOS/BADQVEL and resets the state)."""
         counts = self.data.warning.number[_FATAL_INDEX]
-        runaway = float(np.max(np.abs(self.data.qvel))) > SPEED_LIMIT
-        if not (runaway or np.any(counts > self._warnings0)):
+        qvel = self.data.qvel
+        runaway = float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT  # |qvel| > limit: one dot product
+        if not (runaway or (counts > self._warnings0).any()):
             return []
         new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
         if runaway:
@@ -316,9 +317,13 @@ class BeamEnv(gymnasium.Env):
         return self.data.xquat[self._all_seg_body].copy()
 
     def heading(self) -> float:
-        """Yaw (rad) of the tail-to-head axis, 0 along +x."""
-        v = self.head() - self.tail()
-        return math.atan2(v[1], v[0])
+        """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step)."""
+        pos, rot, half = self.data.xpos, self.data.xmat, 0.5 * self._ds
+        h, t = self._seg_body[-1], self._seg_body[0]
+        # the segments' local x axes are the first columns of xmat (entries 0 and 3 in the flat row-major layout)
+        vx = pos[h, 0] - pos[t, 0] + half * (rot[h, 0] + rot[t, 0])
+        vy = pos[h, 1] - pos[t, 1] + half * (rot[h, 3] + rot[t, 3])
+        return math.atan2(vy, vx)
 
     def displacement(self) -> float:
         """Centre-of-mass displacement (m) since reset along the initial axis (+x, toward the head)."""
