@@ -109,7 +109,7 @@ class BeamEnv(gymnasium.Env):
             self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         obs_dim = 2 * n_act + 3 + 1 + 1 + 3 + 2
         self.observation_space = spaces.Box(-np.inf, np.inf, (obs_dim,), dtype=np.float64)
-        self._renderer: mujoco.Renderer | None = None
+        self._renderer: Any = None  # envs.render.BeamView, created on the first render()
         self._phase = 0.0
         self._com0 = np.zeros(3)
         self._heading0 = 0.0
