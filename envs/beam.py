@@ -250,6 +250,22 @@ def add_beam(
                 # spring preloaded by the segment's weight: q = 0 is the static equilibrium, box resting on z = 0
                 springref=-spec.foot_sink,
             )
+            if spec.foot_roll_sink is not None:
+                # Stiff roll hinge at the centre line: makes the split between two level edges determinate.  Its
+                # armature is the roll inertia of the whole section (m_seg (d^2 + h^2) / 12): the foot alone is 20x
+                # lighter in roll, which left CG at its 10-iteration cap 60 % off the converged speed at nu = +0.3;
+                # the relative roll stays < 1e-3 rad, so the extra inertia (roll period ~8 ms) does not enter the gait.
+                k_roll = m_body * GRAVITY * d * d / (4.0 * spec.foot_roll_sink)
+                arm_roll = m_seg * (d * d + h * h) / 12.0
+                i_roll = m_foot * (d * d + 4 * lay.edge_radius**2) / 12.0 + arm_roll
+                foot.add_joint(
+                    name=f"{prefix}footroll{i}",
+                    type=mujoco.mjtJoint.mjJNT_HINGE,
+                    axis=[1, 0, 0],
+                    stiffness=k_roll,
+                    armature=arm_roll,
+                    damping=2.0 * math.sqrt(k_roll * i_roll),
+                )
             r = lay.edge_radius
             # sphere centres on the lateral faces: the contact point under each sphere is exactly at y = +-d/2
             for side, y in (("L", d / 2), ("R", -d / 2)):

@@ -118,6 +118,13 @@ class ModeSpec:
     foot_sink: float = 0.003
     """``contact="edges"``: static sink (m) of each segment's foot under its own weight (local contact compliance of
     the soft body); sets the foot spring ``k = m_segment g / foot_sink``, critically damped."""
+    foot_roll_sink: float | None = 2e-5
+    """``contact="edges"``: vertical movement (m) of an edge when the whole weight of its segment moves onto it; sets
+    a stiff, critically damped roll hinge on each foot, ``k = m_segment g d^2 / (4 foot_roll_sink)`` (about
+    69 N m/rad at N = 20).  When both edges are level (nu = 0, or a straight segment) it makes each foot's load split
+    determinate (every foot carries an equal share of the beam's roll moment) instead of leaving it to the contact
+    solver (which put 92 % on the outer edge); 0.02 mm is far below the Poisson offsets (0.375 mm at Tmax = 0.05,
+    nu = 0.3), so a protruding edge still carries its segment alone.  None = no roll hinge (rigid foot)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
 
@@ -255,6 +262,7 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "end_fraction": (0.0, 0.5, True, False),
     "self_friction": (0.0, 10.0, False, False),
     "foot_sink": (1e-5, 0.05, False, False),
+    "foot_roll_sink": (1e-7, 0.05, False, False),
     "contact_timeconst": (1e-4, 1.0, False, False),
     "period": (0.01, 1000.0, False, False),
     "ramp_cycles": (0.0, 100.0, False, False),
