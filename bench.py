@@ -555,15 +555,23 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
 
 def profile_step(env: BeamEnv, action: np.ndarray, n: int = 2000) -> dict[str, float]:
     """Microseconds per call of each Python part of ``BeamEnv.step`` at the env's current state (no physics step)."""
+    d = env.data
+    n_warn, warn_list = env._n_warn, env._warn_list
+
+    def checks() -> Any:  # the same operations as BeamEnv.step's
+        a = np.asarray(action, dtype=np.float64)
+        math.isfinite(float(a @ a))
+        return np.minimum(np.maximum(a, -1.0), 1.0)
+
+    def warning_check() -> bool:
+        qvel = d.qvel
+        return d.warning.number[:n_warn].tolist() != warn_list or float(qvel @ qvel) > 1e6
+
     parts: dict[str, Callable[[], Any]] = {
-        "action checks + clip": lambda: np.clip(np.asarray(action, dtype=np.float64), -1, 1)
-        if np.all(np.isfinite(action))
-        else None,
-        "ctrl from action": lambda: env._ctrl_from_action(np.asarray(action, dtype=np.float64)),
-        "com() x2": lambda: (env.com()[0], env.com()[0]),
+        "action checks + clip": checks,
+        "ctrl from action": lambda: env.actuator_controls(np.asarray(action, dtype=np.float64)),
         "Poisson edge update": env._update_contact_geometry,
-        "warning check": env._new_warnings,
-        "info dict": env._info,
+        "warning check": warning_check,
         "observation": env._get_obs,
     }
     out = {}

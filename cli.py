@@ -721,6 +721,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="video speed relative to real time (1)")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+    # listed for --help only: main() hands "bench ..." to beamloco.bench.main before this parser runs
+    sub.add_parser("bench", help="benchmarks: 'bench speed-error' (N x dt ladder) and 'bench overhead' (env vs raw "
+                   "MuJoCo, batched stepping); 'beamloco bench -h' for options", add_help=False)
+
     p_run = sub.add_parser("run", help="run one mode's paper gait and print its measurements")
     p_run.add_argument("mode", metavar="MODE", help=f"one of: {', '.join(MODES)}")
     p_run.add_argument("--video", metavar="OUT.mp4", help="write an MP4 of the run")
@@ -739,6 +743,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``beamloco`` console script and ``python -m beamloco``; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["bench"]:
+        from beamloco.bench import main as bench_main
+
+        return bench_main(argv[1:])
     try:
         args = build_parser().parse_args(argv)
         if args.command == "list":

@@ -20,7 +20,8 @@ Contact (``spec.contact``):
   small spheres under the lateral edges.  Their heights follow the Poisson rule (:func:`edge_offsets`): a fibre with
   axial strain eps changes the local thickness by ``-nu eps h``, so the outer edge of a bend protrudes for nu < 0 and
   the inner edge for nu > 0.  The foot gives every segment its own vertical compliance, so each carries its own weight
-  instead of the statically indeterminate load sharing of a rigid chain on a rigid floor.
+  instead of the statically indeterminate load sharing of a rigid chain on a rigid floor; a stiff roll hinge on the
+  foot (``spec.foot_roll_sink``) does the same for the two edges of one segment when they are level (nu = 0).
 """
 
 from __future__ import annotations

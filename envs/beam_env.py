@@ -115,11 +115,22 @@ class BeamEnv(gymnasium.Env):
         self._heading0 = 0.0
         self._warnings0 = np.zeros(len(FATAL_WARNINGS), dtype=int)
         self._ctrl_rate_scale = spec.period / self._act_limit
+        # constants of the hot path (step / _get_obs)
+        self._action_shape = self.action_space.shape
+        self._edges = spec.contact == "edges"
+        self._forward_weight = spec.forward_reward_weight / spec.control_dt
+        self._n_warn = int(_FATAL_INDEX.max()) + 1
+        self._warn_list: list[int] = []
+        self._n_obs_joint = n_act
+        self._obs = np.zeros(obs_dim)
+        self._q_scale = 1.0 / (self._joint_ds * self._act_limit)
+        self._qd_scale = self._ctrl_rate_scale / self._joint_ds
 
     # ------------------------------------------------------------------------------------------------ model ids
     def _resolve_ids(self) -> None:
         m, spec, n = self.model, self.mode, self.mode.n_segments
         self._seg_body = np.array([m.body(f"seg{i}").id for i in range(n)])
+        self._head_body, self._tail_body = int(self._seg_body[-1]), int(self._seg_body[0])
         root = m.joint("root")
         self._root_body = int(m.jnt_bodyid[root.id])  # the tree's root: its subtree is the whole body
         self._root_qpos = int(m.jnt_qposadr[root.id])
@@ -177,34 +188,48 @@ class BeamEnv(gymnasium.Env):
         return self._get_obs(), self._info()
 
     def step(self, action):
+        # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each.
         action = np.asarray(action, dtype=np.float64)
-        if action.shape != self.action_space.shape:
-            raise ValueError(f"action has shape {action.shape}, expected {self.action_space.shape}")
-        if not np.all(np.isfinite(action)):
+        if action.shape != self._action_shape:
+            raise ValueError(f"action has shape {action.shape}, expected {self._action_shape}")
+        if not math.isfinite(float(action @ action)):  # NaN or inf anywhere (or |a| > 1e154, checked below)
             bad = np.flatnonzero(~np.isfinite(action))
-            raise ValueError(f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}")
+            if bad.size:
+                raise ValueError(
+                    f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}"
+                )
         action = np.minimum(np.maximum(action, -1.0), 1.0)
         m, d, spec = self.model, self.data, self.mode
         d.ctrl[:] = self.actuator_controls(action)
-        x_before = self.com()[0]
-        self._update_contact_geometry()
+        com = d.subtree_com[self._root_body]
+        x_before = float(com[0])
+        if self._edges:
+            self._update_contact_geometry()
         mujoco.mj_step(m, d, nstep=spec.frame_skip)
-        x_after = self.com()[0]
+        x_com = float(com[0])
 
-        reward_forward = spec.forward_reward_weight * (x_after - x_before) / spec.control_dt
-        reward_ctrl = -spec.ctrl_cost_weight * float(np.sum(action * action))
-        warnings = self._new_warnings()
-        truncated = bool(warnings)
-        if truncated:
-            reward_forward = 0.0
-        info = self._info()
-        info.update(reward_forward=reward_forward, reward_ctrl=reward_ctrl)
-        if warnings:
-            info["physics_warning"] = warnings
+        reward_forward = self._forward_weight * (x_com - x_before)
+        reward_ctrl = -spec.ctrl_cost_weight * float(action @ action)
+        qvel = d.qvel
+        warnings = None
+        # new fatal MuJoCo warnings (MuJoCo catches non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the
+        # state) or a runaway |qvel| beyond SPEED_LIMIT: one list compare and one dot product
+        if d.warning.number[: self._n_warn].tolist() != self._warn_list or float(qvel @ qvel) > SPEED_LIMIT**2:
+            warnings = self._new_warnings()
+        info = {
+            "time": d.time,
+            "x_com": x_com,
+            "displacement": x_com - self._com0[0],
+            "reward_forward": reward_forward,
+            "reward_ctrl": reward_ctrl,
+        }
         obs = self._get_obs()
-        if truncated:
+        if warnings:
+            info["reward_forward"] = 0.0
+            info["physics_warning"] = warnings
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
-        return obs, reward_forward + reward_ctrl, False, truncated, info
+            return obs, reward_ctrl, False, True, info
+        return obs, reward_forward + reward_ctrl, False, False, info
 
     def actuator_controls(self, action: np.ndarray) -> np.ndarray:
         """MuJoCo ``ctrl`` (physical units, every actuator) for a valid, clipped ``action``; a sled's second beam
@@ -241,36 +266,44 @@ class BeamEnv(gymnasium.Env):
         self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
 
     def _warning_counts(self) -> np.ndarray:
+        self._warn_list = self.data.warning.number[: self._n_warn].tolist()
         return self.data.warning.number[_FATAL_INDEX].copy()
 
     def _new_warnings(self) -> list[str]:
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
-        states: it raises BADQACC/BADQPOS/BADQVEL and resets the state)."""
+        states: it raises BADQACC/BADQPOS/BADQVEL and resets the state), and a runaway velocity."""
         counts = self.data.warning.number[_FATAL_INDEX]
         qvel = self.data.qvel
         runaway = float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT  # |qvel| > limit: one dot product
-        if not (runaway or (counts > self._warnings0).any()):
-            return []
         new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
         if runaway:
             new.append(f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged")
-        self._warnings0 = counts.copy()
+        self._warnings0 = self._warning_counts()
         return new
 
     def _get_obs(self) -> np.ndarray:
-        d, spec = self.data, self.mode
-        q = d.qpos[self._joint_qpos] / self._joint_ds / self._act_limit
-        qd = d.qvel[self._joint_dof] / self._joint_ds * self._ctrl_rate_scale
-        vel = self.com_velocity()
+        d, k, o = self.data, self._n_obs_joint, self._obs
+        np.multiply(d.qpos[self._joint_qpos], self._q_scale, out=o[:k])
+        np.multiply(d.qvel[self._joint_dof], self._qd_scale, out=o[k : 2 * k])
+        mujoco.mj_subtreeVel(self.model, d)
+        vx, vy, vz = d.subtree_linvel[self._root_body].tolist()
         heading = self.heading()
         c, s = math.cos(heading), math.sin(heading)
-        v_local = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
-        yaw_rate = d.qvel[self._root_dof + 5]
-        gravity_local = d.xmat[self._root_body, 6:9]  # world z in the tail frame (third row of the rotation)
-        phase = 2.0 * math.pi * d.time / spec.period
-        return np.concatenate(
-            [q, qd, v_local, [yaw_rate, self.com()[2]], gravity_local, [math.sin(phase), math.cos(phase)]]
+        phase = 2.0 * math.pi * d.time / self.mode.period
+        gx, gy, gz = d.xmat[self._root_body, 6:9].tolist()  # world z in the tail frame (third row)
+        o[2 * k :] = (
+            c * vx + s * vy,
+            -s * vx + c * vy,
+            vz,
+            d.qvel[self._root_dof + 5],  # yaw rate
+            d.subtree_com[self._root_body, 2],  # centre-of-mass height
+            gx,
+            gy,
+            gz,
+            math.sin(phase),
+            math.cos(phase),
         )
+        return o.copy()
 
     def _info(self) -> dict:
         return {"time": float(self.data.time), "x_com": float(self.com()[0]), "displacement": self.displacement()}
@@ -318,11 +351,12 @@ class BeamEnv(gymnasium.Env):
 
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step)."""
-        pos, rot, half = self.data.xpos, self.data.xmat, 0.5 * self._ds
-        h, t = self._seg_body[-1], self._seg_body[0]
+        d, half = self.data, 0.5 * self._ds
+        ph, pt = d.xpos[self._head_body].tolist(), d.xpos[self._tail_body].tolist()
+        rh, rt = d.xmat[self._head_body].tolist(), d.xmat[self._tail_body].tolist()
         # the segments' local x axes are the first columns of xmat (entries 0 and 3 in the flat row-major layout)
-        vx = pos[h, 0] - pos[t, 0] + half * (rot[h, 0] + rot[t, 0])
-        vy = pos[h, 1] - pos[t, 1] + half * (rot[h, 3] + rot[t, 3])
+        vx = ph[0] - pt[0] + half * (rh[0] + rt[0])
+        vy = ph[1] - pt[1] + half * (rh[3] + rt[3])
         return math.atan2(vy, vx)
 
     def displacement(self) -> float:

@@ -123,8 +123,10 @@ class ModeSpec:
     a stiff, critically damped roll hinge on each foot, ``k = m_segment g d^2 / (4 foot_roll_sink)`` (about
     69 N m/rad at N = 20).  When both edges are level (nu = 0, or a straight segment) it makes each foot's load split
     determinate (every foot carries an equal share of the beam's roll moment) instead of leaving it to the contact
-    solver (which put 92 % on the outer edge); 0.02 mm is far below the Poisson offsets (0.375 mm at Tmax = 0.05,
-    nu = 0.3), so a protruding edge still carries its segment alone.  None = no roll hinge (rigid foot)."""
+    solver (which put ~90 % on the outer edge).  2e-5 m is the order of the elastomer's own indentation under its
+    weight, rho g h^2 / E = 2.7e-5 m at E = 1e6 Pa, and far below the Poisson offsets (0.375 mm at Tmax = 0.05,
+    nu = 0.3), so a protruding edge still carries its segment alone.  nu = +-0.3 hardly depend on it; nu = 0 does
+    (0.031-0.077 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).  None = no roll hinge (rigid foot)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
 

@@ -6,7 +6,9 @@ and prints the speed along the mean heading as V / c (c = L / (n P)) beside the 
 (:func:`beamloco.envs.reference.slither_reference`) and the paper's Eq (1)/(2).  At nu = 0 the MuJoCo beam touches
 the ground with both edges of every segment, so the matching reference is ``flat_contact="edges"`` (both edges equally
 loaded); the centre-line reference is printed beside it.  A last column repeats the default run with a rigid foot
-(``foot_roll_sink=None``: no roll hinge), the model before the roll hinge came in.
+(``foot_roll_sink=None``: no roll hinge), the model before the roll hinge came in.  A second table shows how the
+speeds at Tmax = 0.2 depend on the roll hinge's compliance ``foot_roll_sink`` (a modelling choice: the edge's
+movement under its segment's whole weight).
 
 Writes ``results/slither_validation.md`` and prints it.  Usage::
 
@@ -61,6 +63,15 @@ def main(argv: list[str] | None = None) -> str:
                 f"| {'yes' if ok else '**no**'} | {v_rigid:+.4f} |"
             )
             print(rows[-1], flush=True)
+    sens = [
+        "| foot_roll_sink (m) | nu = -0.3 | nu = 0 | nu = +0.3 |",
+        "|---:|---:|---:|---:|",
+    ]
+    for sink in (5e-6, 2e-5, 5e-5, 2e-4, None):
+        vs = [speed(0.2, nu, foot_roll_sink=sink) for nu in (-0.3, 0.0, 0.3)]
+        label = "rigid foot" if sink is None else f"{sink:g}" + (" (default)" if sink == 2e-5 else "")
+        sens.append(f"| {label} | " + " | ".join(f"{v:+.4f}" for v in vs) + " |")
+        print(sens[-1], flush=True)
     text = "\n".join(
         [
             "# Slither: MuJoCo against the quasi-static reference (V / c along the mean heading)",
@@ -70,6 +81,10 @@ def main(argv: list[str] | None = None) -> str:
             "(both edges equally loaded at nu = 0).",
             "",
             *rows,
+            "",
+            "Sensitivity to the roll hinge's compliance (Tmax = 0.2, default solver settings, V / c):",
+            "",
+            *sens,
             "",
             f"Produced by `python scripts/slither_validate.py` in {time.perf_counter() - t0:.0f} s.",
         ]

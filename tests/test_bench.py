@@ -55,6 +55,15 @@ def test_cli_main_writes_results(tmp_path) -> None:
     assert (tmp_path / "speed_error.md").exists() and (tmp_path / "speed_error.json").exists()
 
 
+def test_beamloco_bench_console_command(tmp_path) -> None:
+    """``beamloco bench ...`` (the main CLI) runs the same harness."""
+    from beamloco.cli import main as cli_main
+
+    rc = cli_main(["bench", "speed-error", "--modes", "Crawl", "--segments", "10", "--timesteps-ms", "4",
+                   "--no-variants", "--cycles", "1.5", "--no-plot", "--out", str(tmp_path)])
+    assert rc == 0 and "## Crawl" in (tmp_path / "speed_error.md").read_text()
+
+
 def test_env_overhead_and_batch_on_tiny_runs() -> None:
     r = bench.env_overhead("Crawl", steps=20, repeats=1)
     assert 0.1 < r["ratio"] <= 1.5 and r["raw_us_per_step"] > 0
