@@ -91,6 +91,10 @@ class BenchMode:
     )
     """Overrides tried at the mode's default N and dt (solver, contact)."""
     note: str = ""
+    reference: tuple[tuple[str, Any], ...] = ()
+    """Overrides that turn the finest grid setting into the reference the errors are measured against (e.g. a
+    converged constraint solve where the mode's default caps the solver's iterations); empty: the finest grid
+    setting itself."""
     probes: tuple[dict[str, Any], ...] = ({},)
     """Overrides of the runs whose metric is measured at every setting; a setting's error is the largest over them
     (the first probe is the paper gait itself; more probes catch a resolution that only the default gait hides).
@@ -107,6 +111,8 @@ BENCH_MODES: dict[str, BenchMode] = {
         note="steady speed over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded); error = the larger of the errors at "
         "nu = -0.3 (the paper gait) and at nu = +0.3 (slithering against the wave, which N = 10 gets wrong)",
         probes=({}, {"poisson": 0.3}),
+        # the default caps CG at 10 iterations; the reference is the finest grid setting solved to convergence
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
     ),
     "Crawl": BenchMode(
         metric="efficiency",
@@ -147,6 +153,8 @@ class Setting:
     timestep: float
     frame_skip: int
     extra: tuple[tuple[str, Any], ...] = ()
+    reference: bool = False
+    """The reference of the error column (:attr:`BenchMode.reference`)."""
 
     @property
     def overrides(self) -> dict[str, Any]:
@@ -184,6 +192,10 @@ def ladder(
     default = Setting(spec.n_segments, spec.timestep, spec.frame_skip)
     if default not in out:
         out.append(default)
+    ref = bench_mode(name).reference
+    if ref:
+        finest = max(out, key=lambda s: (s.n_segments, -s.timestep))
+        out.append(dataclasses.replace(finest, extra=tuple(sorted(ref)), reference=True))
     if variants:
         for extra in bench_mode(name).variants:
             if all(getattr(spec, k) == v for k, v in extra.items()):
@@ -240,7 +252,8 @@ def analyse(name: str, rows: list[dict[str, Any]], settings: list[Setting]) -> d
     grid = [i for i in clean if not settings[i].extra]
     if not grid:
         raise RuntimeError(f"{name}: no grid setting ran without warnings")
-    finest = max(grid, key=lambda i: (settings[i].n_segments, -settings[i].timestep))
+    reference = [i for i in clean if settings[i].reference]
+    finest = reference[0] if reference else max(grid, key=lambda i: (settings[i].n_segments, -settings[i].timestep))
     refs = rows[finest].get("values", [rows[finest]["value"]])
     for i, r in enumerate(rows):
         # every probe's error is measured on the scale of the mode's own metric (the first probe's value), so a

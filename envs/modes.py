@@ -125,8 +125,9 @@ class ModeSpec:
     determinate (every foot carries an equal share of the beam's roll moment) instead of leaving it to the contact
     solver (which put ~90 % on the outer edge).  2e-5 m is the order of the elastomer's own indentation under its
     weight, rho g h^2 / E = 2.7e-5 m at E = 1e6 Pa, and far below the Poisson offsets (0.375 mm at Tmax = 0.05,
-    nu = 0.3), so a protruding edge still carries its segment alone.  nu = +-0.3 hardly depend on it; nu = 0 does
-    (0.031-0.077 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).  None = no roll hinge (rigid foot)."""
+    nu = 0.3), so a protruding edge still carries its segment alone.  nu = -0.3 hardly depends on it, nu = +0.3 by
+    15 %, nu = 0 strongly (0.031-0.077 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
+    None = no roll hinge (rigid foot)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
 
@@ -155,8 +156,9 @@ class ModeSpec:
     """MuJoCo integrator: ``discrete`` (implicit in joint stiffness and actuator gains), ``implicitfast`` or
     ``Euler``."""
     solver: str = "CG"
-    """MuJoCo constraint solver, ``CG`` or ``Newton`` (CG was 1.3-1.9x faster on the beam's contact graph, same
-    result; see README "Numerics")."""
+    """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: CG (at most 10 iterations) is
+    faster on Slither's edge contacts, Newton 1.1-1.4x faster than CG at 50 iterations on Crawl, Rise, Hop and the
+    sleds with the same result (README "The model")."""
     solver_iterations: int = 50
     """Maximum constraint-solver iterations per step."""
 
@@ -323,8 +325,10 @@ _add(
         # 20 ms control period; 40 ms would lift env/raw above 0.95 (eta -1.5 %) but let bang-bang random actions
         # blow the beam up (tests/test_stability.py), so the overhead stays at ~0.92-0.94 (results/overhead.md)
         frame_skip=10,
-        # solver_iterations stays 50: 10 CG iterations were 1.3x faster at the same eta but diverged (BADQACC at
-        # 2.9 s) under bang-bang random actions (tests/test_stability.py)
+        # Newton: 1.4x faster than CG at 50 iterations with the same eta to 4 digits (it converges in a few
+        # iterations where CG runs to its cap); 10 CG iterations were 1.3x faster too but diverged (BADQACC at
+        # 2.9 s) under bang-bang random actions (tests/test_stability.py), Newton passes that suite
+        solver="Newton",
         episode_cycles=8.0,
         settle_cycles=1.0,
         checks=(
@@ -420,6 +424,8 @@ the material itself can unbend.  JumpForward's eta vs lambda is in results/relea
 _add(
     _sec31(
         name="Rise",
+        # Newton: 1.12x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
+        solver="Newton",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=40,
@@ -509,6 +515,8 @@ _HOP_RISE = 0.025
 _add(
     _sec31(
         name="Hop",
+        # Newton: 1.18x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
+        solver="Newton",
         figure="Fig 3h-i",
         description="hopping: quick bend from flat to pi/6 + pi/6 with a high-friction (mu_2 = 1) 'claw'",
         pattern=BendPattern(theta_tail=_PI / 6, theta_head=_PI / 6, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),
@@ -637,6 +645,8 @@ _SLED_NOTES = (
 _add(
     _sec31(
         name="SledTurnLength",
+        # Newton: 1.2x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
+        solver="Newton",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=20,
@@ -667,6 +677,8 @@ _add(
 _add(
     _sec31(
         name="SledTurnLoad",
+        # Newton: 1.2x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
+        solver="Newton",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=20,

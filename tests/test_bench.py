@@ -35,6 +35,21 @@ def test_analysis_picks_cheapest_within_tolerance() -> None:
     assert math.isfinite(rows[0]["error_formula"])  # Slither has a paper formula
 
 
+def test_reference_setting_is_the_finest_solved_to_convergence() -> None:
+    """Slither caps CG at 10 iterations: its errors are measured against the finest grid setting solved by Newton."""
+    settings = bench.ladder("Slither")
+    ref = [s for s in settings if s.reference]
+    assert len(ref) == 1 and dict(ref[0].extra) == dict(bench.BENCH_MODES["Slither"].reference)
+    grid = [s for s in settings if not s.extra]
+    assert (ref[0].n_segments, ref[0].timestep) == max((s.n_segments, -s.timestep) for s in grid)[:1] + (
+        min(s.timestep for s in grid if s.n_segments == ref[0].n_segments),)
+    rows = [{"label": s.label, "value": 1.0, "real_time_factor": 1.0, "warnings": []} for s in settings]
+    rows[settings.index(ref[0])]["value"] = 1.1
+    res = bench.analyse("Slither", rows, settings)
+    assert res["finest"] == ref[0].label
+    assert rows[0]["error_finest"] == pytest.approx(0.1 / 1.1)
+
+
 def test_speed_error_end_to_end(tmp_path) -> None:
     res = bench.speed_error(["Crawl"], segments=(10,), timesteps=(0.001, 0.002), variants=False, cycles=1.5,
                             progress=False)
