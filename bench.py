@@ -111,7 +111,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         note="steady speed over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded); error = the larger of the errors at "
         "nu = -0.3 (the paper gait) and at nu = +0.3 (slithering against the wave, which N = 10 gets wrong)",
         probes=({}, {"poisson": 0.3}),
-        # the default caps CG at 10 iterations; the reference is the finest grid setting solved to convergence
+        # the default caps CG at 20 iterations; the reference is the finest grid setting solved to convergence
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
     ),
     "Crawl": BenchMode(

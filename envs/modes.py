@@ -126,7 +126,7 @@ class ModeSpec:
     solver (which put ~90 % on the outer edge).  2e-5 m is the order of the elastomer's own indentation under its
     weight, rho g h^2 / E = 2.7e-5 m at E = 1e6 Pa, and far below the Poisson offsets (0.375 mm at Tmax = 0.05,
     nu = 0.3), so a protruding edge still carries its segment alone.  nu = -0.3 hardly depends on it, nu = +0.3 by
-    15 %, nu = 0 strongly (0.031-0.077 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
+    8 %, nu = 0 strongly (0.031-0.096 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
     None = no roll hinge (rigid foot)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
@@ -156,7 +156,7 @@ class ModeSpec:
     """MuJoCo integrator: ``discrete`` (implicit in joint stiffness and actuator gains), ``implicitfast`` or
     ``Euler``."""
     solver: str = "CG"
-    """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: CG (at most 10 iterations) is
+    """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: CG (at most 20 iterations) is
     faster on Slither's edge contacts, Newton 1.1-1.4x faster than CG at 50 iterations on Crawl, Rise, Hop and the
     sleds with the same result (README "The model")."""
     solver_iterations: int = 50
@@ -357,12 +357,13 @@ _add(
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="yaw"),
         period=4.0,
         ramp_cycles=0.5,
-        # dt = 1 ms, at most 10 CG iterations: within 5 % of the finest on both the nu = -0.3 and nu = +0.3 speeds
-        # (results/speed_error/speed_error.md), ~11x real time.  dt = 2 ms is also within 5 % there (4.6 %) and
-        # 9 % faster, but misses the reference at T_max = 0.1 (0.080 c vs 0.102 c, tests/test_slither.py).
+        # dt = 1 ms, at most 20 CG iterations: the cheapest setting within 5 % (4.4 %) of the finest solved to
+        # convergence (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and nu = +0.3 speeds, ~7x real time
+        # (results/speed_error/speed_error.md).  10 iterations run at ~10x but are 6.9 % off (the cap leaves the
+        # edge contacts unconverged, worst at nu = +0.3); every dt = 2 ms row is 7-8 % off.
         timestep=0.001,
         frame_skip=20,
-        solver_iterations=10,
+        solver_iterations=20,
         episode_cycles=5.0,
         settle_cycles=1.0,
         checks=_slither_checks(),

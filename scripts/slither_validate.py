@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> str:
         [
             "# Slither: MuJoCo against the quasi-static reference (V / c along the mean heading)",
             "",
-            "Default: N = 20, dt = 1 ms, CG at most 10 iterations; converged: Newton, up to 20 iterations.  Two waves,",
+            "Default: N = 20, dt = 1 ms, CG at most 20 iterations; converged: Newton, up to 20 iterations.  Two waves,",
             "L = 2 m, h = d = 0.05 m, P = 4 s, mu = 0.3, 3 periods (1 settling).  Reference: `envs/reference.py`",
             "(both edges equally loaded at nu = 0).",
             "",

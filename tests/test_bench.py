@@ -36,7 +36,7 @@ def test_analysis_picks_cheapest_within_tolerance() -> None:
 
 
 def test_reference_setting_is_the_finest_solved_to_convergence() -> None:
-    """Slither caps CG at 10 iterations: its errors are measured against the finest grid setting solved by Newton."""
+    """Slither caps CG at 20 iterations: its errors are measured against the finest grid setting solved by Newton."""
     settings = bench.ladder("Slither")
     ref = [s for s in settings if s.reference]
     assert len(ref) == 1 and dict(ref[0].extra) == dict(bench.BENCH_MODES["Slither"].reference)

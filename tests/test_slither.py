@@ -30,7 +30,7 @@ def test_negative_poisson_moves_with_the_wave_positive_against_it():
 # max(15 %, 0.02 c), the criterion, over the nine cases.  At nu = 0 no edge protrudes: both edge spheres
 # of every segment touch, each foot's roll hinge shares the load between them, so the matching reference is the one
 # with both edges equally loaded (flat_contact="edges"); the centre-line reference is printed beside it.  Before the
-# roll hinge (rigid foot) the split was left to the solver and nu = 0 at Tmax = 0.2 missed (0.107 c against 0.041 c):
+# roll hinge (rigid foot) the split was left to the solver and nu = 0 at Tmax = 0.2 missed (0.123 c against 0.041 c):
 # scripts/slither_validate.py keeps that column.
 CASES = [(t, nu) for t in (0.05, 0.1, 0.2) for nu in (-0.3, 0.0, 0.3)]
 

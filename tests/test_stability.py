@@ -171,7 +171,7 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
             request.applymarker(pytest.mark.xfail(
                 strict=False,
                 reason=f"spec accepts timestep={dt:g} > contact_timeconst / 2 = {MODES[name].contact_timeconst / 2:g}: "
-                "MuJoCo silently raises the contact time constant to 2 dt; proposed: refuse it (README_bench.md)",
+                "MuJoCo silently raises the contact time constant to 2 dt; the spec refuses it (README, Stability)",
             ))
     env = BeamEnv(name, **over)
     play(env, MODES[name].period).assert_clean()
@@ -207,8 +207,10 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, to be removed with the fix (strict: a fix makes the test XPASS and fail)."""
 RANDOM_XFAIL_30S = dict(
-    reason="defaults: Slither BADQACC at 7.3-7.9 s (seeds 3, 0), Crawl as at 3 s; an activation filter of 20 ms "
-    "(Slither) / 50 ms (Crawl) passes all four (README_bench.md, Stability)",
+    reason="defaults: Crawl (seeds 0, 3) and SledTurnLength (seed 3) exceed the 1e3 velocity limit after 6-20 s of "
+    "bang-bang (truncated with a named warning): the discrete integrator pumps energy into the fast-whipping chain "
+    "(without gravity or contact too: 915 J in 10 s at dt = 0.5 ms vs 165 J under MuJoCo's implicit integrator, "
+    "41 J with a 100 ms activation time); README, Stability",
 )
 
 
