@@ -360,7 +360,8 @@ _add(
         # dt = 1 ms, at most 20 CG iterations: the cheapest setting within 5 % (4.4 %) of the finest solved to
         # convergence (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and nu = +0.3 speeds, ~7x real time
         # (results/speed_error/speed_error.md).  10 iterations run at ~10x but are 6.9 % off (the cap leaves the
-        # edge contacts unconverged, worst at nu = +0.3); every dt = 2 ms row is 7-8 % off.
+        # edge contacts unconverged, worst at nu = +0.3).  dt = 2 ms is within 5 % too (3.9 %, ~14x) but misses the
+        # reference at nu = 0, Tmax = 0.2 (0.074 c vs 0.041 c; 1 ms: 0.056 c), so it is not the default.
         timestep=0.001,
         frame_skip=20,
         solver_iterations=20,
