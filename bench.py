@@ -39,7 +39,7 @@ from typing import Any, Callable, Iterable, Sequence
 import mujoco
 import numpy as np
 
-from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.beam_env import _N_WARN, BeamEnv
 from beamloco.envs.gait import gait_targets, paper_gait
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
 from beamloco.envs.runner import run_paper_gait
@@ -569,7 +569,7 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
 def profile_step(env: BeamEnv, action: np.ndarray, n: int = 2000) -> dict[str, float]:
     """Microseconds per call of each Python part of ``BeamEnv.step`` at the env's current state (no physics step)."""
     d = env.data
-    n_warn, warn_list = env._n_warn, env._warn_list
+    warn_counts = env._warn_counts
 
     def checks() -> Any:  # the same operations as BeamEnv.step's
         a = np.asarray(action, dtype=np.float64)
@@ -578,7 +578,7 @@ def profile_step(env: BeamEnv, action: np.ndarray, n: int = 2000) -> dict[str, f
 
     def warning_check() -> bool:
         qvel = d.qvel
-        return d.warning.number[:n_warn].tolist() != warn_list or float(qvel @ qvel) > 1e6
+        return d.warning.number[:_N_WARN].tolist() != warn_counts or float(qvel @ qvel) > 1e6
 
     parts: dict[str, Callable[[], Any]] = {
         "action checks + clip": checks,

@@ -24,7 +24,8 @@ FATAL_WARNINGS = (
     mujoco.mjtWarning.mjWARN_INERTIA,
 )
 
-_FATAL_INDEX = np.array([int(w) for w in FATAL_WARNINGS])
+_N_WARN = max(int(w) for w in FATAL_WARNINGS) + 1
+"""``data.warning.number[:_N_WARN]`` covers every fatal warning: the step compares that slice as one list."""
 SPEED_LIMIT = 1.0e3
 """Largest norm of qvel (m/s and rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
@@ -113,14 +114,12 @@ class BeamEnv(gymnasium.Env):
         self._phase = 0.0
         self._com0 = np.zeros(3)
         self._heading0 = 0.0
-        self._warnings0 = np.zeros(len(FATAL_WARNINGS), dtype=int)
         self._ctrl_rate_scale = spec.period / self._act_limit
         # constants of the hot path (step / _get_obs)
         self._action_shape = self.action_space.shape
         self._edges = spec.contact == "edges"
         self._forward_weight = spec.forward_reward_weight / spec.control_dt
-        self._n_warn = int(_FATAL_INDEX.max()) + 1
-        self._warn_list: list[int] = []
+        self._warn_counts: list[int] = [0] * _N_WARN  # warning counters at the last check
         self._n_obs_joint = n_act
         self._obs = np.zeros(obs_dim)
         self._q_scale = 1.0 / (self._joint_ds * self._act_limit)
@@ -184,8 +183,8 @@ class BeamEnv(gymnasium.Env):
         mujoco.mj_forward(m, d)
         self._com0 = self.com().copy()
         self._heading0 = self.heading()
-        self._warnings0 = self._warning_counts()
-        return self._get_obs(), self._info()
+        self._warn_counts = self.data.warning.number[:_N_WARN].tolist()
+        return self._get_obs(), self._info(float(self.com()[0]))
 
     def step(self, action):
         # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each.
@@ -214,15 +213,11 @@ class BeamEnv(gymnasium.Env):
         warnings = None
         # new fatal MuJoCo warnings (MuJoCo catches non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the
         # state) or a runaway |qvel| beyond SPEED_LIMIT: one list compare and one dot product
-        if d.warning.number[: self._n_warn].tolist() != self._warn_list or float(qvel @ qvel) > SPEED_LIMIT**2:
+        if d.warning.number[:_N_WARN].tolist() != self._warn_counts or float(qvel @ qvel) > SPEED_LIMIT**2:
             warnings = self._new_warnings()
-        info = {
-            "time": d.time,
-            "x_com": x_com,
-            "displacement": x_com - self._com0[0],
-            "reward_forward": reward_forward,
-            "reward_ctrl": reward_ctrl,
-        }
+        info = self._info(x_com)
+        info["reward_forward"] = reward_forward
+        info["reward_ctrl"] = reward_ctrl
         obs = self._get_obs()
         if warnings:
             info["reward_forward"] = 0.0
@@ -265,20 +260,15 @@ class BeamEnv(gymnasium.Env):
         self.model.geom_pos[self._edge_l, 2] = self._edge_z0 - down_l
         self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
 
-    def _warning_counts(self) -> np.ndarray:
-        self._warn_list = self.data.warning.number[: self._n_warn].tolist()
-        return self.data.warning.number[_FATAL_INDEX].copy()
-
     def _new_warnings(self) -> list[str]:
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
         states: it raises BADQACC/BADQPOS/BADQVEL and resets the state), and a runaway velocity."""
-        counts = self.data.warning.number[_FATAL_INDEX]
+        counts = self.data.warning.number[:_N_WARN].tolist()
+        new = [w.name for w in FATAL_WARNINGS if counts[int(w)] > self._warn_counts[int(w)]]
         qvel = self.data.qvel
-        runaway = float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT  # |qvel| > limit: one dot product
-        new = [FATAL_WARNINGS[i].name for i in np.flatnonzero(counts > self._warnings0)]
-        if runaway:
+        if float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT:  # |qvel| > limit: one dot product
             new.append(f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged")
-        self._warnings0 = self._warning_counts()
+        self._warn_counts = counts
         return new
 
     def _get_obs(self) -> np.ndarray:
@@ -305,8 +295,8 @@ class BeamEnv(gymnasium.Env):
         )
         return o.copy()
 
-    def _info(self) -> dict:
-        return {"time": float(self.data.time), "x_com": float(self.com()[0]), "displacement": self.displacement()}
+    def _info(self, x_com: float) -> dict:
+        return {"time": self.data.time, "x_com": x_com, "displacement": x_com - float(self._com0[0])}
 
     # -------------------------------------------------------------------------------------------- measurements
     def com(self) -> np.ndarray:
