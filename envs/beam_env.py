@@ -152,6 +152,7 @@ class BeamEnv(gymnasium.Env):
             self._all_seg_body = np.concatenate([self._seg_body, body2])
             lay2 = layout(spec2)
             self._follow = _follower_map(spec, self.layout.joint_s_bar, lay2.joint_s_bar)
+            self._follow_limit = self._act_limit[n_drive:].copy()
             self._joint_ds[n_drive:] = lay2.ds
         self.ctrl_limit = self._act_limit[:n_drive].copy()
         """Limits (physical units) of the actuators the action drives: the first beam's; +-1 maps to these."""
@@ -231,8 +232,8 @@ class BeamEnv(gymnasium.Env):
         follows the first beam's command (``beam2_load``).  In ``action_mode="gait"`` this advances the gait phase."""
         ctrl = self._ctrl_from_action(action)
         if self._follow is not None:
-            lim = self._act_limit[ctrl.size :]
-            ctrl = np.concatenate([ctrl, np.clip(self._follow @ ctrl, -lim, lim)])
+            lim = self._follow_limit
+            ctrl = np.concatenate([ctrl, np.minimum(np.maximum(self._follow @ ctrl, -lim), lim)])
         return ctrl
 
     def _ctrl_from_action(self, action: np.ndarray) -> np.ndarray:
