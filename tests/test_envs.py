@@ -75,6 +75,7 @@ def test_bad_actions_raise(env_id):
         (dict(friction=-0.1), "friction"),
         (dict(young=-5.0), "young"),
         (dict(frame_skip=2.5), "frame_skip"),
+        (dict(foot_roll_sink=-1e-5), "foot_roll_sink"),
         (dict(not_a_field=1), "not_a_field"),
     ],
 )
