@@ -268,7 +268,10 @@ class BeamEnv(gymnasium.Env):
         new = [w.name for w in FATAL_WARNINGS if counts[int(w)] > self._warn_counts[int(w)]]
         qvel = self.data.qvel
         if float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT:  # |qvel| > limit: one dot product
-            new.append(f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged")
+            new.append(
+                f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged (bang-bang actions need a finer "
+                "timestep than the paper gait, e.g. timestep=0.00025 with contact_timeconst=0.002)"
+            )
         self._warn_counts = counts
         return new
 

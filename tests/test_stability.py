@@ -205,26 +205,34 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 # target reversals at E = 1e7 pumped energy through the ground contact (Crawl: BADQACC at 1.6 s or a silent blow-up
 # to 30 kJ; CurvedTurn: BADQACC within 6 ms).  Known failures of the defaults at 3 s go here (strict xfail).
 RANDOM_XFAIL: dict = {}
-"""Known failures of the defaults at 3 s, to be removed with the fix (strict: a fix makes the test XPASS and fail)."""
-RANDOM_XFAIL_30S = dict(
-    reason="defaults: Crawl (seeds 0, 3) and SledTurnLength (seed 3) exceed the 1e3 velocity limit after 6-20 s of "
-    "bang-bang (truncated with a named warning): the discrete integrator pumps energy into the fast-whipping chain "
-    "(without gravity or contact too: 915 J in 10 s at dt = 0.5 ms vs 165 J under MuJoCo's implicit integrator, "
-    "41 J with a 100 ms activation time); README, Stability",
+"""Known failures of the defaults at 3 s, (mode, seed) -> reason, to be removed with the fix (strict: a fix makes the
+test XPASS and fail)."""
+RANDOM_30S_FAILS = {
+    ("Crawl", 0), ("Crawl", 3), ("TurnOverLeft", 0), ("TurnOverLeft", 3), ("TurnOverRight", 0), ("TurnOverRight", 3),
+    ("SledTurnLength", 3),
+}
+"""Defaults that exceed the velocity limit within 30 s of bang-bang (truncated with the named warning).  It is the
+timestep, not the physics: at dt = 0.25 ms (contact time constant 2 ms) every one stays below ~240 J for 30 s
+(test_random_max_actions_30s_resolved); in free space the converged energy is ~160 J while the discrete integrator
+at dt = 2 ms reaches ~3 kJ.  The modes' defaults resolve their paper gaits, not 50 Hz bang-bang."""
+RANDOM_XFAIL_30S = (
+    "default dt too coarse for 30 s of bang-bang: exceeds the velocity limit (truncated, named warning); "
+    "passes at dt = 0.25 ms with a 2 ms contact time constant (README, Stability)"
 )
 
 
-def _random_params(seconds: float, strict: bool = True) -> list:
+def _random_params(seconds: float, known: dict) -> list:
+    """(mode, seed, seconds) for every mode and seeds 0 and 3; ``known[(mode, seed)]`` is a strict xfail reason."""
     out = []
     for name in MODE_NAMES:
         for seed in (0, 3):
-            known = RANDOM_XFAIL.get((name, seed)) if strict else RANDOM_XFAIL_30S
-            marks = [pytest.mark.xfail(strict=strict, reason=known["reason"])] if known else []
+            reason = known.get((name, seed))
+            marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
             out.append(pytest.param(name, seed, seconds, marks=marks, id=f"{name}-seed{seed}-{seconds:g}s"))
     return out
 
 
-@pytest.mark.parametrize("name, seed, seconds", _random_params(3.0))
+@pytest.mark.parametrize("name, seed, seconds", _random_params(3.0, RANDOM_XFAIL))
 def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
     """Every target +-1 at random, new each control step: the most energy an action sequence can inject.  The beam
     jumps and lands hard, so the penetration limit is half its thickness (its centre line stays above the ground);
@@ -234,10 +242,19 @@ def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, strict=False))
+@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, dict.fromkeys(RANDOM_30S_FAILS, RANDOM_XFAIL_30S)))
 def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
     env = BeamEnv(name)
     play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_FAILS))
+def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
+    """The defaults that fail 30 s of bang-bang pass it at dt = 0.25 ms (same control period) and the section 3.1
+    contact time constant of 2 ms (Crawl's 5 ms lets the violent landings sink 33 mm)."""
+    env = BeamEnv(name, timestep=0.00025, frame_skip=_frame_skip(name, 0.00025), contact_timeconst=0.002)
+    play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
 # ------------------------------------------------------------------------------------------------ N = 80 segments
