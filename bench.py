@@ -101,6 +101,16 @@ class BenchMode:
     A further probe's error is taken relative to ``max(|its finest value|, |the first probe's finest value|)``."""
 
 
+def _from_rest(metric: str, unit: str, note: str) -> BenchMode:
+    """An impulsive mode measured on one period from rest (no settling), on the event that defines it."""
+    return BenchMode(metric=metric, unit=unit, cycles=1.0, probes=({"settle_cycles": 0.0},), note=note)
+
+
+_APEX = (
+    "the first jump from rest: apex of the beam's lowest point (m) over one period; the landing and rebounds that "
+    "follow do not converge with resolution (see BENCH_MODES)"
+)
+
 BENCH_MODES: dict[str, BenchMode] = {
     "Slither": BenchMode(
         metric="speed",
@@ -120,6 +130,25 @@ BENCH_MODES: dict[str, BenchMode] = {
         formula=None,
         formula_label="no closed formula (the paper states eta ~ 0.2)",
         note="eta = distance per cycle / L over cycles 1-4 (1 cycle discarded)",
+    ),
+    # The impulsive modes are measured on the event that defines them, from rest (one period, nothing discarded):
+    # the jumps' apex, Hop's rise speed, SledRollOver's tilt.  Their multi-cycle outcomes chain landings, rebounds
+    # and slides, which depend on the contact resolution without converging on the ladder: one jump's landing
+    # displacement moved 0.28-0.40 m (JumpForward) and 0.60-0.77 m (JumpBackward) over N = 20-80, dt = 0.25-1 ms
+    # and contact time constants 1-4 ms, while the apex moved 0.41-0.46 m and 1.10-1.13 m.
+    "JumpForward": _from_rest("max_clearance", "m", _APEX),
+    "JumpBackward": _from_rest("max_clearance", "m", _APEX),
+    "Hop": _from_rest(
+        "max_rise_speed",
+        "m/s",
+        "the quick bend from rest: peak upward speed of the centre of mass over one period (at the default material "
+        "the beam does not leave the ground, so its displacement is ~1 mm of noise)",
+    ),
+    "SledRollOver": _from_rest(
+        "max_roll",
+        "rad",
+        "the quick loading from rest: largest roll of the sled (rad) over one period (at the default material it "
+        "tilts and falls back, so its final roll is ~1e-4 rad of noise)",
     ),
 }
 """Modes with their own benchmark choices; any other registered mode gets :class:`BenchMode` defaults."""

@@ -26,6 +26,8 @@ FATAL_WARNINGS = (
 
 _N_WARN = max(int(w) for w in FATAL_WARNINGS) + 1
 """``data.warning.number[:_N_WARN]`` covers every fatal warning: the step compares that slice as one list."""
+MAX_SUBSTEPS = 16
+"""Finest refinement of the physics step under fast motion (``ModeSpec.max_step_rotation``): timestep / 16."""
 SPEED_LIMIT = 1.0e3
 """Largest norm of qvel (m/s and rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
@@ -124,6 +126,10 @@ class BeamEnv(gymnasium.Env):
         self._obs = np.zeros(obs_dim)
         self._q_scale = 1.0 / (self._joint_ds * self._act_limit)
         self._qd_scale = self._ctrl_rate_scale / self._joint_ds
+        # step refinement under fast motion: |qvel|^2 above which the next env step subdivides the physics step
+        self._dt = spec.timestep
+        self._v2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
+        self._substeps = 1
 
     # ------------------------------------------------------------------------------------------------ model ids
     def _resolve_ids(self) -> None:
@@ -180,6 +186,8 @@ class BeamEnv(gymnasium.Env):
             d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
             d.qpos[self._root_qpos : self._root_qpos + 2] += self.np_random.uniform(-noise, noise, 2)
         self._phase = 0.0
+        self._substeps = 1
+        m.opt.timestep = self._dt
         self._update_contact_geometry()
         mujoco.mj_forward(m, d)
         self._com0 = self.com().copy()
@@ -205,7 +213,13 @@ class BeamEnv(gymnasium.Env):
         x_before = float(com[0])
         if self._edges:
             self._update_contact_geometry()
-        mujoco.mj_step(m, d, nstep=spec.frame_skip)
+        r = self._substeps
+        if r == 1:
+            mujoco.mj_step(m, d, nstep=spec.frame_skip)
+        else:  # fast motion: the same control period in r times finer physics steps
+            m.opt.timestep = self._dt / r
+            mujoco.mj_step(m, d, nstep=spec.frame_skip * r)
+            m.opt.timestep = self._dt
         x_com = float(com[0])
 
         reward_forward = self._forward_weight * (x_com - x_before)
@@ -214,11 +228,15 @@ class BeamEnv(gymnasium.Env):
         warnings = None
         # new fatal MuJoCo warnings (MuJoCo catches non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the
         # state) or a runaway |qvel| beyond SPEED_LIMIT: one list compare and one dot product
-        if d.warning.number[:_N_WARN].tolist() != self._warn_counts or float(qvel @ qvel) > SPEED_LIMIT**2:
+        v2 = float(qvel @ qvel)
+        if d.warning.number[:_N_WARN].tolist() != self._warn_counts or v2 > SPEED_LIMIT**2:
             warnings = self._new_warnings()
+        if v2 > self._v2_resolved or r != 1:
+            warnings = self._refine(v2, warnings)
         info = self._info(x_com)
         info["reward_forward"] = reward_forward
         info["reward_ctrl"] = reward_ctrl
+        info["substeps"] = r
         obs = self._get_obs()
         if warnings:
             info["reward_forward"] = 0.0
@@ -261,6 +279,25 @@ class BeamEnv(gymnasium.Env):
         self.model.geom_pos[self._edge_l, 2] = self._edge_z0 - down_l
         self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
 
+    def _refine(self, v2: float, warnings: list[str] | None) -> list[str] | None:
+        """Choose the next env step's refinement r (a power of two) so that ``|qvel| timestep / r`` stays within
+        ``max_step_rotation``; motion too fast even for ``timestep / MAX_SUBSTEPS`` ends the episode, named."""
+        need = math.sqrt(v2) * self._dt / self.mode.max_step_rotation
+        if need <= 1.0:
+            r = 1
+        elif need <= MAX_SUBSTEPS:
+            r = 1 << math.ceil(math.log2(need))
+        else:  # too fast (or non-finite)
+            r = MAX_SUBSTEPS
+            rot = math.sqrt(v2) * self._dt / r
+            warnings = warnings or [  # (a diverged state already has its warning)
+                f"motion too fast for the timestep: |qvel| = {math.sqrt(v2):.3g} turns {rot:.3g} rad per physics step "
+                f"even at timestep / {MAX_SUBSTEPS} (max_step_rotation = {self.mode.max_step_rotation:g} rad); "
+                "lower timestep"
+            ]
+        self._substeps = r
+        return warnings
+
     def _new_warnings(self) -> list[str]:
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
         states: it raises BADQACC/BADQPOS/BADQVEL and resets the state), and a runaway velocity."""
@@ -269,8 +306,8 @@ class BeamEnv(gymnasium.Env):
         qvel = self.data.qvel
         if float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT:  # |qvel| > limit: one dot product
             new.append(
-                f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged (bang-bang actions need a finer "
-                "timestep than the paper gait, e.g. timestep=0.00025 with contact_timeconst=0.002)"
+                f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged (lower timestep, or "
+                "max_step_rotation if it was raised)"
             )
         self._warn_counts = counts
         return new

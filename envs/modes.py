@@ -161,6 +161,18 @@ class ModeSpec:
     sleds with the same result (README "The model")."""
     solver_iterations: int = 50
     """Maximum constraint-solver iterations per step."""
+    max_step_rotation: float = 0.025
+    """Largest rotation (rad) per physics step that ``timestep`` is trusted with, measured as ``|qvel| dt`` after
+    each environment step (|qvel| bounds the segments' angular speeds to ~20 % under whipping).  Beyond it the next
+    environment step runs at ``timestep / r`` (r = 2, 4, ... up to :data:`~beamloco.envs.beam_env.MAX_SUBSTEPS`;
+    same control period; ``info["substeps"]`` = r), back to ``timestep`` once the motion calms down; motion too fast
+    even for the finest ends the episode with a named warning.  Why: the integrators treat the Coriolis and
+    centripetal forces of the jointed chain explicitly, which pumps energy into a fast-whipping beam: under bang-bang
+    random actions a beam at 0.5-2 ms steps spun up in free flight to 6-36 kJ, while the converged motion (0.25 ms)
+    stays below 240 J at |qvel| <= 300 rad/s.  0.05 rad lagged the onset of whipping by one environment step too many
+    (Crawl still reached 6 kJ); at 0.025 every mode but Crawl runs 30 s of bang-bang clean (tests/test_stability.py).
+    Of the paper gaits only the jumps' landings refine (3 and 15 of 1200 environment steps, JumpForward and
+    JumpBackward).  ``math.inf`` disables refinement."""
 
     # --- episode, task, expectation ------------------------------------------------------------------------------
     episode_cycles: float = 10.0
@@ -187,7 +199,9 @@ class ModeSpec:
             value = getattr(self, name)
             if value is None:
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            unbounded = hi == math.inf and value == math.inf  # an open-ended range accepts +inf ("off")
+            number = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if not number or not (math.isfinite(value) or unbounded):
                 raise ValueError(f"{name}={value!r} must be a finite number")
             ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
             if not ok:
@@ -275,6 +289,7 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "timestep": (1e-5, 0.01, False, False),
     "frame_skip": (1, 10000, False, False),
     "solver_iterations": (1, 10000, False, False),
+    "max_step_rotation": (0.0, math.inf, True, False),
     "episode_cycles": (0.0, 10000.0, True, False),
     "settle_cycles": (0.0, 10000.0, False, False),
     "init_height": (0.0, 10.0, False, False),
@@ -322,6 +337,9 @@ _add(
         # bending), P <= 2 s crawls with eta 0.11-0.21 (scripts/sweep_crawl_period.py, results/crawl_period.md).
         period=2.0,
         timestep=0.002,
+        # the stiffest contact a 2 ms step resolves (2 dt): violent landings (bang-bang actions, ~10 m/s) sank 38 mm
+        # at the former 5 ms, 20 mm at 4 ms; eta 0.1426 -> 0.1432
+        contact_timeconst=0.004,
         # 20 ms control period; 40 ms would lift env/raw above 0.95 (eta -1.5 %) but let bang-bang random actions
         # blow the beam up (tests/test_stability.py), so the overhead stays at ~0.92-0.94 (results/overhead.md)
         frame_skip=10,
@@ -379,16 +397,19 @@ _add(
 # of their coefficients, 0.4) with the Crawl material (E = 1e7 Pa, rho = 1100 kg/m^3, damping time 0.01 s) and two
 # numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_modes31.py and
 # scripts/sweep_release.py print the sensitivities quoted here and in each mode's notes):
-# * N = 40 segments: Rise's eta is 0.40 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently
-#   from the curled arc), JumpBackward's 0.58 / 0.70 / 0.76; the turning modes agree within 5 % at N = 20-80.
+# * N = 40 segments (dt = 0.5 ms) unless the speed-error ladder shows a mode converged at less (the mode says so):
+#   Rise's eta is 0.40 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently from the curled
+#   arc); the turning modes agree within 5 % at N = 20-80; the impulsive modes' defining events (a jump's apex, a
+#   quick bend's rise speed, the sled's tilt) within 1-5 % at N = 20-40, dt = 1 ms, while their multi-cycle
+#   landings do not converge (JumpBackward's eta 0.58 / 0.70 / 0.76 at N = 20 / 40 / 80).
 # * contact time constant 2 ms (Crawl: 5 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
 #   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms, eta 0.72 / 0.70 / 0.62 backward and 0.31 at all
 #   three forward; dt = 0.5 ms resolves 2 ms in 4 steps.
 # Half angles theta_tail / theta_head are the paper's theta_L-max / theta_R-max (tail = left end, head = right end).
 
 _SEC31_MATERIAL = (
-    "Material as Crawl (E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s; the paper gives none); N = 40, contact time "
-    "constant 2 ms (convergence and landing penetration, see envs/modes.py)."
+    "Material as Crawl (E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s; the paper gives none); contact time constant "
+    "2 ms (landing penetration); N and dt by convergence (see envs/modes.py)."
 )
 
 
@@ -428,7 +449,7 @@ _add(
         name="Rise",
         # Newton: 1.12x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
         solver="Newton",
-        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=40,
         timestep=0.001,
@@ -466,6 +487,11 @@ def _jump_pattern(theta_tail: float, theta_head: float) -> BendPattern:
 _add(
     _sec31(
         name="JumpForward",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the first jump's apex
+        # (results/speed_error_sec31/speed_error.md); CG at 10 iterations gives the same apex to 0.05 %
+        solver_iterations=10,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 3d-e",
         description="jumping forward: bend to 7pi/6 (left) and pi/2 (right), then release the curvature quickly",
         pattern=_jump_pattern(7 * _PI / 6, _PI / 2),
@@ -480,9 +506,9 @@ _add(
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
-        " 0.47 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.31, NOT the paper's ~2: the curled"
+        " 0.46 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.34, NOT the paper's ~2: the curled"
         " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
-        " 0.17, 1.99 m/s).  eta stays 0.17-0.52 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
+        " 0.20, 1.99 m/s).  eta stays 0.17-0.52 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
         " 0.025-0.1 L; a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
         " (results/release_sweep.md).",
     )
@@ -491,6 +517,11 @@ _add(
 _add(
     _sec31(
         name="JumpBackward",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the first jump's apex
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 3f-g",
         description="jumping backward: the mirror of JumpForward (pi/2 left, 7pi/6 right), friction unchanged",
         pattern=_jump_pattern(_PI / 2, 7 * _PI / 6),
@@ -503,8 +534,9 @@ _add(
         ),
         paper_result="jumps off the ground and lands backward despite mu_1 < mu_2",
         notes=_SEC31_MATERIAL
-        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.70 per cycle, 1.1 m high,"
-        " take-off vx, vz = -1.43, 3.71 m/s: the curled right half pushes off on the mu_2 = 0.4 head, and the beam"
+        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.61 per cycle (0.70 at N = 40:"
+        " the landings do not converge), 1.12 m high, take-off vx, vz = -1.31, 3.84 m/s: the curled right half pushes"
+        " off on the mu_2 = 0.4 head, and the beam"
         " somersaults once in the air (flip 2 pi), the flipping the paper avoids forward with theta_R = pi / 2."
         "  Backward at every lambda tried (1.25-100 / s; eta 0.05-0.80, not monotonic), one somersault per jump"
         " for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
@@ -519,6 +551,11 @@ _add(
         name="Hop",
         # Newton: 1.18x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
         solver="Newton",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the quick bend's peak rise speed
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 3h-i",
         description="hopping: quick bend from flat to pi/6 + pi/6 with a high-friction (mu_2 = 1) 'claw'",
         pattern=BendPattern(theta_tail=_PI / 6, theta_head=_PI / 6, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),
@@ -536,10 +573,10 @@ _add(
         notes=_SEC31_MATERIAL
         + " mu_2 = 1.0 is the paper's mu_2 (all but the mu_1 = 0.05 tail end; the bent arch touches only at its ends,"
         " so it is the right end's 'claw').  Quick bend over 0.05 s (_HOP_RISE), hold, slow unbending over P / 2."
-        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.47 m/s upward and 0.17 m/s forward, but the beam"
+        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.47 m/s upward and 0.15 m/s forward, but the beam"
         " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
-        " centre of mass never decelerates faster than g.  It hops from E ~ 2e7 Pa: 22 / 50 / 77 mm clear and"
-        " 0.08 / 0.11 / 0.15 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.49, 0.83 m/s at 3e7)"
+        " centre of mass never decelerates faster than g.  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
+        " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
         " -- where Rise's eta is 0.44 / 0.43 / 0.52 (results/modes31_sensitivity.md).",
     )
 )
@@ -547,7 +584,7 @@ _add(
 _add(
     _sec31(
         name="TurnOverLeft",
-        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=20,
         timestep=0.001,
@@ -571,7 +608,7 @@ _add(
 _add(
     _sec31(
         name="TurnOverRight",
-        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=20,
         timestep=0.001,
@@ -593,8 +630,12 @@ _add(
 _add(
     _sec31(
         name="CurvedTurn",
-        # N = 40, dt = 0.5 ms: N = 20, dt = 1 ms is within 5 % of the finest on the turn rate
-        # (results/speed_error_sec31/speed_error.md) but diverges under bang-bang random actions (stability suite)
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md); it diverged under bang-bang random actions before the step
+        # refinement (ModeSpec.max_step_rotation), and passes the stability suite with it
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 5a-b",
         description="turning of a beam with in-plane (horizontal) initial curvature under out-of-plane bending",
         rest_curvature_yaw=1.0,
@@ -618,7 +659,7 @@ _add(
         notes=_SEC31_MATERIAL
         + " Pre-curvature (paper: none given): rest_curvature_yaw = 1 /m, an arc of 1 rad (57 deg), clearly curved;"
         " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
-        " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 96 deg in the 20-cycle episode), turning"
+        " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 95 deg in the 20-cycle episode), turning"
         " radius 0.52 m; N = 20 / 40 / 80: 4.92 / 4.82 / 4.75 deg per cycle (joint axes at the segments' mid"
         " orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
         " and turns < 0.25 deg per cycle the other way; above it the arch, its middle outside the line between its"
@@ -649,7 +690,7 @@ _add(
         name="SledTurnLength",
         # Newton: 1.2x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
         solver="Newton",
-        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
         # (results/speed_error_sec31/speed_error.md)
         n_segments=20,
         timestep=0.001,
@@ -669,8 +710,8 @@ _add(
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
         + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
-        "  Measured: turns clockwise toward the short beam, 11.7 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.8)"
-        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 29 deg; 11.0 / 9.9 deg per cycle with a 0.25 /"
+        "  Measured: turns clockwise toward the short beam, 11.5 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.8)"
+        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 28 deg; 11.0 / 9.9 deg per cycle with a 0.25 /"
         " 0.75 m short beam.",
         **_SLED,
     )
@@ -681,11 +722,12 @@ _add(
         name="SledTurnLoad",
         # Newton: 1.2x faster than CG at 50 iterations, same key metric to 3 digits (it converges in a few iterations)
         solver="Newton",
-        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.5 ms) on the key metric
-        # (results/speed_error_sec31/speed_error.md)
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
+        # (results/speed_error_sec31/speed_error.md): the turn rate converges slowly in dt (N = 20: -0.096 / -0.107 /
+        # -0.111 / -0.112 rad per cycle at dt = 1 / 0.5 / 0.25 / 0.125 ms; N = 80 at 0.125 ms: -0.116)
         n_segments=20,
-        timestep=0.0005,
-        frame_skip=20,
+        timestep=0.00025,
+        frame_skip=40,
         figure="Fig 5e-f",
         description="sled of two equal beams bent to theta_Upper = pi and theta_Lower = 2pi/3: turns",
         pattern=crawl_bend(_PI, height=_H, length=1.0),
@@ -701,7 +743,7 @@ _add(
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
         + "  Measured: turns clockwise toward the less loaded beam, 6.4 deg per cycle (90 deg in 14 cycles; CurvedTurn:"
-        " 4.8) -- faster in time, but on a 0.62 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
+        " 4.8) -- faster in time, but on a 0.61 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
         " tilts up to 21 deg.  Equal loading (beam2_load = 1) goes straight.",
         **_SLED,
     )
@@ -710,6 +752,11 @@ _add(
 _add(
     _sec31(
         name="SledRollOver",
+        # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the largest roll of the quick loading
+        # (results/speed_error_sec31/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=10,
         figure="Fig 5g-h",
         description="sled of two equal beams, the upper one bent quickly to 2pi/3, the lower one not: rolls over",
         pattern=BendPattern(theta_tail=_PI / 3, theta_head=_PI / 3, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),

@@ -89,3 +89,14 @@ def test_env_overhead_and_batch_on_tiny_runs() -> None:
 def test_unknown_mode_is_refused() -> None:
     with pytest.raises(ValueError, match="unknown mode"):
         bench.speed_error(["NoSuchMode"], progress=False)
+
+
+def test_jump_is_measured_on_its_first_apex_from_rest() -> None:
+    """The impulsive modes' key metric is the event that converges (the first jump's apex from rest), not the
+    multi-cycle landings: JumpBackward's apex agrees within 2 % between N = 20, dt = 1 ms and N = 40, dt = 0.5 ms
+    (the ladder: 1.10-1.13 m over N = 20-80, dt = 0.25-1 ms)."""
+    bm = bench.bench_mode("JumpBackward")
+    assert bm.metric == "max_clearance" and bench.run_cycles("JumpBackward") == 1.0
+    coarse = bench.measure("JumpBackward", bench.Setting(20, 0.001, 10))
+    fine = bench.measure("JumpBackward", bench.Setting(40, 0.0005, 20))
+    assert 1.0 < fine["value"] < 1.25 and coarse["value"] == pytest.approx(fine["value"], rel=0.02)

@@ -148,7 +148,7 @@ def test_runaway_velocity_truncates_with_named_warning():
     """A diverging solution that MuJoCo's own 1e10 check misses still ends the episode, with a clear reason."""
     env = gymnasium.make("beamloco/Crawl-v0", solver="CG")  # Newton lets MuJoCo catch this one itself (BADQACC)
     env.reset(seed=0)
-    env.unwrapped.data.qvel[0] = 5e3  # m/s: far beyond anything physical here
+    env.unwrapped.data.qvel[2] = 5e3  # m/s upward: far beyond anything physical here
     obs, reward, terminated, truncated, info = env.step(np.zeros(env.action_space.shape))
     assert truncated and not terminated
     assert any("velocity above" in w for w in info["physics_warning"])

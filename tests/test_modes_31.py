@@ -174,8 +174,9 @@ def test_sled_structure_and_follower_loading() -> None:
     np.testing.assert_allclose(c2, 2.0 * c1[0], rtol=1e-12)  # uniform command, L1 / L2 = 2
     env = BeamEnv("SledRollOver")
     env.reset(seed=0)
-    env.step(np.full(39, 0.5, dtype=np.float32))
-    assert np.all(env.data.ctrl[39:] == 0.0)  # beam2_load = 0: the lower beam is passive
+    n = env.mode.n_segments
+    env.step(np.full(n - 1, 0.5, dtype=np.float32))
+    assert np.all(env.data.ctrl[n - 1 :] == 0.0)  # beam2_load = 0: the lower beam is passive
 
 
 # ------------------------------------------------------------------------------------------ Fig 3: rising

@@ -207,18 +207,11 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, (mode, seed) -> reason, to be removed with the fix (strict: a fix makes the
 test XPASS and fail)."""
-RANDOM_30S_FAILS = {
-    ("Crawl", 0), ("Crawl", 3), ("TurnOverLeft", 0), ("TurnOverLeft", 3), ("TurnOverRight", 0), ("TurnOverRight", 3),
-    ("SledTurnLength", 3),
-}
-"""Defaults that exceed the velocity limit within 30 s of bang-bang (truncated with the named warning).  It is the
-timestep, not the physics: at dt = 0.25 ms (contact time constant 2 ms) every one stays below ~240 J for 30 s
-(test_random_max_actions_30s_resolved); in free space the converged energy is ~160 J while the discrete integrator
-at dt = 2 ms reaches ~3 kJ.  The modes' defaults resolve their paper gaits, not 50 Hz bang-bang."""
-RANDOM_XFAIL_30S = (
-    "default dt too coarse for 30 s of bang-bang: exceeds the velocity limit (truncated, named warning); "
-    "passes at dt = 0.25 ms with a 2 ms contact time constant (README, Stability)"
-)
+RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3)}
+"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS (Crawl: 2 ms / 16 = 0.125 ms; |qvel| ~ 210
+rad/s after 5-10 s): the env ends the episode with the named "motion too fast" warning, its energy still within the
+bound.  Every other mode refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; Crawl does at
+timestep 1 ms with a 2 ms contact time constant (test_random_max_actions_30s_resolved)."""
 
 
 def _random_params(seconds: float, known: dict) -> list:
@@ -242,19 +235,53 @@ def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, dict.fromkeys(RANDOM_30S_FAILS, RANDOM_XFAIL_30S)))
+@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, {}))
 def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
+    """30 s of bang-bang at the defaults: clean, or (RANDOM_30S_TRUNCATES) ended with the named warning while the
+    energy is still physical -- never garbage."""
     env = BeamEnv(name)
-    play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+    out = play(env, seconds, policy="random", seed=seed)
+    if (name, seed) in RANDOM_30S_TRUNCATES:
+        assert out.truncated and any("motion too fast for the timestep" in w for w in out.warnings), out.warnings
+        assert out.finite and out.ke_max <= out.energy_bound, (out.ke_max, out.energy_bound)
+    else:
+        out.assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_FAILS))
+@pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_TRUNCATES))
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
-    """The defaults that fail 30 s of bang-bang pass it at dt = 0.25 ms (same control period) and the section 3.1
-    contact time constant of 2 ms (Crawl's 5 ms lets the violent landings sink 33 mm)."""
-    env = BeamEnv(name, timestep=0.00025, frame_skip=_frame_skip(name, 0.00025), contact_timeconst=0.002)
+    """What the truncation's warning asks for: a lower timestep (1 ms, so that / 16 resolves the whipping) and the
+    section 3.1 contact time constant of 2 ms (Crawl's 5 ms lets the violent landings sink 38 mm)."""
+    env = BeamEnv(name, timestep=0.001, frame_skip=_frame_skip(name, 0.001), contact_timeconst=0.002)
     play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+
+
+def test_fast_motion_refines_the_step_and_calms_back() -> None:
+    """Bang-bang whipping subdivides the physics step (info["substeps"] > 1, a power of two, same control period)
+    and the paper gait of the same mode never does; refinement is deterministic and can be switched off."""
+    def substeps(env: BeamEnv, policy: str, seconds: float, seed: int = 0) -> tuple[list[int], np.ndarray]:
+        obs, _ = env.reset(seed=seed)
+        gait, rng, used = paper_gait(env), np.random.default_rng(seed), []
+        for _ in range(int(round(seconds / env.mode.control_dt))):
+            a = gait(obs) if policy == "gait" else rng.choice([-1.0, 1.0], env.action_space.shape).astype(np.float32)
+            obs, _, _, truncated, info = env.step(a)
+            assert not truncated and env.model.opt.timestep == env.mode.timestep
+            used.append(info["substeps"])
+        return used, obs
+
+    env = BeamEnv("TurnOverLeft")
+    used, obs = substeps(env, "random", 1.0)
+    assert max(used) >= 4 and set(used) <= {1, 2, 4, 8, 16}
+    assert substeps(env, "random", 1.0)[1] == pytest.approx(obs, abs=0.0)  # same seed, same trajectory
+    assert set(substeps(env, "gait", MODES["TurnOverLeft"].period)[0]) == {1}
+    assert set(substeps(BeamEnv("TurnOverLeft", max_step_rotation=math.inf), "random", 1.0)[0]) == {1}
+
+
+@pytest.mark.parametrize("value", [0.0, -0.1, math.nan])
+def test_bad_max_step_rotation_is_refused(value: float) -> None:
+    with pytest.raises(ValueError, match="max_step_rotation"):
+        BeamEnv("Crawl", max_step_rotation=value)
 
 
 # ------------------------------------------------------------------------------------------------ N = 80 segments
