@@ -39,7 +39,7 @@ from typing import Any, Callable, Iterable, Sequence
 import mujoco
 import numpy as np
 
-from beamloco.envs.beam_env import _N_WARN, BeamEnv
+from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import gait_targets, paper_gait
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
 from beamloco.envs.runner import run_paper_gait
@@ -528,9 +528,9 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
     """``BeamEnv.step`` (and through ``gymnasium.make``) against raw ``mj_step(nstep=frame_skip)`` on the same model.
 
     The actions of one paper-gait episode are recorded, then replayed by the env and, as raw MuJoCo, by writing the same
-    controls and Poisson edge positions (``geom_pos``) and calling ``mj_step`` from the same initial state, so both
-    integrate the same trajectory.  Best of ``repeats``, interleaved.  ``ratio`` is
-    raw time / env time (1 = no overhead).
+    controls and Poisson edge positions (``geom_pos``) and calling ``mj_step`` from the same initial state with the
+    same step refinement (``info["substeps"]``: the jumps' landings), so both integrate the same trajectory.  Best of
+    ``repeats``, interleaved.  ``ratio`` is raw time / env time (1 = no overhead).
     """
     import gymnasium
 
@@ -538,14 +538,15 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
     spec = env.mode
     policy = paper_gait(env)
     obs, _ = env.reset(seed=0)
-    actions, ctrls, geoms = [], [], []
+    actions, ctrls, geoms, substeps = [], [], [], []
     m, d = env.model, env.data
     for _ in range(steps):
         a = policy(obs)
         actions.append(a)
-        obs, *_ = env.step(a)
+        obs, _, _, _, info = env.step(a)
         ctrls.append(d.ctrl.copy())
         geoms.append(m.geom_pos.copy())  # the Poisson edge heights the step used: raw replays them too
+        substeps.append(info["substeps"])
 
     def run_env(e: Any) -> float:
         e.reset(seed=0)
@@ -565,10 +566,15 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
         m.geom_pos[:] = geom0
         mujoco.mj_forward(m, d)
         t0 = _clock()
-        for c, g in zip(ctrls, geoms):
+        for c, g, r in zip(ctrls, geoms, substeps):
             d.ctrl[:] = c
             m.geom_pos[:] = g
-            mujoco.mj_step(m, d, nstep=spec.frame_skip)
+            if r == 1:
+                mujoco.mj_step(m, d, nstep=spec.frame_skip)
+            else:
+                m.opt.timestep = spec.timestep / r
+                mujoco.mj_step(m, d, nstep=spec.frame_skip * r)
+                m.opt.timestep = spec.timestep
         return _clock() - t0
 
     wrapped = gymnasium.make(spec.env_id, **overrides)
@@ -586,6 +592,7 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
         "timestep": spec.timestep,
         "frame_skip": spec.frame_skip,
         "steps": steps,
+        "refined_steps": sum(r > 1 for r in substeps),
         "raw_us_per_step": 1e6 * t_raw / steps,
         "env_us_per_step": 1e6 * t_env / steps,
         "gym_us_per_step": 1e6 * t_gym / steps,
@@ -597,21 +604,17 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
 
 def profile_step(env: BeamEnv, action: np.ndarray, n: int = 2000) -> dict[str, float]:
     """Microseconds per call of each Python part of ``BeamEnv.step`` at the env's current state (no physics step)."""
-    d = env.data
     warn_counts = env._warn_counts
+    clipped = env._checked_action(action).copy()
 
-    def checks() -> Any:  # the same operations as BeamEnv.step's
-        a = np.asarray(action, dtype=np.float64)
-        math.isfinite(float(a @ a))
-        return np.minimum(np.maximum(a, -1.0), 1.0)
-
-    def warning_check() -> bool:
-        qvel = d.qvel
-        return d.warning.number[:_N_WARN].tolist() != warn_counts or float(qvel @ qvel) > 1e6
+    def warning_check() -> bool:  # the same operations as BeamEnv.step's
+        qvel = env._v_qvel
+        v2 = float(qvel @ qvel)
+        return env._v_warn.tolist() != warn_counts or v2 > env._speed_limit2 or v2 > env._v2_resolved
 
     parts: dict[str, Callable[[], Any]] = {
-        "action checks + clip": checks,
-        "ctrl from action": lambda: env.actuator_controls(np.asarray(action, dtype=np.float64)),
+        "action checks + clip": lambda: env._checked_action(action),
+        "ctrl from action": lambda: env._write_ctrl(clipped),
         "Poisson edge update": env._update_contact_geometry,
         "warning check": warning_check,
         "observation": env._get_obs,

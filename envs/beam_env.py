@@ -33,6 +33,13 @@ SPEED_LIMIT = 1.0e3
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
 
 
+def _contiguous_view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
+    """``array[index]`` as a view when the indices are consecutive (one chain), else None (a sled: index it)."""
+    if index.size and np.all(np.diff(index) == 1):
+        return array[int(index[0]) : int(index[-1]) + 1]
+    return None
+
+
 class BeamEnv(gymnasium.Env):
     """A soft elastic beam (chain of N rigid segments) driven by surface-strain patterns, for one paper mode.
 
@@ -126,6 +133,24 @@ class BeamEnv(gymnasium.Env):
         self._obs = np.zeros(obs_dim)
         self._q_scale = 1.0 / (self._joint_ds * self._act_limit)
         self._qd_scale = self._ctrl_rate_scale / self._joint_ds
+        # views into MjData (they stay valid: MjData never reallocates) and buffers, so that the hot path makes no
+        # property lookups and no temporaries
+        d = self.data
+        self._v_qvel, self._v_ctrl, self._v_xpos, self._v_xmat = d.qvel, d.ctrl, d.xpos, d.xmat
+        self._v_warn = d.warning.number[:_N_WARN]
+        self._v_com = d.subtree_com[self._root_body]
+        self._v_linvel = d.subtree_linvel[self._root_body]
+        self._v_tilt = d.xmat[self._root_body, 6:9]  # world z in the tail frame (third row of its xmat)
+        self._v_qj = _contiguous_view(d.qpos, self._joint_qpos)
+        self._v_qdj = _contiguous_view(d.qvel, self._joint_dof)
+        self._yaw_dof = self._root_dof + 5
+        self._action = np.zeros(self.action_space.shape)
+        # curvature actions write MuJoCo's ctrl in place: the first beam's block, then a sled's follower block
+        self._direct_ctrl = action_mode == "curvature"
+        n_drive = self.ctrl_limit.size
+        self._v_ctrl1, self._v_ctrl2 = d.ctrl[:n_drive], d.ctrl[n_drive:]
+        self._speed_limit2 = SPEED_LIMIT * SPEED_LIMIT
+        self._phase_rate = 2.0 * math.pi / spec.period
         # step refinement under fast motion: |qvel|^2 above which the next env step subdivides the physics step
         self._dt = spec.timestep
         self._v2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
@@ -191,25 +216,18 @@ class BeamEnv(gymnasium.Env):
         self._update_contact_geometry()
         mujoco.mj_forward(m, d)
         self._com0 = self.com().copy()
+        self._x0 = float(self._com0[0])
         self._heading0 = self.heading()
         self._warn_counts = self.data.warning.number[:_N_WARN].tolist()
         return self._get_obs(), self._info(float(self.com()[0]))
 
     def step(self, action):
-        # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each.
-        action = np.asarray(action, dtype=np.float64)
-        if action.shape != self._action_shape:
-            raise ValueError(f"action has shape {action.shape}, expected {self._action_shape}")
-        if not math.isfinite(float(action @ action)):  # NaN or inf anywhere (or |a| > 1e154, checked below)
-            bad = np.flatnonzero(~np.isfinite(action))
-            if bad.size:
-                raise ValueError(
-                    f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}"
-                )
-        action = np.minimum(np.maximum(action, -1.0), 1.0)
+        # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each,
+        # MjData is read through views cached at construction, and the action is clipped into a buffer.
+        a = self._checked_action(action)
+        self._write_ctrl(a)
         m, d, spec = self.model, self.data, self.mode
-        d.ctrl[:] = self.actuator_controls(action)
-        com = d.subtree_com[self._root_body]
+        com = self._v_com
         x_before = float(com[0])
         if self._edges:
             self._update_contact_geometry()
@@ -223,20 +241,24 @@ class BeamEnv(gymnasium.Env):
         x_com = float(com[0])
 
         reward_forward = self._forward_weight * (x_com - x_before)
-        reward_ctrl = -spec.ctrl_cost_weight * float(action @ action)
-        qvel = d.qvel
+        reward_ctrl = -spec.ctrl_cost_weight * float(a @ a)
+        qvel = self._v_qvel
         warnings = None
         # new fatal MuJoCo warnings (MuJoCo catches non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the
         # state) or a runaway |qvel| beyond SPEED_LIMIT: one list compare and one dot product
         v2 = float(qvel @ qvel)
-        if d.warning.number[:_N_WARN].tolist() != self._warn_counts or v2 > SPEED_LIMIT**2:
+        if self._v_warn.tolist() != self._warn_counts or v2 > self._speed_limit2:
             warnings = self._new_warnings()
         if v2 > self._v2_resolved or r != 1:
             warnings = self._refine(v2, warnings)
-        info = self._info(x_com)
-        info["reward_forward"] = reward_forward
-        info["reward_ctrl"] = reward_ctrl
-        info["substeps"] = r
+        info = {
+            "time": d.time,
+            "x_com": x_com,
+            "displacement": x_com - self._x0,
+            "reward_forward": reward_forward,
+            "reward_ctrl": reward_ctrl,
+            "substeps": r,
+        }
         obs = self._get_obs()
         if warnings:
             info["reward_forward"] = 0.0
@@ -244,6 +266,31 @@ class BeamEnv(gymnasium.Env):
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
             return obs, reward_ctrl, False, True, info
         return obs, reward_forward + reward_ctrl, False, False, info
+
+    def _checked_action(self, action: Any) -> np.ndarray:
+        """``action`` validated (shape, finite) and clipped to [-1, 1], in the env's buffer."""
+        action = np.asarray(action)
+        if action.shape != self._action_shape:
+            raise ValueError(f"action has shape {action.shape}, expected {self._action_shape}")
+        if not math.isfinite(float(action @ action)):  # NaN or inf anywhere (or |a| > 1e19 in float32, clipped)
+            bad = np.flatnonzero(~np.isfinite(action))
+            if bad.size:
+                raise ValueError(
+                    f"action contains non-finite values at indices {bad.tolist()}: {action[bad].tolist()}"
+                )
+        a = self._action
+        return np.minimum(np.maximum(action, -1.0, out=a), 1.0, out=a)
+
+    def _write_ctrl(self, a: np.ndarray) -> None:
+        """MuJoCo ``ctrl`` for the clipped action ``a``; curvature actions are written in place."""
+        if self._direct_ctrl:
+            np.multiply(a, self.ctrl_limit, out=self._v_ctrl1)
+            if self._follow is not None:  # the sled's second beam follows, clipped to its own limits
+                c2, lim = self._v_ctrl2, self._follow_limit
+                np.matmul(self._follow, self._v_ctrl1, out=c2)
+                np.minimum(np.maximum(c2, -lim, out=c2), lim, out=c2)
+        else:
+            self._v_ctrl[:] = self.actuator_controls(a)
 
     def actuator_controls(self, action: np.ndarray) -> np.ndarray:
         """MuJoCo ``ctrl`` (physical units, every actuator) for a valid, clipped ``action``; a sled's second beam
@@ -314,20 +361,21 @@ class BeamEnv(gymnasium.Env):
 
     def _get_obs(self) -> np.ndarray:
         d, k, o = self.data, self._n_obs_joint, self._obs
-        np.multiply(d.qpos[self._joint_qpos], self._q_scale, out=o[:k])
-        np.multiply(d.qvel[self._joint_dof], self._qd_scale, out=o[k : 2 * k])
+        qj, qdj = self._v_qj, self._v_qdj
+        np.multiply(d.qpos[self._joint_qpos] if qj is None else qj, self._q_scale, out=o[:k])
+        np.multiply(d.qvel[self._joint_dof] if qdj is None else qdj, self._qd_scale, out=o[k : 2 * k])
         mujoco.mj_subtreeVel(self.model, d)
-        vx, vy, vz = d.subtree_linvel[self._root_body].tolist()
+        vx, vy, vz = self._v_linvel.tolist()
         heading = self.heading()
         c, s = math.cos(heading), math.sin(heading)
-        phase = 2.0 * math.pi * d.time / self.mode.period
-        gx, gy, gz = d.xmat[self._root_body, 6:9].tolist()  # world z in the tail frame (third row)
+        phase = self._phase_rate * d.time
+        gx, gy, gz = self._v_tilt.tolist()
         o[2 * k :] = (
             c * vx + s * vy,
             -s * vx + c * vy,
             vz,
-            d.qvel[self._root_dof + 5],  # yaw rate
-            d.subtree_com[self._root_body, 2],  # centre-of-mass height
+            self._v_qvel[self._yaw_dof],  # yaw rate
+            self._v_com[2],  # centre-of-mass height
             gx,
             gy,
             gz,
@@ -337,7 +385,7 @@ class BeamEnv(gymnasium.Env):
         return o.copy()
 
     def _info(self, x_com: float) -> dict:
-        return {"time": self.data.time, "x_com": x_com, "displacement": x_com - float(self._com0[0])}
+        return {"time": self.data.time, "x_com": x_com, "displacement": x_com - self._x0}
 
     # -------------------------------------------------------------------------------------------- measurements
     def com(self) -> np.ndarray:
@@ -382,9 +430,9 @@ class BeamEnv(gymnasium.Env):
 
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step)."""
-        d, half = self.data, 0.5 * self._ds
-        ph, pt = d.xpos[self._head_body].tolist(), d.xpos[self._tail_body].tolist()
-        rh, rt = d.xmat[self._head_body].tolist(), d.xmat[self._tail_body].tolist()
+        half, xpos, xmat = 0.5 * self._ds, self._v_xpos, self._v_xmat
+        ph, pt = xpos[self._head_body].tolist(), xpos[self._tail_body].tolist()
+        rh, rt = xmat[self._head_body].tolist(), xmat[self._tail_body].tolist()
         # the segments' local x axes are the first columns of xmat (entries 0 and 3 in the flat row-major layout)
         vx = ph[0] - pt[0] + half * (rh[0] + rt[0])
         vy = ph[1] - pt[1] + half * (rh[3] + rt[3])

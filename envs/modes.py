@@ -322,8 +322,9 @@ _add(
         height=0.05,
         width=0.05,
         # N = 20, dt = 2 ms: the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on eta
-        # (results/speed_error.md) that also passes the stability suite: N = 10 is within 5 % on eta but diverges
-        # (BADQACC) under bang-bang random actions at dt = 2 ms, and its arch sags 6 % more (theta 2.66 vs 2.82 rad).
+        # (results/speed_error.md) that also passes the stability suite: N = 10 is within 5 % on eta but whips
+        # under bang-bang random actions beyond what 2 ms / 16 resolves within 3 s (|qvel| 276 rad/s: truncated, see
+        # ModeSpec.max_step_rotation), and its arch sags 6 % more (theta 2.66 vs 2.82 rad).
         n_segments=20,
         young=1.0e7,
         poisson=0.3,
@@ -398,10 +399,10 @@ _add(
 # numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_modes31.py and
 # scripts/sweep_release.py print the sensitivities quoted here and in each mode's notes):
 # * N = 40 segments (dt = 0.5 ms) unless the speed-error ladder shows a mode converged at less (the mode says so):
-#   Rise's eta is 0.40 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently from the curled
+#   Rise's eta is 0.38 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently from the curled
 #   arc); the turning modes agree within 5 % at N = 20-80; the impulsive modes' defining events (a jump's apex, a
 #   quick bend's rise speed, the sled's tilt) within 1-5 % at N = 20-40, dt = 1 ms, while their multi-cycle
-#   landings do not converge (JumpBackward's eta 0.58 / 0.70 / 0.76 at N = 20 / 40 / 80).
+#   landings do not converge (JumpBackward's eta 0.62 / 0.76 / 0.82 at N = 20 / 40 / 80).
 # * contact time constant 2 ms (Crawl: 5 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
 #   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms, eta 0.72 / 0.70 / 0.62 backward and 0.31 at all
 #   three forward; dt = 0.5 ms resolves 2 ms in 4 steps.
@@ -467,8 +468,8 @@ _add(
         ),
         paper_result="head rises on unbending; eta > 0.5",
         notes=_SEC31_MATERIAL
-        + " Triangle bend/unbend over P = 4 s (paper).  Measured: eta = 0.53 per cycle (N = 20 / 80: 0.40 / 0.52),"
-        " the head's centre line 0.20 m up.  eta depends on the material: 0.60 / 0.44 / 0.43 / 0.52 at E = 3e6 /"
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: eta = 0.53 per cycle (N = 20 / 80: 0.38 / 0.52),"
+        " the head's centre line 0.20 m up.  eta depends on the material: 0.59 / 0.45 / 0.44 / 0.52 at E = 3e6 /"
         " 2e7 / 3e7 / 5e7 Pa (so the paper's eta > 0.5 is not robust), 0.55 / 0.41 at tau = 0.003 / 0.03 s, and on"
         " the period: 0.70 / 0.14 at P = 2 / 8 s.  With a shorter mu_1 end (end_fraction 0.05 instead of 0.1) the"
         " same loading turns the beam over instead: the rise / turn-over boundary of Sec 3.1.2"
@@ -506,9 +507,9 @@ _add(
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
-        " 0.46 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.34, NOT the paper's ~2: the curled"
+        " 0.47 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.34, NOT the paper's ~2: the curled"
         " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
-        " 0.20, 1.99 m/s).  eta stays 0.17-0.52 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
+        " 0.20, 1.99 m/s).  eta stays 0.17-0.60 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
         " 0.025-0.1 L; a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
         " (results/release_sweep.md).",
     )
@@ -534,11 +535,11 @@ _add(
         ),
         paper_result="jumps off the ground and lands backward despite mu_1 < mu_2",
         notes=_SEC31_MATERIAL
-        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.61 per cycle (0.70 at N = 40:"
-        " the landings do not converge), 1.12 m high, take-off vx, vz = -1.31, 3.84 m/s: the curled right half pushes"
+        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.62 per cycle (0.70 at N = 40:"
+        " the landings do not converge), 1.13 m high, take-off vx, vz = -1.31, 3.84 m/s: the curled right half pushes"
         " off on the mu_2 = 0.4 head, and the beam"
         " somersaults once in the air (flip 2 pi), the flipping the paper avoids forward with theta_R = pi / 2."
-        "  Backward at every lambda tried (1.25-100 / s; eta 0.05-0.80, not monotonic), one somersault per jump"
+        "  Backward at every lambda tried (1.25-100 / s; eta 0.03-1.04, not monotonic), one somersault per jump"
         " for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
     )
 )
@@ -577,7 +578,7 @@ _add(
         " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
         " centre of mass never decelerates faster than g.  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
         " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
-        " -- where Rise's eta is 0.44 / 0.43 / 0.52 (results/modes31_sensitivity.md).",
+        " -- where Rise's eta is 0.45 / 0.44 / 0.52 (results/modes31_sensitivity.md).",
     )
 )
 
@@ -660,10 +661,10 @@ _add(
         + " Pre-curvature (paper: none given): rest_curvature_yaw = 1 /m, an arc of 1 rad (57 deg), clearly curved;"
         " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
         " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 95 deg in the 20-cycle episode), turning"
-        " radius 0.52 m; N = 20 / 40 / 80: 4.92 / 4.82 / 4.75 deg per cycle (joint axes at the segments' mid"
-        " orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
-        " and turns < 0.25 deg per cycle the other way; above it the arch, its middle outside the line between its"
-        " end contacts, tips 21-80 deg onto its side while bending and turns 16.5 / 6.6 / 4.8 / 3.3 / 2.1 deg per"
+        " radius 0.52 m; N = 20 / 40 / 80: 4.76 / 4.60 / 4.66 deg per cycle at dt = 1 ms (joint axes at the"
+        " segments' mid orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
+        " and turns < 0.4 deg per cycle the other way; above it the arch, its middle outside the line between its"
+        " end contacts, tips 21-80 deg onto its side while bending and turns 16.1 / 6.2 / 4.8 / 3.3 / 2.1 deg per"
         " cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",
     )
 )
@@ -711,7 +712,7 @@ _add(
         notes=_SLED_NOTES
         + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
         "  Measured: turns clockwise toward the short beam, 11.5 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.8)"
-        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 28 deg; 11.0 / 9.9 deg per cycle with a 0.25 /"
+        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 28 deg; 8.6 / 9.8 deg per cycle with a 0.25 /"
         " 0.75 m short beam.",
         **_SLED,
     )

@@ -103,7 +103,7 @@ def part_material() -> tuple[list[str], list[dict]]:
 def part_segments() -> tuple[list[str], list[dict]]:
     rows = [measure(name, n_segments=n) for name in RUNS for n in SEGMENTS]
     lines = [
-        "## Convergence: number of segments N (default 40)",
+        "## Convergence: number of segments N (each mode at its own default dt; defaults: envs/modes.py)",
         "",
         "| mode | metric | " + " | ".join(f"N = {n}" for n in SEGMENTS) + " | real-time factor at N = "
         + " / ".join(str(n) for n in SEGMENTS) + " |",
