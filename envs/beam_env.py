@@ -136,11 +136,13 @@ class BeamEnv(gymnasium.Env):
         # views into MjData (they stay valid: MjData never reallocates) and buffers, so that the hot path makes no
         # property lookups and no temporaries
         d = self.data
-        self._v_qvel, self._v_ctrl, self._v_xpos, self._v_xmat = d.qvel, d.ctrl, d.xpos, d.xmat
+        self._v_qvel, self._v_ctrl = d.qvel, d.ctrl
         self._v_warn = d.warning.number[:_N_WARN]
         self._v_com = d.subtree_com[self._root_body]
         self._v_linvel = d.subtree_linvel[self._root_body]
         self._v_tilt = d.xmat[self._root_body, 6:9]  # world z in the tail frame (third row of its xmat)
+        self._v_head_pos, self._v_tail_pos = d.xpos[self._head_body], d.xpos[self._tail_body]
+        self._v_head_mat, self._v_tail_mat = d.xmat[self._head_body], d.xmat[self._tail_body]
         self._v_qj = _contiguous_view(d.qpos, self._joint_qpos)
         self._v_qdj = _contiguous_view(d.qvel, self._joint_dof)
         self._yaw_dof = self._root_dof + 5
@@ -430,9 +432,9 @@ class BeamEnv(gymnasium.Env):
 
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step)."""
-        half, xpos, xmat = 0.5 * self._ds, self._v_xpos, self._v_xmat
-        ph, pt = xpos[self._head_body].tolist(), xpos[self._tail_body].tolist()
-        rh, rt = xmat[self._head_body].tolist(), xmat[self._tail_body].tolist()
+        half = 0.5 * self._ds
+        ph, pt = self._v_head_pos.tolist(), self._v_tail_pos.tolist()
+        rh, rt = self._v_head_mat.tolist(), self._v_tail_mat.tolist()
         # the segments' local x axes are the first columns of xmat (entries 0 and 3 in the flat row-major layout)
         vx = ph[0] - pt[0] + half * (rh[0] + rt[0])
         vy = ph[1] - pt[1] + half * (rh[3] + rt[3])

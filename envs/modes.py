@@ -341,8 +341,8 @@ _add(
         # the stiffest contact a 2 ms step resolves (2 dt): violent landings (bang-bang actions, ~10 m/s) sank 38 mm
         # at the former 5 ms, 20 mm at 4 ms; eta 0.1426 -> 0.1432
         contact_timeconst=0.004,
-        # 20 ms control period; 40 ms would lift env/raw above 0.95 (eta -1.5 %) but let bang-bang random actions
-        # blow the beam up (tests/test_stability.py), so the overhead stays at ~0.92-0.94 (results/overhead.md)
+        # 20 ms control period (env/raw 0.965, results/overhead.md); 40 ms let bang-bang random actions blow the
+        # beam up before the step refinement existed (tests/test_stability.py)
         frame_skip=10,
         # Newton: 1.4x faster than CG at 50 iterations with the same eta to 4 digits (it converges in a few
         # iterations where CG runs to its cap); 10 CG iterations were 1.3x faster too but diverged (BADQACC at
@@ -576,7 +576,10 @@ _add(
         " so it is the right end's 'claw').  Quick bend over 0.05 s (_HOP_RISE), hold, slow unbending over P / 2."
         "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.47 m/s upward and 0.15 m/s forward, but the beam"
         " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
-        " centre of mass never decelerates faster than g.  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
+        " centre of mass never decelerates faster than g.  The energy budget says it cannot: the quick bend stores"
+        " U = E I kappa0^2 L / 2 = 2.86 J and lifting the arch's centre of mass 85 mm costs 2.29 J, leaving 0.57 J"
+        " (21 mm of flight) before any damping; at 2e7 / 3e7 / 5e7 Pa the surplus is 3.4 / 6.3 / 12.0 J (test:"
+        " test_hop_quick_bend_gives_forward_and_upward_speed).  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
         " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
         " -- where Rise's eta is 0.45 / 0.44 / 0.52 (results/modes31_sensitivity.md).",
     )
@@ -662,7 +665,8 @@ _add(
         " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
         " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 95 deg in the 20-cycle episode), turning"
         " radius 0.52 m; N = 20 / 40 / 80: 4.76 / 4.60 / 4.66 deg per cycle at dt = 1 ms (joint axes at the"
-        " segments' mid orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the arch stands"
+        " segments' mid orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the"
+        " arch stands"
         " and turns < 0.4 deg per cycle the other way; above it the arch, its middle outside the line between its"
         " end contacts, tips 21-80 deg onto its side while bending and turns 16.1 / 6.2 / 4.8 / 3.3 / 2.1 deg per"
         " cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",

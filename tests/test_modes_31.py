@@ -214,9 +214,28 @@ def test_hop_quick_bend_gives_forward_and_upward_speed() -> None:
     m = run("Hop", 1.0, settle_cycles=0.0)
     assert m["max_rise_speed"] > 0.3 and m["forward_speed_at_max_rise"] > 0.05
     assert m["airborne_time"] == 0.0  # paper: leaves the ground (gap reported in the spec notes)
+    # the energy budget says why: the quick bend stores U = E I kappa0^2 L / 2 and the arch alone costs m g dz
+    surplus, weight = hop_energy_surplus(make_spec("Hop"))
+    assert surplus / weight < 0.025  # at most ~2 cm of centre-of-mass flight at E = 1e7 Pa, before any damping
     m = run("Hop", 1.0, settle_cycles=0.0, young=3e7)
     assert m["airborne_time"] > 0.1 and m["max_clearance"] > 0.02
     assert m["takeoff_vx"] > 0.2 and m["takeoff_vz"] > 0.5 and m["displacement"] > 0.05
+    surplus, weight = hop_energy_surplus(make_spec("Hop", young=3e7))
+    assert m["max_clearance"] < surplus / weight  # no more lift than the elastic energy pays for
+
+
+def hop_energy_surplus(spec) -> tuple[float, float]:
+    """(U - m g dz, m g): the elastic energy a quick bend from flat stores, E I kappa0^2 L / 2 (J), less the
+    potential energy of the commanded arc's centre of mass above its chord, and the beam's weight (N)."""
+    pat = spec.pattern
+    assert pat.theta_tail == pat.theta_head  # one arc
+    inertia = spec.width * spec.height**3 / 12.0
+    kappa0 = pat.theta_tail / (0.5 * spec.length)
+    elastic = 0.5 * spec.young * inertia * kappa0**2 * spec.length
+    half = pat.theta_tail  # half the arc's central angle
+    dz = spec.length / (2 * half) * (math.sin(half) / half - math.cos(half))
+    weight = spec.density * spec.width * spec.height * spec.length * 9.81
+    return elastic - weight * dz, weight
 
 
 # ------------------------------------------------------------------------------------- Fig 4: turning over
