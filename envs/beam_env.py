@@ -80,8 +80,13 @@ class BeamEnv(gymnasium.Env):
     ``init_height``.
 
     **Episode end**: never terminates; the time limit comes only from ``max_episode_steps`` (registered as the
-    mode's ``episode_cycles``).  A MuJoCo warning (divergence, bad accelerations, full contact buffers) or a
-    non-finite state truncates the episode (``truncated=True``, ``info["physics_warning"]`` names it).
+    mode's ``episode_cycles``).  A MuJoCo warning (divergence, bad accelerations, full contact buffers), a
+    non-finite state, a runaway velocity or motion too fast even for ``timestep / MAX_SUBSTEPS`` truncates the
+    episode (``truncated=True``, ``info["physics_warning"]`` names it).
+
+    **Step refinement**: fast motion (``|qvel| timestep > max_step_rotation``) runs the next env step's physics at
+    ``timestep / r`` with the same control period; ``info["substeps"]`` is the r the step used (1 for the paper
+    gaits, up to 16 under bang-bang actions).
 
     **Measurements**: :meth:`measurements` (named, SI).
     """
@@ -238,8 +243,10 @@ class BeamEnv(gymnasium.Env):
             mujoco.mj_step(m, d, nstep=spec.frame_skip)
         else:  # fast motion: the same control period in r times finer physics steps
             m.opt.timestep = self._dt / r
-            mujoco.mj_step(m, d, nstep=spec.frame_skip * r)
-            m.opt.timestep = self._dt
+            try:
+                mujoco.mj_step(m, d, nstep=spec.frame_skip * r)
+            finally:
+                m.opt.timestep = self._dt
         x_com = float(com[0])
 
         reward_forward = self._forward_weight * (x_com - x_before)

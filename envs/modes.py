@@ -775,7 +775,10 @@ _add(
         + "  Quick loading as Hop's quick bend (0.05 s).  Measured at E = 1e7 Pa: the sled tilts up to 49 deg over the"
         " lower beam and falls back -- it does NOT roll over.  It rolls over (roll +pi, the upper side over the"
         " lower beam) at E = 5e7 Pa (not at 3e7: 72 deg), at spacings 0.15-0.3 m (not at 0.5 m), and only with the"
-        " middle link: like Hop, the beam must bend faster than the Crawl material allows.",
+        " middle link: like Hop, the beam must bend faster than the Crawl material allows.  Energy estimate: the"
+        " quick bend stores E I kappa0^2 L / 2 = 11.4 J, the arch's centre of mass takes 4.2 J, and tipping the"
+        " 5.5 kg sled over the lower beam's outer edge needs ~8.2 J: short by ~1 J at 1e7 Pa before any damping,"
+        " ample at 3e7 (30 J left), where it still tilts only 72 deg -- energy is necessary, not sufficient.",
         **_SLED,
     )
 )
