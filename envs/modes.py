@@ -403,9 +403,10 @@ _add(
 #   arc); the turning modes agree within 5 % at N = 20-80; the impulsive modes' defining events (a jump's apex, a
 #   quick bend's rise speed, the sled's tilt) within 1-5 % at N = 20-40, dt = 1 ms, while their multi-cycle
 #   landings do not converge (JumpBackward's eta 0.62 / 0.76 / 0.82 at N = 20 / 40 / 80).
-# * contact time constant 2 ms (Crawl: 5 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
+# * contact time constant 2 ms (Crawl: 4 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
 #   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms, eta 0.72 / 0.70 / 0.62 backward and 0.31 at all
-#   three forward; dt = 0.5 ms resolves 2 ms in 4 steps.
+#   three forward (measured at N = 40, dt = 0.5 ms); a timestep of at most 1 ms resolves 2 ms (the spec refuses
+#   timestep > contact_timeconst / 2).
 # Half angles theta_tail / theta_head are the paper's theta_L-max / theta_R-max (tail = left end, head = right end).
 
 _SEC31_MATERIAL = (
