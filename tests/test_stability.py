@@ -208,8 +208,8 @@ RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, (mode, seed) -> reason, to be removed with the fix (strict: a fix makes the
 test XPASS and fail)."""
 RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3)}
-"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS (Crawl: 2 ms / 16 = 0.125 ms; |qvel| ~ 210
-rad/s after 5-10 s): the env ends the episode with the named "motion too fast" warning, its energy still within the
+"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS (Crawl: 2 ms / 16 = 0.125 ms; |qvel| ~ 215
+rad/s after 5-22 s): the env ends the episode with the named "motion too fast" warning, its energy still within the
 bound.  Every other mode refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; Crawl does at
 timestep 1 ms with a 2 ms contact time constant (test_random_max_actions_30s_resolved)."""
 
