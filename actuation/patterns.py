@@ -24,12 +24,16 @@ class Pattern(Protocol):
     def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray: ...
 
 
-def _check(name: str, value: float, lo: float, hi: float, lo_open: bool = False, hi_open: bool = False) -> None:
-    ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
-    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and ok):
-        lb = "(" if lo_open else "["
-        rb = ")" if hi_open else "]"
-        raise ValueError(f"{name}={value!r} is outside the allowed range {lb}{lo}, {hi}{rb}")
+def check_range(name: str, value: float, lo: float, hi: float, lo_open: bool = False, hi_open: bool = False) -> None:
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is a number in the interval (``lo_open`` / ``hi_open``:
+    open ends).  NaN and bools are refused; +inf only where the interval is closed at ``hi = inf`` ("off")."""
+    number = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
+    unbounded = number and hi == math.inf and not hi_open and value == math.inf
+    if not number or not (math.isfinite(value) or unbounded):
+        raise ValueError(f"{name}={value!r} must be a finite number")
+    if not ((value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)):
+        lb, rb = "(" if lo_open else "[", ")" if hi_open else "]"
+        raise ValueError(f"{name}={value!r} is outside the allowed range {lb}{lo:g}, {hi:g}{rb}")
 
 
 def triangle(
@@ -80,17 +84,17 @@ class BendPattern:
     the period).  With a given hold the beam stays flat from ``rise + hold + fall`` to the end of the period."""
 
     def __post_init__(self) -> None:
-        _check("theta_tail", self.theta_tail, -4 * math.pi, 4 * math.pi)
-        _check("theta_head", self.theta_head, -4 * math.pi, 4 * math.pi)
-        _check("height", self.height, 0.0, math.inf, lo_open=True, hi_open=True)
-        _check("length", self.length, 0.0, math.inf, lo_open=True, hi_open=True)
-        _check("split", self.split, 0.0, 1.0, lo_open=True, hi_open=True)
-        _check("rise", self.rise, 0.0, 1.0, lo_open=True)
-        _check("fall", self.fall, 0.0, 1.0, lo_open=True)
+        check_range("theta_tail", self.theta_tail, -4 * math.pi, 4 * math.pi)
+        check_range("theta_head", self.theta_head, -4 * math.pi, 4 * math.pi)
+        check_range("height", self.height, 0.0, math.inf, lo_open=True, hi_open=True)
+        check_range("length", self.length, 0.0, math.inf, lo_open=True, hi_open=True)
+        check_range("split", self.split, 0.0, 1.0, lo_open=True, hi_open=True)
+        check_range("rise", self.rise, 0.0, 1.0, lo_open=True)
+        check_range("fall", self.fall, 0.0, 1.0, lo_open=True)
         if self.rise + self.fall > 1.0 + 1e-12:
             raise ValueError(f"rise + fall = {self.rise + self.fall} exceeds one period")
         if self.hold is not None:
-            _check("hold", self.hold, 0.0, 1.0)
+            check_range("hold", self.hold, 0.0, 1.0)
             total = self.rise + self.hold + self.fall
             if total > 1.0 + 1e-12:
                 raise ValueError(f"rise + hold + fall = {total:g} exceeds one period")
@@ -141,9 +145,9 @@ class TravellingWave:
     """+1: wave travels tail -> head (cyan -> orange); -1: head -> tail."""
 
     def __post_init__(self) -> None:
-        _check("amplitude", self.amplitude, -1.0, 1.0)
-        _check("n_waves", self.n_waves, 0.0, 50.0, lo_open=True)
-        _check("alpha", self.alpha, 0.0, 1.0)
+        check_range("amplitude", self.amplitude, -1.0, 1.0)
+        check_range("n_waves", self.n_waves, 0.0, 50.0, lo_open=True)
+        check_range("alpha", self.alpha, 0.0, 1.0)
         if self.plane not in ("yaw", "pitch"):
             raise ValueError(f"plane={self.plane!r} must be 'yaw' or 'pitch'")
         if self.direction not in (1, -1):

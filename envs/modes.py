@@ -14,7 +14,7 @@ import dataclasses
 import math
 from typing import Any
 
-from beamloco.actuation import BendPattern, TravellingWave, crawl_bend
+from beamloco.actuation import BendPattern, TravellingWave, check_range, crawl_bend
 
 DOFS = ("pitch", "yaw", "axial")
 """Joint degrees of freedom a mode may use between neighbouring segments: hinge about the lateral axis (out-of-plane
@@ -197,16 +197,8 @@ class ModeSpec:
     def __post_init__(self) -> None:
         for name, (lo, hi, lo_open, hi_open) in _RANGES.items():
             value = getattr(self, name)
-            if value is None:
-                continue
-            unbounded = hi == math.inf and value == math.inf  # an open-ended range accepts +inf ("off")
-            number = isinstance(value, (int, float)) and not isinstance(value, bool)
-            if not number or not (math.isfinite(value) or unbounded):
-                raise ValueError(f"{name}={value!r} must be a finite number")
-            ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
-            if not ok:
-                lb, rb = "(" if lo_open else "[", ")" if hi_open else "]"
-                raise ValueError(f"{name}={value!r} is outside the allowed range {lb}{lo:g}, {hi:g}{rb}")
+            if value is not None:
+                check_range(name, value, lo, hi, lo_open, hi_open)
         if not isinstance(self.n_segments, int) or isinstance(self.n_segments, bool):
             raise ValueError(f"n_segments={self.n_segments!r} must be an integer")
         if not isinstance(self.frame_skip, int) or isinstance(self.frame_skip, bool):

@@ -134,3 +134,17 @@ def test_bad_bend_parameters_named():
         BendPattern(theta_tail=1.0, theta_head=1.0, height=0.05, length=1.0, rise=0.7, fall=0.5)
     with pytest.raises(ValueError, match="shape"):
         surface_to_curvature(np.zeros((3, 4)), H, D)
+
+
+def test_check_range_names_the_value_and_honours_open_ends():
+    """The one range check (patterns and ModeSpec): open/closed ends, NaN and bools refused, +inf only where the
+    interval is closed at infinity (an "off" value such as max_step_rotation = inf)."""
+    from beamloco.actuation import check_range
+
+    check_range("x", 0.5, 0.0, 1.0)
+    check_range("x", 1.0, 0.0, 1.0)
+    check_range("x", math.inf, 0.0, math.inf)
+    for value, lo_open, hi_open, hi in [(0.0, True, False, 1.0), (1.0, False, True, 1.0), (math.inf, False, True,
+                                        math.inf), (math.nan, False, False, 1.0), (True, False, False, 1.0)]:
+        with pytest.raises(ValueError, match=r"^x="):
+            check_range("x", value, 0.0, hi, lo_open=lo_open, hi_open=hi_open)
