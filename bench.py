@@ -501,6 +501,19 @@ def _clean(obj: Any) -> Any:
     return obj
 
 
+def write_report(path: Path | str, text: str, data: Any = None, echo: bool = True) -> Path:
+    """A script's Markdown report: written to ``path`` (folders made), ``data`` as JSON beside it (same name,
+    ``.json``) when given, and the text printed unless ``echo`` is False."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text if text.endswith("\n") else text + "\n")
+    if data is not None:
+        path.with_suffix(".json").write_text(json.dumps(data, indent=1, default=str))
+    if echo:
+        print(text)
+    return path
+
+
 def write_speed_error(results: dict[str, Any], out_dir: Path | str = "results", plot: bool = True) -> dict[str, Path]:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -572,7 +572,9 @@ _add(
         " centre of mass never decelerates faster than g.  The energy budget says it cannot: the quick bend stores"
         " U = E I kappa0^2 L / 2 = 2.86 J and lifting the arch's centre of mass 85 mm costs 2.29 J, leaving 0.57 J"
         " (21 mm of flight) before any damping; at 2e7 / 3e7 / 5e7 Pa the surplus is 3.4 / 6.3 / 12.0 J (test:"
-        " test_hop_quick_bend_gives_forward_and_upward_speed).  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
+        " test_hop_quick_bend_gives_forward_and_upward_speed).  Even held quasi-statically the arch forms only to 54 %"
+        " of its weightless rise at 1e7 Pa (79 / 92 % at 2e7 / 5e7; Crawl's deep bend 97 %): the paper's arc premise"
+        " fails for this shallow bend at this material (scripts/arch_fidelity.py, results/arch_fidelity.md).  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
         " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
         " -- where Rise's eta is 0.45 / 0.44 / 0.52 (results/modes31_sensitivity.md).",
     )

@@ -11,6 +11,7 @@ from __future__ import annotations
 import pathlib
 import time
 
+from beamloco.bench import write_report
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "material_sensitivity.md"
@@ -51,9 +52,7 @@ def main() -> str:
             "(Slither 3 periods, 1 settling; Crawl 5 periods, 1 settling).",
         ]
     )
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text + "\n")
-    print(text)
+    write_report(OUT, text)
     return text
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import pathlib
 import time
 
+from beamloco.bench import write_report
 from beamloco.envs.reference import eq_speed, slither_reference
 
 AMPLITUDES = (0.05, 0.1, 0.2)
@@ -53,9 +54,7 @@ def main() -> str:
             "",
         ]
     )
-    print(text)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text)
+    write_report(OUT, text)
     print(f"wrote {OUT}")
     return text
 

@@ -22,6 +22,7 @@ import argparse
 import pathlib
 import time
 
+from beamloco.bench import write_report
 from beamloco.envs.reference import eq_speed, slither_reference
 from beamloco.envs.runner import run_paper_gait
 
@@ -89,9 +90,7 @@ def main(argv: list[str] | None = None) -> str:
             f"Produced by `python scripts/slither_validate.py` in {time.perf_counter() - t0:.0f} s.",
         ]
     )
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text + "\n")
-    print(text)
+    write_report(OUT, text)
     return text
 
 

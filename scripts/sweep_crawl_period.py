@@ -10,9 +10,8 @@ reversal).  This sweep shows where the beam starts to crawl and how eta depends 
 from __future__ import annotations
 
 import argparse
-import json
-import pathlib
 
+from beamloco.bench import write_report
 from beamloco.envs.runner import run_paper_gait
 
 PERIODS = (0.5, 0.75, 1.0, 1.5, 2.0, 4.0, 8.0)
@@ -53,11 +52,7 @@ def main(argv=None) -> int:
         lines.append(f"| {r['damping_time']:g} | {r['period']:g} | {signed:+.3f} | {','.join(r['warnings']) or '-'} "
                      f"| {r['rtf']:.1f} |")
     text = "\n".join(lines) + "\n"
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
-    print(text)
+    write_report(args.out, text, rows)
     return 0
 
 

@@ -16,10 +16,9 @@ The release rate of the jumps is in scripts/sweep_release.py.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import pathlib
 
+from beamloco.bench import write_report
 from beamloco.envs.modes import MODES
 from beamloco.envs.runner import run_paper_gait
 
@@ -186,10 +185,7 @@ def main(argv=None) -> int:
         lines += part_lines + [""]
         data[part] = rows
         print("\n".join(part_lines), flush=True)
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(lines))
-    out.with_suffix(".json").write_text(json.dumps(data, indent=1, default=str))
+    write_report(args.out, "\n".join(lines), data, echo=False)
     return 0
 
 

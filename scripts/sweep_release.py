@@ -12,10 +12,9 @@ quick as the material itself can unbend.  Also shown: the jump against the lengt
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import pathlib
 
+from beamloco.bench import write_report
 from beamloco.envs.modes import MODES
 from beamloco.envs.runner import run_paper_gait
 
@@ -138,11 +137,7 @@ def main(argv=None) -> int:
         "",
     ]
     text = "\n".join(lines)
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=1, default=str))
-    print(text)
+    write_report(args.out, text, rows)
     return 0
 
 

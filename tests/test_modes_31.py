@@ -294,3 +294,19 @@ def test_sled_roll_over() -> None:
     assert 0.5 < m["max_roll"] < 1.2 and abs(m["roll"]) < 0.2  # paper: rolls over (gap reported in the notes)
     m = run("SledRollOver", 1.0, young=5e7)
     assert m["roll"] == pytest.approx(math.pi, abs=0.5)
+
+
+def test_hop_arch_sags_under_its_own_weight_at_the_default_material() -> None:
+    """The paper's premise that the bent beam is the commanded arc (scripts/arch_fidelity.py): Hop's shallow arch
+    (pi/6 per half) forms only about half-way under its weight at E = 1e7 Pa (54 % of its rise at 1e9 Pa), while the
+    deep Crawl bend forms to > 95 %; the reason, with the energy budget, that Hop does not leave the ground."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "arch_fidelity.py"
+    spec = importlib.util.spec_from_file_location("arch_fidelity", path)
+    arch = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(arch)
+    hop = arch.com_rise(math.pi / 6, math.pi / 6, 1e7) / arch.com_rise(math.pi / 6, math.pi / 6, 1e9)
+    crawl = arch.com_rise(math.pi / 2, math.pi / 2, 1e7) / arch.com_rise(math.pi / 2, math.pi / 2, 1e9)
+    assert 0.4 < hop < 0.7 and crawl > 0.95

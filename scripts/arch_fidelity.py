@@ -1,0 +1,80 @@
+"""Does the commanded arc form under the beam's own weight?  The paper's premise, measured per section 3.1 bend.
+
+The paper's kinematics take the bent beam as "a circular arc with central angle theta" (Sec 2.1).  A soft beam of
+the section 3.1 size (L = 1 m, h = d = 0.05 m, rho = 1100 kg/m^3) sags under its own weight, and the shallower the
+commanded bend, the more.  For every distinct bend of the section 3.1 modes (half angles theta_tail, theta_head),
+the beam is bent quasi-statically (P = 16 s, measured at the end of the bending half) and the rise of its centre of
+mass above its resting height is compared with the same bend at E = 1e9 Pa (where weight no longer matters).
+Crawl's beam and friction, N = 40, dt = 0.5 ms, contact time constant 2 ms.
+
+Writes ``results/arch_fidelity.md`` and prints it.  Usage: ``python scripts/arch_fidelity.py`` (~1 min).
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import time
+
+from beamloco.bench import write_report
+from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.gait import paper_gait
+
+OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "arch_fidelity.md"
+PI = math.pi
+BENDS = {  # label: (theta_tail, theta_head), the half angles of the modes' paper gaits
+    "Hop": (PI / 6, PI / 6),
+    "CurvedTurn, SledRollOver, SledTurnLoad lower beam": (PI / 3, PI / 3),
+    "Crawl, SledTurnLength, SledTurnLoad upper beam": (PI / 2, PI / 2),
+    "JumpForward": (7 * PI / 6, PI / 2),
+    "Rise": (7 * PI / 6, 5 * PI / 6),
+}
+MODULI = (1e7, 2e7, 5e7, 1e9)
+"""Young's moduli (Pa); the last one is the weightless reference."""
+
+
+def com_rise(theta_tail: float, theta_head: float, young: float) -> float:
+    """Centre-of-mass rise (m) at the end of a quasi-static bend to the given half angles."""
+    env = BeamEnv(
+        "Crawl", young=young, theta_tail=theta_tail, theta_head=theta_head, period=16.0, n_segments=40,
+        timestep=0.0005, frame_skip=20, contact_timeconst=0.002,
+    )
+    obs, _ = env.reset(seed=0)
+    gait = paper_gait(env)
+    for _ in range(int(round(0.5 * env.mode.period / env.mode.control_dt))):
+        obs, *_ = env.step(gait(obs))
+    return float(env.com()[2] - 0.5 * env.mode.height)
+
+
+def main() -> str:
+    t0 = time.perf_counter()
+    head = " | ".join(f"E = {e:.0e} Pa" for e in MODULI)
+    rows = [f"| bend (modes) | half angles | {head} |", "|---|---|" + "---:|" * len(MODULI)]
+    frac = {}
+    for label, (tt, th) in BENDS.items():
+        rises = [com_rise(tt, th, e) for e in MODULI]
+        frac[label] = [r / rises[-1] for r in rises]
+        cells = " | ".join(f"{1e3 * r:.1f} mm ({r / rises[-1]:.0%})" for r in rises)
+        rows.append(f"| {label} | {tt / PI:.3g} pi, {th / PI:.3g} pi | {cells} |")
+    labels = list(BENDS)
+    deep = min(frac[k][0] for k in labels[2:])
+    hop_e = next((e for e, f in zip(MODULI, frac["Hop"]) if f >= 0.9), None)
+    text = "\n".join([
+        "# Arch fidelity: does the commanded bend form under the beam's weight?",
+        "",
+        f"`python scripts/arch_fidelity.py` ({time.perf_counter() - t0:.0f} s).  Centre-of-mass rise at the end of a "
+        "quasi-static bend (P = 16 s) and, in brackets, as a fraction of the same bend at E = 1e9 Pa.",
+        "",
+        *rows,
+        "",
+        f"Reading: at the section 3.1 material (E = {MODULI[0]:.0e} Pa) Hop's shallow arch forms to "
+        f"{frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper bends "
+        f"of Crawl, Rise and the jumps to >= {deep:.0%}.  Hop's arch reaches 90 % from E = "
+        f"{hop_e:.0e} Pa on this ladder." if hop_e else "Reading: Hop's arch stays below 90 % on this ladder.",
+    ])
+    write_report(OUT, text)
+    return text
+
+
+if __name__ == "__main__":
+    main()
