@@ -617,13 +617,11 @@ def env_overhead(mode: str, steps: int = 200, repeats: int = 5, **overrides: Any
 
 def profile_step(env: BeamEnv, action: np.ndarray, n: int = 2000) -> dict[str, float]:
     """Microseconds per call of each Python part of ``BeamEnv.step`` at the env's current state (no physics step)."""
-    warn_counts = env._warn_counts
     clipped = env._checked_action(action).copy()
+    qvel = env._v_qvel
 
-    def warning_check() -> bool:  # the same operations as BeamEnv.step's
-        qvel = env._v_qvel
-        v2 = float(qvel @ qvel)
-        return env._v_warn.tolist() != warn_counts or v2 > env._speed_limit2 or v2 > env._v2_resolved
+    def warning_check() -> Any:  # BeamEnv.step's own check (at a calm state it changes nothing)
+        return env._physics_check(float(qvel @ qvel), 1)
 
     parts: dict[str, Callable[[], Any]] = {
         "action checks + clip": lambda: env._checked_action(action),

@@ -252,14 +252,7 @@ class BeamEnv(gymnasium.Env):
         reward_forward = self._forward_weight * (x_com - x_before)
         reward_ctrl = -spec.ctrl_cost_weight * float(a @ a)
         qvel = self._v_qvel
-        warnings = None
-        # new fatal MuJoCo warnings (MuJoCo catches non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the
-        # state) or a runaway |qvel| beyond SPEED_LIMIT: one list compare and one dot product
-        v2 = float(qvel @ qvel)
-        if self._v_warn.tolist() != self._warn_counts or v2 > self._speed_limit2:
-            warnings = self._new_warnings()
-        if v2 > self._v2_resolved or r != 1:
-            warnings = self._refine(v2, warnings)
+        warnings = self._physics_check(float(qvel @ qvel), r)
         info = {
             "time": d.time,
             "x_com": x_com,
@@ -334,6 +327,17 @@ class BeamEnv(gymnasium.Env):
         down_l, down_r = edge_offsets(kappa, eps, self.mode)
         self.model.geom_pos[self._edge_l, 2] = self._edge_z0 - down_l
         self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
+
+    def _physics_check(self, v2: float, r: int) -> list[str] | None:
+        """After a step (``v2 = |qvel|^2``, ``r`` its refinement): new fatal MuJoCo warnings (MuJoCo catches
+        non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the state), a runaway |qvel| beyond SPEED_LIMIT,
+        and the next step's refinement -- one list compare and two float compares when all is well."""
+        warnings = None
+        if self._v_warn.tolist() != self._warn_counts or v2 > self._speed_limit2:
+            warnings = self._new_warnings()
+        if v2 > self._v2_resolved or r != 1:
+            warnings = self._refine(v2, warnings)
+        return warnings
 
     def _refine(self, v2: float, warnings: list[str] | None) -> list[str] | None:
         """Choose the next env step's refinement r (a power of two) so that ``|qvel| timestep / r`` stays within
