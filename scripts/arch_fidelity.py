@@ -28,6 +28,7 @@ BENDS = {  # label: (theta_tail, theta_head), the half angles of the modes' pape
     "Crawl, SledTurnLength, SledTurnLoad upper beam": (PI / 2, PI / 2),
     "JumpForward": (7 * PI / 6, PI / 2),
     "Rise": (7 * PI / 6, 5 * PI / 6),
+    "TurnOverLeft (TurnOverRight mirrored)": (7 * PI / 6, PI),
 }
 MODULI = (1e7, 2e7, 5e7, 1e9)
 """Young's moduli (Pa); the last one is the weightless reference."""
@@ -46,6 +47,21 @@ def com_rise(theta_tail: float, theta_head: float, young: float) -> float:
     return float(env.com()[2] - 0.5 * env.mode.height)
 
 
+def reading(frac: dict[str, list[float]], hop_e: float | None) -> str:
+    """The paragraph under the table, from the measured fractions ``frac[bend][modulus index]``."""
+    labels = list(BENDS)
+    deep = min(frac[k][0] for k in labels[2:5])
+    curl = frac[labels[5]]
+    hop = f"Hop's arch reaches 90 % from E = {hop_e:.0e} Pa on this ladder" if hop_e else "Hop stays below 90 %"
+    return (
+        f"Reading: at the section 3.1 material (E = {MODULI[0]:.0e} Pa) Hop's shallow arch forms to"
+        f" {frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper bends of Crawl, Rise and the"
+        f" jumps to >= {deep:.0%}; the turn-over curl to {curl[0]:.0%} (it closes on itself, 13 pi / 6 > 2 pi, so"
+        f" self-contact rather than weight limits it: {curl[0]:.0%}-{curl[2]:.0%} from {MODULI[0]:.0e} to"
+        f" {MODULI[2]:.0e} Pa).  {hop}."
+    )
+
+
 def main() -> str:
     t0 = time.perf_counter()
     head = " | ".join(f"E = {e:.0e} Pa" for e in MODULI)
@@ -56,8 +72,6 @@ def main() -> str:
         frac[label] = [r / rises[-1] for r in rises]
         cells = " | ".join(f"{1e3 * r:.1f} mm ({r / rises[-1]:.0%})" for r in rises)
         rows.append(f"| {label} | {tt / PI:.3g} pi, {th / PI:.3g} pi | {cells} |")
-    labels = list(BENDS)
-    deep = min(frac[k][0] for k in labels[2:])
     hop_e = next((e for e, f in zip(MODULI, frac["Hop"]) if f >= 0.9), None)
     text = "\n".join([
         "# Arch fidelity: does the commanded bend form under the beam's weight?",
@@ -67,10 +81,7 @@ def main() -> str:
         "",
         *rows,
         "",
-        f"Reading: at the section 3.1 material (E = {MODULI[0]:.0e} Pa) Hop's shallow arch forms to "
-        f"{frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper bends "
-        f"of Crawl, Rise and the jumps to >= {deep:.0%}.  Hop's arch reaches 90 % from E = "
-        f"{hop_e:.0e} Pa on this ladder." if hop_e else "Reading: Hop's arch stays below 90 % on this ladder.",
+        reading(frac, hop_e),
     ])
     write_report(OUT, text)
     return text
