@@ -55,7 +55,8 @@ def reading(frac: dict[str, list[float]], hop_e: float | None) -> str:
     hop = f"Hop's arch reaches 90 % from E = {hop_e:.0e} Pa on this ladder" if hop_e else "Hop stays below 90 %"
     return (
         f"Reading: at the section 3.1 material (E = {MODULI[0]:.0e} Pa) Hop's shallow arch forms to"
-        f" {frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper bends of Crawl, Rise and the"
+        f" {frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper"
+        f" bends of Crawl, Rise and the"
         f" jumps to >= {deep:.0%}; the turn-over curl to {curl[0]:.0%} (it closes on itself, 13 pi / 6 > 2 pi, so"
         f" self-contact rather than weight limits it: {curl[0]:.0%}-{curl[2]:.0%} from {MODULI[0]:.0e} to"
         f" {MODULI[2]:.0e} Pa).  {hop}."
