@@ -273,6 +273,8 @@ def test_fast_motion_refines_the_step_and_calms_back() -> None:
     env = BeamEnv("TurnOverLeft")
     used, obs = substeps(env, "random", 1.0)
     assert max(used) >= 4 and set(used) <= {1, 2, 4, 8, 16}
+    calm = [env.step(np.zeros(env.action_space.shape, dtype=np.float32))[4]["substeps"] for _ in range(200)]
+    assert calm[-1] == 1 and env.model.opt.timestep == env.mode.timestep  # back to the mode's step once at rest
     assert substeps(env, "random", 1.0)[1] == pytest.approx(obs, abs=0.0)  # same seed, same trajectory
     assert set(substeps(env, "gait", MODES["TurnOverLeft"].period)[0]) == {1}
     assert set(substeps(BeamEnv("TurnOverLeft", max_step_rotation=math.inf), "random", 1.0)[0]) == {1}
