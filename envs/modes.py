@@ -171,7 +171,7 @@ class ModeSpec:
     random actions a beam at 0.5-2 ms steps spun up in free flight to 6-36 kJ, while the converged motion (0.25 ms)
     stays below 240 J at |qvel| <= 300 rad/s.  0.05 rad lagged the onset of whipping by one environment step too many
     (Crawl still reached 6 kJ); at 0.025 every mode but Crawl runs 30 s of bang-bang clean (tests/test_stability.py).
-    Of the paper gaits only the jumps' landings refine (3 and 15 of 1200 environment steps, JumpForward and
+    Of the paper gaits only the jumps' landings refine (25 and 15 of 1200 environment steps, JumpForward and
     JumpBackward).  ``math.inf`` disables refinement."""
 
     # --- episode, task, expectation ------------------------------------------------------------------------------
@@ -574,7 +574,8 @@ _add(
         " (21 mm of flight) before any damping; at 2e7 / 3e7 / 5e7 Pa the surplus is 3.4 / 6.3 / 12.0 J (test:"
         " test_hop_quick_bend_gives_forward_and_upward_speed).  Even held quasi-statically the arch forms only to 54 %"
         " of its weightless rise at 1e7 Pa (79 / 92 % at 2e7 / 5e7; Crawl's deep bend 97 %): the paper's arc premise"
-        " fails for this shallow bend at this material (scripts/arch_fidelity.py, results/arch_fidelity.md).  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
+        " fails for this shallow bend at this material (scripts/arch_fidelity.py, results/arch_fidelity.md)."
+        "  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
         " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
         " -- where Rise's eta is 0.45 / 0.44 / 0.52 (results/modes31_sensitivity.md).",
     )
