@@ -31,6 +31,7 @@ MAX_SUBSTEPS = 16
 SPEED_LIMIT = 1.0e3
 """Largest norm of qvel (m/s and rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
+_SPEED_LIMIT2 = SPEED_LIMIT * SPEED_LIMIT
 
 
 def _contiguous_view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
@@ -156,7 +157,6 @@ class BeamEnv(gymnasium.Env):
         self._direct_ctrl = action_mode == "curvature"
         n_drive = self.ctrl_limit.size
         self._v_ctrl1, self._v_ctrl2 = d.ctrl[:n_drive], d.ctrl[n_drive:]
-        self._speed_limit2 = SPEED_LIMIT * SPEED_LIMIT
         self._phase_rate = 2.0 * math.pi / spec.period
         # step refinement under fast motion: |qvel|^2 above which the next env step subdivides the physics step
         self._dt = spec.timestep
@@ -253,14 +253,10 @@ class BeamEnv(gymnasium.Env):
         reward_ctrl = -spec.ctrl_cost_weight * float(a @ a)
         qvel = self._v_qvel
         warnings = self._physics_check(float(qvel @ qvel), r)
-        info = {
-            "time": d.time,
-            "x_com": x_com,
-            "displacement": x_com - self._x0,
-            "reward_forward": reward_forward,
-            "reward_ctrl": reward_ctrl,
-            "substeps": r,
-        }
+        info = self._info(x_com)
+        info["reward_forward"] = reward_forward
+        info["reward_ctrl"] = reward_ctrl
+        info["substeps"] = r
         obs = self._get_obs()
         if warnings:
             info["reward_forward"] = 0.0
@@ -333,8 +329,8 @@ class BeamEnv(gymnasium.Env):
         non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the state), a runaway |qvel| beyond SPEED_LIMIT,
         and the next step's refinement -- one list compare and two float compares when all is well."""
         warnings = None
-        if self._v_warn.tolist() != self._warn_counts or v2 > self._speed_limit2:
-            warnings = self._new_warnings()
+        if self._v_warn.tolist() != self._warn_counts or v2 > _SPEED_LIMIT2:
+            warnings = self._new_warnings(v2)
         if v2 > self._v2_resolved or r != 1:
             warnings = self._refine(v2, warnings)
         return warnings
@@ -358,13 +354,12 @@ class BeamEnv(gymnasium.Env):
         self._substeps = r
         return warnings
 
-    def _new_warnings(self) -> list[str]:
+    def _new_warnings(self, v2: float) -> list[str]:
         """Names of the fatal MuJoCo warnings raised since the last call (MuJoCo itself catches non-finite
-        states: it raises BADQACC/BADQPOS/BADQVEL and resets the state), and a runaway velocity."""
-        counts = self.data.warning.number[:_N_WARN].tolist()
+        states: it raises BADQACC/BADQPOS/BADQVEL and resets the state), and a runaway velocity (``v2 = |qvel|^2``)."""
+        counts = self._v_warn.tolist()
         new = [w.name for w in FATAL_WARNINGS if counts[int(w)] > self._warn_counts[int(w)]]
-        qvel = self.data.qvel
-        if float(qvel @ qvel) > SPEED_LIMIT * SPEED_LIMIT:  # |qvel| > limit: one dot product
+        if v2 > _SPEED_LIMIT2:
             new.append(
                 f"velocity above {SPEED_LIMIT:g} (m/s or rad/s): the solution diverged (lower timestep, or "
                 "max_step_rotation if it was raised)"
