@@ -141,14 +141,14 @@ BENCH_MODES: dict[str, BenchMode] = {
     "Hop": _from_rest(
         "max_rise_speed",
         "m/s",
-        "the quick bend from rest: peak upward speed of the centre of mass over one period (at the default material "
-        "the beam does not leave the ground, so its displacement is ~1 mm of noise)",
+        "the quick bend from rest: peak upward speed of the centre of mass over one period, the push that makes the "
+        "hop (it also measures a push that does not lift the beam off, as at E = 1e7 Pa)",
     ),
     "SledRollOver": _from_rest(
         "max_roll",
         "rad",
-        "the quick loading from rest: largest roll of the sled (rad) over one period (at the default material it "
-        "tilts and falls back, so its final roll is ~1e-4 rad of noise)",
+        "the quick loading from rest: largest roll of the sled (rad) over one period (it also measures a tilt that "
+        "falls back, as at E = 1e7 Pa)",
     ),
 }
 """Modes with their own benchmark choices; any other registered mode gets :class:`BenchMode` defaults."""

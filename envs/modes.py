@@ -387,23 +387,29 @@ _add(
 # ------------------------------------------------------------------------------------------------------------------
 # Section 3.1: modes built on the crawling beam (Figs 3-5).  Every one is the Crawl beam of the paper's Sec 3.1
 # (L = 1 m, h = d = 0.05 m, mu_1 = 0.05 on the tail end, mu_2 = 0.4, self-contact 0.4: touching boxes use the larger
-# of their coefficients, 0.4) with the Crawl material (E = 1e7 Pa, rho = 1100 kg/m^3, damping time 0.01 s) and two
-# numerical settings measured for these strongly curled, impacting shapes (scripts/sweep_modes31.py and
-# scripts/sweep_release.py print the sensitivities quoted here and in each mode's notes):
-# * N = 40 segments (dt = 0.5 ms) unless the speed-error ladder shows a mode converged at less (the mode says so):
-#   Rise's eta is 0.38 / 0.53 / 0.52 at N = 20 / 40 / 80 (a 20-sided polygon rolls differently from the curled
-#   arc); the turning modes agree within 5 % at N = 20-80; the impulsive modes' defining events (a jump's apex, a
-#   quick bend's rise speed, the sled's tilt) within 1-5 % at N = 20-40, dt = 1 ms, while their multi-cycle
-#   landings do not converge (JumpBackward's eta 0.62 / 0.76 / 0.82 at N = 20 / 40 / 80).
+# of their coefficients, 0.4), rho = 1100 kg/m^3 and damping time 0.01 s as Crawl, and
+# * E = 5e7 Pa, not Crawl's 1e7.  The paper gives no material and calls its value "not essential" here; its
+#   kinematics take every bend as the commanded circular arc.  That holds only while the beam's weight does not sag
+#   the arc: the elastogravity number rho g A L^3 / (E I) is 5.2 at 1e7 Pa and 1.04 at 5e7 Pa.  Rule: the softest
+#   E on the ladder 1e7 / 2e7 / 5e7 Pa at which every commanded arc of the section, bent quasi-statically, rises to
+#   >= 90 % of its weightless (1e9 Pa) rise (scripts/arch_fidelity.py): Hop's shallow pi/6 arch forms to 54 / 79 /
+#   92 %, the pi/3 bends to 85 / 93 / 98 %, the deep bends >= 95 % from 1e7 (the turn-over curl, 88-91 %, is held
+#   back by self-contact, not weight, and is left out).  The rule came after seeing Hop fail at 1e7 Pa, so the
+#   outcome at every E on the ladder is published with it (results/modes31_sensitivity.md): at 1e7 Pa Hop does not
+#   leave the ground and SledRollOver does not roll.  Crawl keeps 1e7 Pa: its arcs form to 97 % there, and its
+#   dynamic P = 2 s gait crawls less on a stiffer beam (eta 0.143 / 0.106 / 0.085 at 1e7 / 2e7 / 5e7 Pa).
+# * N and dt: the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
+#   (results/speed_error_sec31/speed_error.md); the impulsive modes are measured on their defining event from rest
+#   (a jump's apex, a quick bend's rise speed, the sled's roll), since their multi-cycle landings do not converge.
 # * contact time constant 2 ms (Crawl: 4 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
-#   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms, eta 0.72 / 0.70 / 0.62 backward and 0.31 at all
-#   three forward (measured at N = 40, dt = 0.5 ms); a timestep of at most 1 ms resolves 2 ms (the spec refuses
+#   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms (measured at E = 1e7 Pa, N = 40, dt = 0.5 ms;
+#   at the defaults the landings sink <= 4 mm); a timestep of at most 1 ms resolves 2 ms (the spec refuses
 #   timestep > contact_timeconst / 2).
 # Half angles theta_tail / theta_head are the paper's theta_L-max / theta_R-max (tail = left end, head = right end).
 
 _SEC31_MATERIAL = (
-    "Material as Crawl (E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s; the paper gives none); contact time constant "
-    "2 ms (landing penetration); N and dt by convergence (see envs/modes.py)."
+    "Material: E = 5e7 Pa (arcs form under their own weight, see envs/modes.py), rho = 1100 kg/m^3, tau = 0.01 s"
+    " (the paper gives none); contact time constant 2 ms (landing penetration); N and dt by convergence."
 )
 
 
@@ -414,7 +420,7 @@ def _sec31(**fields: Any) -> ModeSpec:
         height=0.05,
         width=0.05,
         n_segments=40,
-        young=1.0e7,
+        young=5.0e7,
         density=1100.0,
         poisson=0.3,
         damping_time=0.01,
@@ -435,8 +441,10 @@ _PI = math.pi
 _H = 0.05  # section height of the Sec 3.1 beams (m)
 _RELEASE = 0.025
 """Default quick release of Figs 3d-g: over 0.025 P = 0.1 s at P = 4 s (release rate lambda = 10 full curvatures per
-second), half the beam's first free-free bending period (2 pi / (22.4 sqrt(E I / (rho A L^4))) = 0.20 s): as quick as
-the material itself can unbend.  JumpForward's eta vs lambda is in results/release_sweep.md."""
+second).  Chosen at E = 1e7 Pa as half the beam's first free-free bending period (2 pi / (22.4 sqrt(E I / (rho A
+L^4))) = 0.20 s there), kept at the section's 5e7 Pa, where it is about one period (0.09 s): quick against the
+gait period, no quicker than the beam unbends.  Quicker releases throw higher and also turn the beam over in the air
+(results/release_sweep.md: JumpForward eta vs lambda, tail length and E)."""
 
 _add(
     _sec31(
@@ -461,12 +469,12 @@ _add(
         ),
         paper_result="head rises on unbending; eta > 0.5",
         notes=_SEC31_MATERIAL
-        + " Triangle bend/unbend over P = 4 s (paper).  Measured: eta = 0.53 per cycle (N = 20 / 80: 0.38 / 0.52),"
-        " the head's centre line 0.20 m up.  eta depends on the material: 0.59 / 0.45 / 0.44 / 0.52 at E = 3e6 /"
-        " 2e7 / 3e7 / 5e7 Pa (so the paper's eta > 0.5 is not robust), 0.55 / 0.41 at tau = 0.003 / 0.03 s, and on"
-        " the period: 0.70 / 0.14 at P = 2 / 8 s.  With a shorter mu_1 end (end_fraction 0.05 instead of 0.1) the"
-        " same loading turns the beam over instead: the rise / turn-over boundary of Sec 3.1.2"
-        " (results/modes31_sensitivity.md).",
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: eta = 0.52 per cycle (N = 20 / 80: 0.31 / 0.52),"
+        " the head's centre line 0.31 m up.  eta depends on the material: 0.59 / 0.53 / 0.45 / 0.44 / 0.52 at E ="
+        " 3e6 / 1e7 / 2e7 / 3e7 / 5e7 Pa (so the paper's eta > 0.5 is not robust), 0.54 / 0.37 at tau = 0.003 /"
+        " 0.03 s, and on the period: 0.77 / 0.16 at P = 2 / 8 s.  With a shorter mu_1 end (end_fraction 0.05"
+        " instead of 0.1) the same loading turns the beam over instead (flip -1.1 pi): the rise / turn-over boundary"
+        " of Sec 3.1.2 (`beamloco run Rise --cycles 2 --set KEY=VALUE`; E: results/modes31_sensitivity.md).",
     )
 )
 
@@ -482,7 +490,9 @@ _add(
     _sec31(
         name="JumpForward",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the first jump's apex
-        # (results/speed_error_sec31/speed_error.md); CG at 10 iterations gives the same apex to 0.05 %
+        # (results/speed_error_sec31/speed_error.md: N = 40 is 9.6 % low at 5e7 Pa); CG at 10 iterations gave the
+        # same apex as 50 to 0.05 % (measured at 1e7 Pa, N = 40)
+        n_segments=80,
         solver_iterations=10,
         timestep=0.001,
         frame_skip=10,
@@ -500,11 +510,11 @@ _add(
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
-        " 0.47 s per jump, 0.44 m clear of the ground, lands forward with eta = 0.34, NOT the paper's ~2: the curled"
+        " 0.63 s per jump, 0.52 m clear of the ground, lands forward with eta = 0.35, NOT the paper's ~2: the curled"
         " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
-        " 0.20, 1.99 m/s).  eta stays 0.17-0.60 for lambda = 1.25-100 / s, E = 3e6-3e7 Pa and a mu_1 end of"
-        " 0.025-0.1 L; a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
-        " (results/release_sweep.md).",
+        " 0.39, 2.81 m/s).  eta stays 0.15-1.31 for lambda = 1.25-100 / s, E = 3e6-5e7 Pa and a mu_1 end of"
+        " 0.025-0.1 L (1.31 at 0.025 L, where the push-off is on mu_2 = 0.4); a 2 m flight needs vz >= 5 m/s even"
+        " with the full mu_2 = 0.4 friction cone (results/release_sweep.md).",
     )
 )
 
@@ -512,8 +522,8 @@ _add(
     _sec31(
         name="JumpBackward",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the first jump's apex
-        # (results/speed_error_sec31/speed_error.md)
-        n_segments=20,
+        # (results/speed_error_sec31/speed_error.md: N = 20 / 40 are 34 / 11 % high at 5e7 Pa)
+        n_segments=80,
         timestep=0.001,
         frame_skip=10,
         figure="Fig 3f-g",
@@ -528,12 +538,12 @@ _add(
         ),
         paper_result="jumps off the ground and lands backward despite mu_1 < mu_2",
         notes=_SEC31_MATERIAL
-        + " Release as JumpForward (lambda = 10 / s).  Measured: lands backward, eta = 0.62 per cycle (0.70 at N = 40:"
-        " the landings do not converge), 1.13 m high, take-off vx, vz = -1.31, 3.84 m/s: the curled right half pushes"
-        " off on the mu_2 = 0.4 head, and the beam"
-        " somersaults once in the air (flip 2 pi), the flipping the paper avoids forward with theta_R = pi / 2."
-        "  Backward at every lambda tried (1.25-100 / s; eta 0.03-1.04, not monotonic), one somersault per jump"
-        " for lambda >= 10 / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
+        + " Release as JumpForward (lambda = 10 / s).  Measured: the first jump, from rest, takes off at vx, vz ="
+        " -2.18, 4.43 m/s (the curled right half pushes off on the mu_2 = 0.4 head), flies 0.87 m clear of the"
+        " ground, turns half a somersault (pi) and lands 1.47 m back, upside down; curling the upside-down beam, the"
+        " next cycles creep on backward, eta = 0.13 per cycle (cycles 2-3).  The first jump flies back at every"
+        " lambda >= 5 / s (1.25-100 / s tried) and turns over twice per jump for lambda >= 20 / s"
+        " (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
     )
 )
 
@@ -567,17 +577,14 @@ _add(
         notes=_SEC31_MATERIAL
         + " mu_2 = 1.0 is the paper's mu_2 (all but the mu_1 = 0.05 tail end; the bent arch touches only at its ends,"
         " so it is the right end's 'claw').  Quick bend over 0.05 s (_HOP_RISE), hold, slow unbending over P / 2."
-        "  Measured at E = 1e7 Pa: the centre of mass gets up to 0.47 m/s upward and 0.15 m/s forward, but the beam"
-        " does NOT leave the ground: it cannot bend faster than its own dynamics (~0.25 s to form the arch), and the"
-        " centre of mass never decelerates faster than g.  The energy budget says it cannot: the quick bend stores"
-        " U = E I kappa0^2 L / 2 = 2.86 J and lifting the arch's centre of mass 85 mm costs 2.29 J, leaving 0.57 J"
-        " (21 mm of flight) before any damping; at 2e7 / 3e7 / 5e7 Pa the surplus is 3.4 / 6.3 / 12.0 J (test:"
-        " test_hop_quick_bend_gives_forward_and_upward_speed).  Even held quasi-statically the arch forms only to 54 %"
-        " of its weightless rise at 1e7 Pa (79 / 92 % at 2e7 / 5e7; Crawl's deep bend 97 %): the paper's arc premise"
-        " fails for this shallow bend at this material (scripts/arch_fidelity.py, results/arch_fidelity.md)."
-        "  It hops from E ~ 2e7 Pa: 21 / 48 / 76 mm clear and"
-        " 0.07 / 0.10 / 0.14 m forward per hop at E = 2e7 / 3e7 / 5e7 Pa (take-off vx, vz = 0.47, 0.83 m/s at 3e7)"
-        " -- where Rise's eta is 0.45 / 0.44 / 0.52 (results/modes31_sensitivity.md).",
+        "  Measured: takes off at vx, vz = 0.53, 1.19 m/s, 76 mm clear of the ground and 0.25 s in the air per hop,"
+        " 0.14 m forward per cycle.  The energy budget bounds it: the quick bend stores U = E I kappa0^2 L / 2 ="
+        " 14.3 J and lifting the arch's centre of mass 85 mm costs 2.29 J, leaving 12.0 J before any damping (test:"
+        " test_hop_quick_bend_gives_forward_and_upward_speed).  This is the mode that sets the section's material:"
+        " at Crawl's E = 1e7 Pa the arch, held quasi-statically, forms only to 54 % of its weightless rise (92 % at"
+        " 5e7; results/arch_fidelity.md), the surplus is 0.57 J (21 mm of flight) and the beam does NOT leave the"
+        " ground (the centre of mass gets 0.47 m/s upward, 0.15 m/s forward); it hops from E ~ 2e7 Pa: 21 / 48 /"
+        " 76 mm clear at 2e7 / 3e7 / 5e7 Pa (results/modes31_sensitivity.md).",
     )
 )
 
@@ -598,10 +605,10 @@ _add(
         checks=(Check("flip", "~", -_PI, tol=0.5, paper="turns over to the left (orientation changes by pi)"),),
         paper_result="turns over to the left",
         notes=_SEC31_MATERIAL
-        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the tail (flip -pi, N = 20 /"
-        " 40 / 80 and E = 1e7-5e7 Pa alike) and lies upside down, head now pointing back; the centre of mass ends"
-        " 0.33 m forward.  At E = 3e6 Pa it does not turn over (crawls 0.68 m instead).  One cycle per episode:"
-        " the upside-down beam then curls the other way.",
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the tail (flip -0.97 pi at"
+        " N = 20, -0.98 pi at 80; E = 1e7-5e7 Pa alike) and lies upside down, head now pointing back; the centre of"
+        " mass ends 0.06 m back.  At E = 3e6 Pa it does not turn over.  One cycle per episode: the upside-down beam"
+        " then curls the other way.",
     )
 )
 
@@ -622,8 +629,8 @@ _add(
         checks=(Check("flip", "~", _PI, tol=0.5, paper="turns over to the right (orientation changes by pi)"),),
         paper_result="turns over to the right",
         notes=_SEC31_MATERIAL
-        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the head (flip +pi, at every"
-        " N and E tried, 3e6-5e7 Pa), landing 1.13 m forward.  One cycle per episode, as TurnOverLeft.",
+        + " Triangle bend/unbend over P = 4 s (paper).  Measured: turns over once toward the head (flip +0.94 pi, at"
+        " every N and E tried, 3e6-5e7 Pa), landing 1.11 m forward.  One cycle per episode, as TurnOverLeft.",
     )
 )
 
@@ -631,11 +638,11 @@ _add(
     _sec31(
         name="CurvedTurn",
         # the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on the key metric
-        # (results/speed_error_sec31/speed_error.md); it diverged under bang-bang random actions before the step
-        # refinement (ModeSpec.max_step_rotation), and passes the stability suite with it
+        # (results/speed_error_sec31/speed_error.md: dt = 1 ms is 12 % slow at 5e7 Pa); it diverged under bang-bang
+        # random actions before the step refinement (ModeSpec.max_step_rotation), and passes the stability suite
         n_segments=20,
-        timestep=0.001,
-        frame_skip=10,
+        timestep=0.0005,
+        frame_skip=20,
         figure="Fig 5a-b",
         description="turning of a beam with in-plane (horizontal) initial curvature under out-of-plane bending",
         rest_curvature_yaw=1.0,
@@ -659,13 +666,12 @@ _add(
         notes=_SEC31_MATERIAL
         + " Pre-curvature (paper: none given): rest_curvature_yaw = 1 /m, an arc of 1 rad (57 deg), clearly curved;"
         " theta_max = 2 pi / 3 is the whole beam's angle (pi / 3 per half), P = 2 s.  Measured: turns clockwise,"
-        " toward the convex side, 4.8 deg per cycle (90 deg in 19 cycles, 95 deg in the 20-cycle episode), turning"
-        " radius 0.52 m; N = 20 / 40 / 80: 4.76 / 4.60 / 4.66 deg per cycle at dt = 1 ms (joint axes at the"
-        " segments' mid orientation, see envs/beam.py).  It depends strongly on the curvature: below ~0.27 /m the"
-        " arch stands"
-        " and turns < 0.4 deg per cycle the other way; above it the arch, its middle outside the line between its"
-        " end contacts, tips 21-80 deg onto its side while bending and turns 16.1 / 6.2 / 4.8 / 3.3 / 2.1 deg per"
-        " cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",
+        " toward the convex side, 4.7 deg per cycle (90 deg in 19 cycles, 95 deg in the 20-cycle episode), turning"
+        " radius 0.51 m, tilting up to 59 deg; N = 20 / 40 / 80: 4.74 / 4.64 / 4.66 deg per cycle at dt = 0.5 ms"
+        " (joint axes at the segments' mid orientation, see envs/beam.py).  It depends strongly on the curvature:"
+        " below ~0.27 /m the arch stands and turns < 0.3 deg per cycle the other way; above it the arch, its middle"
+        " outside the line between its end contacts, tips 22-80 deg onto its side while bending and turns 13.4 /"
+        " 5.6 / 4.7 / 3.3 / 2.1 deg per cycle at 0.3 / 0.5 / 1 / 2 / 3 /m (results/modes31_sensitivity.md).",
     )
 )
 
@@ -678,10 +684,10 @@ _SLED_NOTES = (
     " rigid cross-link between their middles, free only to pitch about the common lateral axis (beam 2's tree hangs"
     " from beam 1's middle segment: exact, no constraint to tune).  One link, since two would fight whenever the"
     " beams bend to different chords; at the middles, since of the three stations tried only there all three sled"
-    " behaviours appear (tails: the long/short sled turns 0.26 deg per cycle; heads: no roll-over).  The middle link"
-    " holds both middles at one height, so arches of different height tilt the sled; of the spacings tried (0.15, 0.2,"
-    " 0.3, 0.5 m) 0.3 m is the widest at which the (fast-material) roll-over still occurs, and at 0.15 m the"
-    " differently loaded sled tips onto its side"
+    " behaviours appear (at the tails or the heads the sled does not roll over, and the long/short sled turns 3.9 /"
+    " 4.2 deg per cycle instead of 9.4).  The middle link holds both middles at one height, so arches of different"
+    " height tilt the sled; of the spacings tried (0.15, 0.2, 0.3, 0.5 m) 0.3 m is the widest at which the roll-over"
+    " occurs, and at 0.15-0.2 m the differently loaded sled hardly turns (+0.6 / -1.9 deg per cycle)"
     " (results/modes31_sensitivity.md).  Beam 2's actuators follow beam 1's command at the same s/L, scaled to"
     " beam2_load times its central angles."
 )
@@ -711,8 +717,8 @@ _add(
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
         + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
-        "  Measured: turns clockwise toward the short beam, 11.5 deg per cycle (90 deg in 8 cycles; CurvedTurn: 4.8)"
-        " on a 0.37 m radius (CurvedTurn: 0.52 m), tilting up to 28 deg; 8.6 / 9.8 deg per cycle with a 0.25 /"
+        "  Measured: turns clockwise toward the short beam, 9.4 deg per cycle (90 deg in 10 cycles; CurvedTurn: 4.7)"
+        " on a 0.41 m radius (CurvedTurn: 0.51 m), tilting up to 28 deg; 8.0 / 6.0 deg per cycle with a 0.25 /"
         " 0.75 m short beam.",
         **_SLED,
     )
@@ -743,9 +749,9 @@ _add(
         ),
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
-        + "  Measured: turns clockwise toward the less loaded beam, 6.4 deg per cycle (90 deg in 14 cycles; CurvedTurn:"
-        " 4.8) -- faster in time, but on a 0.61 m radius, wider than CurvedTurn's 0.52 m (the paper says tighter);"
-        " tilts up to 21 deg.  Equal loading (beam2_load = 1) goes straight.",
+        + "  Measured: turns clockwise toward the less loaded beam, 6.2 deg per cycle (90 deg in 15 cycles; CurvedTurn:"
+        " 4.7) -- faster in time, but on a 0.65 m radius, wider than CurvedTurn's 0.51 m (the paper says tighter);"
+        " tilts up to 14 deg.  Equal loading (beam2_load = 1) goes straight.",
         **_SLED,
     )
 )
@@ -768,13 +774,14 @@ _add(
         checks=(Check("roll", "~", _PI, tol=0.5, paper="rolls over in the lateral direction (over the lower beam)"),),
         paper_result="rolls over laterally under quick loading of one beam",
         notes=_SLED_NOTES
-        + "  Quick loading as Hop's quick bend (0.05 s).  Measured at E = 1e7 Pa: the sled tilts up to 49 deg over the"
-        " lower beam and falls back -- it does NOT roll over.  It rolls over (roll +pi, the upper side over the"
-        " lower beam) at E = 5e7 Pa (not at 3e7: 72 deg), at spacings 0.15-0.3 m (not at 0.5 m), and only with the"
-        " middle link: like Hop, the beam must bend faster than the Crawl material allows.  Energy estimate: the"
-        " quick bend stores E I kappa0^2 L / 2 = 11.4 J, the arch's centre of mass takes 4.2 J, and tipping the"
-        " 5.5 kg sled over the lower beam's outer edge needs ~8.2 J: short by ~1 J at 1e7 Pa before any damping,"
-        " ample at 3e7 (30 J left), where it still tilts only 72 deg -- energy is necessary, not sufficient.",
+        + "  Quick loading as Hop's quick bend (0.05 s).  Measured: the upper beam's side lifts over the lower beam"
+        " and the sled rolls over (roll +pi, at N = 20 / 40 / 80 alike), at spacings 0.15-0.3 m (not at 0.5 m: 76"
+        " deg) and only with the middle link.  Energy estimate: the quick bend stores E I kappa0^2 L / 2 = 57 J, the"
+        " arch's centre of mass takes 4.2 J, and tipping the 5.5 kg sled over the lower beam's outer edge needs"
+        " ~8.2 J.  At Crawl's E = 1e7 Pa (11.4 J stored: short by ~1 J before any damping) it tilts up to 49 deg and"
+        " falls back, at 3e7 (34 J) it tips up to 102 deg and comes to rest on its side at 73 deg: energy is"
+        " necessary, not sufficient"
+        " (results/modes31_sensitivity.md).",
         **_SLED,
     )
 )

@@ -5,7 +5,9 @@ the section 3.1 size (L = 1 m, h = d = 0.05 m, rho = 1100 kg/m^3) sags under its
 commanded bend, the more.  For every distinct bend of the section 3.1 modes (half angles theta_tail, theta_head),
 the beam is bent quasi-statically (P = 16 s, measured at the end of the bending half) and the rise of its centre of
 mass above its resting height is compared with the same bend at E = 1e9 Pa (where weight no longer matters).
-Crawl's beam and friction, N = 40, dt = 0.5 ms, contact time constant 2 ms.
+Crawl's beam and friction, N = 40, dt = 0.5 ms, contact time constant 2 ms.  The section 3.1 material is chosen by
+this measurement (envs/modes.py): the softest E on the ladder at which every bend but the turn-over curl (limited by
+self-contact) forms to >= 90 %; the reading says whether the registered E is that one.
 
 Writes ``results/arch_fidelity.md`` and prints it.  Usage: ``python scripts/arch_fidelity.py`` (~1 min).
 """
@@ -19,6 +21,7 @@ import time
 from beamloco.bench import write_report
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
+from beamloco.envs.modes import MODES
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "arch_fidelity.md"
 PI = math.pi
@@ -47,19 +50,33 @@ def com_rise(theta_tail: float, theta_head: float, young: float) -> float:
     return float(env.com()[2] - 0.5 * env.mode.height)
 
 
-def reading(frac: dict[str, list[float]], hop_e: float | None) -> str:
+def rule_modulus(frac: dict[str, list[float]]) -> float | None:
+    """The Sec 3.1 material rule: the softest E on the ladder at which every bend but the self-limited turn-over
+    curl rises to >= 90 % of its weightless rise (None: no E on the ladder does)."""
+    bends = [k for k in BENDS if not k.startswith("TurnOver")]
+    return next((e for i, e in enumerate(MODULI[:-1]) if all(frac[k][i] >= 0.9 for k in bends)), None)
+
+
+def reading(frac: dict[str, list[float]]) -> str:
     """The paragraph under the table, from the measured fractions ``frac[bend][modulus index]``."""
     labels = list(BENDS)
     deep = min(frac[k][0] for k in labels[2:5])
     curl = frac[labels[5]]
-    hop = f"Hop's arch reaches 90 % from E = {hop_e:.0e} Pa on this ladder" if hop_e else "Hop stays below 90 %"
+    rule = rule_modulus(frac)
+    sec31 = MODES["Hop"].young
+    verdict = (
+        f"the softest E on this ladder at which every other bend forms to >= 90 % is {rule:.0e} Pa, "
+        + ("the registered section 3.1 material." if rule == sec31 else f"NOT the registered {sec31:.0e} Pa.")
+        if rule
+        else "no E on this ladder forms every other bend to >= 90 %."
+    )
     return (
-        f"Reading: at the section 3.1 material (E = {MODULI[0]:.0e} Pa) Hop's shallow arch forms to"
+        f"Reading: at E = {MODULI[0]:.0e} Pa (Crawl's material) Hop's shallow arch forms to"
         f" {frac['Hop'][0]:.0%} under its own weight and the pi/3 bends to {frac[labels[1]][0]:.0%}; the deeper"
-        f" bends of Crawl, Rise and the"
-        f" jumps to >= {deep:.0%}; the turn-over curl to {curl[0]:.0%} (it closes on itself, 13 pi / 6 > 2 pi, so"
-        f" self-contact rather than weight limits it: {curl[0]:.0%}-{curl[2]:.0%} from {MODULI[0]:.0e} to"
-        f" {MODULI[2]:.0e} Pa).  {hop}."
+        f" bends of Crawl, Rise and the jumps to >= {deep:.0%}.  The turn-over curl forms to"
+        f" {curl[0]:.0%}-{curl[-2]:.0%} from {MODULI[0]:.0e} to {MODULI[-2]:.0e} Pa: it closes on itself"
+        f" (13 pi / 6 > 2 pi), so self-contact rather than weight limits it, and the rule leaves it out.  Rule:"
+        f" {verdict}"
     )
 
 
@@ -73,7 +90,6 @@ def main() -> str:
         frac[label] = [r / rises[-1] for r in rises]
         cells = " | ".join(f"{1e3 * r:.1f} mm ({r / rises[-1]:.0%})" for r in rises)
         rows.append(f"| {label} | {tt / PI:.3g} pi, {th / PI:.3g} pi | {cells} |")
-    hop_e = next((e for e, f in zip(MODULI, frac["Hop"]) if f >= 0.9), None)
     text = "\n".join([
         "# Arch fidelity: does the commanded bend form under the beam's weight?",
         "",
@@ -82,7 +98,7 @@ def main() -> str:
         "",
         *rows,
         "",
-        reading(frac, hop_e),
+        reading(frac),
     ])
     write_report(OUT, text)
     return text

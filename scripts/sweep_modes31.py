@@ -3,7 +3,8 @@
 The paper's Sec 3.1 gives geometry and friction but no material, release rate, pre-curvature or sled connection.
 This sweep measures, on short runs of each mode's paper gait (the same lengths as tests/test_modes_31.py):
 
-* ``material``: every mode at E = 3e6 / 1e7 (default) / 2e7 / 3e7 / 5e7 Pa, with its paper checks passed or failed;
+* ``material``: every mode at E = 3e6 / 1e7 (Crawl's) / 2e7 / 3e7 / 5e7 (default) Pa, with its paper checks passed
+  or failed;
 * ``segments``: every mode at N = 20 / 40 (default) / 80 (convergence);
 * ``curvature``: CurvedTurn against its in-plane rest curvature (1/m);
 * ``sled``: the sled modes against the cross-link station, the beam spacing and the short beam's length.
@@ -36,8 +37,8 @@ RUNS = {
     "SledRollOver": (1.0, 0.0, "roll", "pi"),
 }
 YOUNG = (3e6, 1e7, 2e7, 3e7, 5e7)
-FAST_YOUNG = 5e7
-"""The stiffer material of the sled table's last column (where the quick-loading roll-over happens)."""
+SOFT_YOUNG = 1e7
+"""The softer (Crawl's) material of the sled table's last column (where the quick loading does not roll it over)."""
 SEGMENTS = (20, 40, 80)
 CURVATURES = (0.1, 0.25, 0.3, 0.5, 1.0, 2.0, 3.0)
 STATIONS = (0.0, 0.5, 1.0)
@@ -86,7 +87,8 @@ def _fmt(r: dict) -> str:
 def part_material() -> tuple[list[str], list[dict]]:
     rows = [measure(name, young=e) for name in RUNS for e in YOUNG]
     lines = [
-        "## Material: Young's modulus (paper: 'not essential'; default 1e7 Pa)",
+        f"## Material: Young's modulus (paper: 'not essential'; default {MODES['Hop'].young:g} Pa, Crawl's"
+        f" {MODES['Crawl'].young:g} Pa)",
         "",
         "Headline metric per mode and whether its paper checks pass on this short run.",
         "",
@@ -142,7 +144,7 @@ def part_sled() -> tuple[list[str], list[dict]]:
         "rolled over) and the largest tilt.",
         "",
         "| setting | SledTurnLength turn | SledTurnLoad turn | SledTurnLoad max tilt (deg) | SledRollOver roll (pi) "
-        f"| SledRollOver max tilt (deg) | SledRollOver at E = {FAST_YOUNG:g} Pa: roll (pi) |",
+        f"| SledRollOver max tilt (deg) | SledRollOver at E = {SOFT_YOUNG:g} Pa: roll (pi) |",
         "|---|---|---|---|---|---|---|",
     ]
     settings = [dict(link_station=s) for s in STATIONS] + [dict(beam2_spacing=w) for w in SPACINGS]
@@ -150,7 +152,7 @@ def part_sled() -> tuple[list[str], list[dict]]:
         a = measure("SledTurnLength", **over)
         b = measure("SledTurnLoad", **over)
         c = measure("SledRollOver", **over)
-        d = measure("SledRollOver", young=FAST_YOUNG, **over)
+        d = measure("SledRollOver", young=SOFT_YOUNG, **over)
         rows += [a, b, c, d]
         label = ", ".join(f"{k} = {v:g}" for k, v in over.items())
         lines.append(f"| {label} | {a['value']:+.2f} | {b['value']:+.2f} | {b['max_roll_deg']:.0f} | {c['value']:+.2f} "

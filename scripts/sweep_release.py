@@ -2,8 +2,8 @@
 
 The paper gives no release rate ("released quickly").  The pattern bends over half the period (P = 4 s), releases at
 once over ``fall`` periods and lies flat for the rest: lambda = 1 / (fall P), full curvature per second.  The default
-``fall = 0.025`` (0.1 s, lambda = 10 / s) is half the beam's first free-free bending period (0.20 s at E = 1e7 Pa): as
-quick as the material itself can unbend.  Also shown: the jump against the length of the low-friction tail end
+``fall = 0.025`` (0.1 s, lambda = 10 / s) is about the beam's first free-free bending period (0.09 s at the section 3.1
+E = 5e7 Pa, 0.20 s at Crawl's 1e7 Pa): quick against the period, no quicker than the beam itself unbends.  Also shown: the jump against the length of the low-friction tail end
 (``end_fraction``: where the curled left half pushes off) and against the Young's modulus.
 
     python scripts/sweep_release.py [--cycles 2] [--out results/release_sweep.md]
@@ -20,7 +20,7 @@ from beamloco.envs.runner import run_paper_gait
 
 FALLS = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.005, 0.0025)
 END_FRACTIONS = (0.025, 0.05, 0.1)
-YOUNG = (3e6, 1e7, 3e7)
+YOUNG = (3e6, 1e7, 3e7, 5e7)
 
 
 def measure(name: str, cycles: float, **over) -> dict:
@@ -108,7 +108,8 @@ def main(argv=None) -> int:
         "|---|" + "---|" * 9,
     ]
     lines += [_row(r, f"{r['end_fraction']:g}") for r in rows["end_fraction"]]
-    lines += ["", "## JumpForward: Young's modulus (default 1e7 Pa)", "", f"| E (Pa) | {HEADER}", "|---|" + "---|" * 9]
+    lines += ["", f"## JumpForward: Young's modulus (default {MODES['JumpForward'].young:g} Pa)", ""]
+    lines += [f"| E (Pa) | {HEADER}", "|---|" + "---|" * 9]
     lines += [_row(r, f"{r['young']:g}") for r in rows["young"]]
     fwd = [r for part in rows.values() for r in part if r["mode"] == "JumpForward"]
     back = [r for r in rows["release"] if r["mode"] == "JumpBackward"]
@@ -118,22 +119,27 @@ def main(argv=None) -> int:
     quick = [r for r in fwd if r["fall"] <= default_fall]
     quick_back = [r for r in back if r["fall"] <= default_fall]
 
+    heights = " / ".join(f"{r['clearance']:.2f}" for r in rows["release"] if r["mode"] == "JumpForward")
+
     def ratio(r: dict) -> float:
         return abs(r["takeoff_vx"] / r["takeoff_vz"])
 
     lines += [
         "",
-        "Reading: a quicker release throws the beam higher (until the release is faster than the beam can unbend, "
-        f"~0.1 s), but forward eta stays at {min(r['eta'] for r in fwd):.2f}-{max(r['eta'] for r in fwd):.2f} "
-        "against the paper's ~2 at every rate, tail length and material tried.  The ground pushes the beam "
-        "forward only through friction, so the take-off |vx| / vz stays below the friction coefficient of the "
-        f"contacts that push: {ratio(jf):.2f} forward, where the curled left half pushes off mostly on the "
-        f"mu_1 = 0.05 end ({ratio(short_end):.2f} when that end is shortened to {short_end['end_fraction']:g} L), "
-        f"{ratio(jb):.2f} backward, where the curled right half pushes off on the mu_2 = 0.4 head and the beam "
-        "flies back, somersaulting.  A 2 m flight (eta = 2) needs vx vz = g: with vx <= 0.4 vz that is vz >= 5 m/s "
-        f"(an apex 1.25 m up), against {min(r['takeoff_vz'] for r in quick):.1f}-"
+        "Reading: a quicker release throws the beam higher (max clearance forward "
+        f"{heights} m from"
+        f" the slowest to the quickest release), but forward eta stays at {min(r['eta'] for r in fwd):.2f}-"
+        f"{max(r['eta'] for r in fwd):.2f} against the paper's ~2 at every rate, tail length and material tried.  The"
+        " ground pushes the beam forward only through friction: over a push of t_c seconds, vx <= mu (vz + g t_c)."
+        f"  Take-off |vx| / vz is {ratio(jf):.2f} forward, where the curled left half pushes off mostly on the"
+        f" mu_1 = 0.05 end ({ratio(short_end):.2f}, eta {short_end['eta']:.2f}, when that end is shortened to"
+        f" {short_end['end_fraction']:g} L), and {ratio(jb):.2f} backward, where the curled right half pushes off on the"
+        f" mu_2 = 0.4 head and the beam flies back (turning {abs(jb['flip_per_cycle']) / math.pi:.1f} pi in the air"
+        " per cycle at the default release).  A 2 m flight (eta = 2) needs vx vz = g: at |vx| / vz = 0.4 that is"
+        f" vz = 5 m/s (an apex 1.25 m up), against {min(r['takeoff_vz'] for r in quick):.1f}-"
         f"{max(r['takeoff_vz'] for r in quick):.1f} m/s forward and {min(r['takeoff_vz'] for r in quick_back):.1f}-"
-        f"{max(r['takeoff_vz'] for r in quick_back):.1f} m/s backward at releases of 0.1 s and quicker.",
+        f"{max(r['takeoff_vz'] for r in quick_back):.1f} m/s backward at releases of 0.1 s and quicker; the quicker"
+        " releases that throw higher also turn the beam over in the air (flips / cycle).",
         "",
     ]
     text = "\n".join(lines)

@@ -93,10 +93,14 @@ def test_unknown_mode_is_refused() -> None:
 
 def test_jump_is_measured_on_its_first_apex_from_rest() -> None:
     """The impulsive modes' key metric is the event that converges (the first jump's apex from rest), not the
-    multi-cycle landings: JumpBackward's apex agrees within 2 % between N = 20, dt = 1 ms and N = 40, dt = 0.5 ms
-    (the ladder: 1.10-1.13 m over N = 20-80, dt = 0.25-1 ms)."""
+    multi-cycle landings.  JumpBackward's apex converges in N at about first order (the step from N = 40 to 80 is
+    under 0.6 of the step from 20 to 40: 1.15 / 0.95 / 0.87 m at dt = 1 ms) and its N = 80 default is within 8 % of
+    dt = 0.5 ms (the ladder's finest, N = 80 and dt = 0.25 ms: 0.85 m)."""
     bm = bench.bench_mode("JumpBackward")
     assert bm.metric == "max_clearance" and bench.run_cycles("JumpBackward") == 1.0
-    coarse = bench.measure("JumpBackward", bench.Setting(20, 0.001, 10))
-    fine = bench.measure("JumpBackward", bench.Setting(40, 0.0005, 20))
-    assert 1.0 < fine["value"] < 1.25 and coarse["value"] == pytest.approx(fine["value"], rel=0.02)
+    spec = MODES["JumpBackward"]
+    assert (spec.n_segments, spec.timestep) == (80, 0.001)
+    apex = {n: bench.measure("JumpBackward", bench.Setting(n, 0.001, 10))["value"] for n in (20, 40, 80)}
+    assert abs(apex[80] - apex[40]) < 0.6 * abs(apex[40] - apex[20])
+    finer = bench.measure("JumpBackward", bench.Setting(80, 0.0005, 20))["value"]
+    assert 0.6 < finer < 1.2 and apex[80] == pytest.approx(finer, rel=0.08)

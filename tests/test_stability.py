@@ -207,11 +207,17 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, (mode, seed) -> reason, to be removed with the fix (strict: a fix makes the
 test XPASS and fail)."""
-RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3)}
-"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS (Crawl: 2 ms / 16 = 0.125 ms; |qvel| ~ 215
-rad/s after 5-22 s): the env ends the episode with the named "motion too fast" warning, its energy still within the
-bound.  Every other mode refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; Crawl does at
-timestep 1 ms with a 2 ms contact time constant (test_random_max_actions_30s_resolved)."""
+RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3), ("Hop", 0), ("TurnOverLeft", 0), ("TurnOverRight", 0)}
+"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS: the env ends the episode with the named
+"motion too fast" warning, its energy within the bound.  Crawl (2 ms / 16 = 0.125 ms): |qvel| ~ 215 rad/s after
+5-22 s.  Hop and the turn-overs (N = 20, 1 ms, E = 5e7 Pa; the same random actions drive both turn-overs): after
+~24 s the beam, airborne 98 % of the time, spins about the vertical at up to ~200 rad/s.  That spin is numerical:
+the beam bends only in its vertical plane, so ground friction can only brake a yaw spin, yet the yaw angular
+momentum grows from 0 to ~40 kg m^2/s; the discrete integrator keeps the chain's gyroscopic terms explicit (package
+doc computation/index.rst: "gyroscopically-dominated mechanisms are better served by implicit", whose explicit
+stiffness would need dt < ~0.5 ms here).  With MAX_SUBSTEPS = 32 they run on to 4.8 kJ, so truncating is the
+honest outcome.  Every other mode refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; these run
+clean at half their timestep with a 2 ms contact time constant (test_random_max_actions_30s_resolved)."""
 
 
 def _random_params(seconds: float, known: dict) -> list:
@@ -251,9 +257,11 @@ def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
 @pytest.mark.long
 @pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_TRUNCATES))
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
-    """What the truncation's warning asks for: a lower timestep (1 ms, so that / 16 resolves the whipping) and the
-    section 3.1 contact time constant of 2 ms (Crawl's 5 ms lets the violent landings sink 38 mm)."""
-    env = BeamEnv(name, timestep=0.001, frame_skip=_frame_skip(name, 0.001), contact_timeconst=0.002)
+    """What the truncation's warning asks for: a lower timestep (half the mode's, so that / 16 resolves the
+    whipping) and a contact time constant of at most 2 ms (Crawl's 4 ms lets the violent landings sink 20-41 mm)."""
+    dt = 0.5 * MODES[name].timestep
+    tc = min(MODES[name].contact_timeconst, 0.002)
+    env = BeamEnv(name, timestep=dt, frame_skip=_frame_skip(name, dt), contact_timeconst=tc)
     play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
