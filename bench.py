@@ -694,7 +694,9 @@ def batch_speedup(
     ``Batch`` cannot run Python inside ``step(nstep)``, so the batch is stepped one control period at a time
     (``nstep=frame_skip``); in between, the paper gait's controls and the Poisson edge heights of every simulation are
     computed at once with numpy and written into the batch's state and the simulations' own models (``set_models``),
-    exactly as ``BeamEnv.step`` does -- so the trajectories match the sequential loop bit for bit (checked).
+    exactly as ``BeamEnv.step`` does -- so the trajectories match the sequential loop bit for bit (checked) unless
+    the env refines its step under fast motion (``info["substeps"] > 1``), which one ``Batch.step`` cannot do per
+    simulation: ``env_refined_steps`` counts those env steps, and the comparison then says so.
     """
     envs = [BeamEnv(mode, **over) for over in sweep]
     spec0 = envs[0].mode
@@ -704,14 +706,17 @@ def batch_speedup(
         if key != (spec0.frame_skip, spec0.n_segments, spec0.timestep):
             raise ValueError("a batched sweep needs one N, timestep and frame_skip")
 
+    refined = [0]
+
     def sequential() -> tuple[float, np.ndarray]:  # the environment loop that reproduce runs
         t0 = time.perf_counter()
-        final = []
+        final, refined[0] = [], 0
         for e in envs:
             policy = paper_gait(e)
             obs, _ = e.reset(seed=0)
             for _ in range(n_ctrl):
-                obs, *_ = e.step(policy(obs))
+                obs, _, _, _, info = e.step(policy(obs))
+                refined[0] += info["substeps"] > 1
             final.append(e.data.qpos.copy())
         return time.perf_counter() - t0, np.array(final)
 
@@ -769,7 +774,19 @@ def batch_speedup(
         "speedup_threads": t_b1 / t_bn,
         "max_abs_diff_qpos_vs_sequential": float(np.max(np.abs(qn - seq))),
         "bit_identical": bool(np.array_equal(qn, seq) and np.array_equal(q1, seq)),
+        "env_refined_steps": refined[0],
+        "env_steps": n_ctrl * len(envs),
     }
+
+
+def batch_identity(b: dict[str, Any]) -> str:
+    """The "identical to env loop" cell of one :func:`batch_speedup` result, with the reason when it is not."""
+    if b["bit_identical"]:
+        return "yes"
+    why = f"no (max diff {b['max_abs_diff_qpos_vs_sequential']:.2g})"
+    if b.get("env_refined_steps"):
+        why += f"; the env refined {b['env_refined_steps']} of {b['env_steps']} steps, one Batch.step cannot"
+    return why
 
 
 class _EdgeHook:
@@ -839,8 +856,7 @@ def overhead_markdown(res: dict[str, Any]) -> str:
             "|---|---:|---:|---:|---:|---:|---:|---:|---|",
         ]
         for b in res["batch"]:
-            diff = b["max_abs_diff_qpos_vs_sequential"]
-            same = "yes" if b["bit_identical"] else f"no (max diff {diff:.2g})"
+            same = batch_identity(b)
             lines.append(
                 f"| {b['mode']} {', '.join(f'{k}={v}' for s in b['sweep'][:1] for k, v in s.items())}... | "
                 f"{b['nsim']} | "

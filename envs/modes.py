@@ -510,7 +510,7 @@ _add(
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
-        " 0.63 s per jump, 0.52 m clear of the ground, lands forward with eta = 0.35, NOT the paper's ~2: the curled"
+        " 0.63 s per jump, 0.53 m clear of the ground, lands forward with eta = 0.35, NOT the paper's ~2: the curled"
         " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
         " 0.39, 2.81 m/s).  eta stays 0.15-1.31 for lambda = 1.25-100 / s, E = 3e6-5e7 Pa and a mu_1 end of"
         " 0.025-0.1 L (1.31 at 0.025 L, where the push-off is on mu_2 = 0.4); a 2 m flight needs vz >= 5 m/s even"
@@ -541,9 +541,9 @@ _add(
         + " Release as JumpForward (lambda = 10 / s).  Measured: the first jump, from rest, takes off at vx, vz ="
         " -2.18, 4.43 m/s (the curled right half pushes off on the mu_2 = 0.4 head), flies 0.87 m clear of the"
         " ground, turns half a somersault (pi) and lands 1.47 m back, upside down; curling the upside-down beam, the"
-        " next cycles creep on backward, eta = 0.13 per cycle (cycles 2-3).  The first jump flies back at every"
-        " lambda >= 5 / s (1.25-100 / s tried) and turns over twice per jump for lambda >= 20 / s"
-        " (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
+        " next cycles creep on backward, eta = 0.13 per cycle (cycles 2-3).  It takes off backward at every lambda"
+        " that leaves the ground (2.5-100 / s of 1.25-100 / s tried) and somersaults once per cycle for lambda >= 20"
+        " / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
     )
 )
 

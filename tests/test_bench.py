@@ -84,6 +84,15 @@ def test_env_overhead_and_batch_on_tiny_runs() -> None:
     assert 0.1 < r["ratio"] <= 1.5 and r["raw_us_per_step"] > 0
     b = bench.batch_speedup("Slither", ({"poisson": -0.3}, {"poisson": 0.3}), cycles=0.05, nthread=2, repeats=1)
     assert b["bit_identical"], b["max_abs_diff_qpos_vs_sequential"]
+    assert b["env_refined_steps"] == 0
+
+
+def test_batch_says_when_the_env_refined_its_step() -> None:
+    """SledRollOver's quick loading refines two env steps (fast motion), which one Batch.step cannot do per
+    simulation: the trajectories then differ and the result says why, instead of a bare "not identical"."""
+    b = bench.batch_speedup("SledRollOver", ({}, {}), cycles=0.5, nthread=2, repeats=1)
+    assert b["env_refined_steps"] > 0 and not b["bit_identical"]
+    assert "the env refined" in bench.batch_identity(b)
 
 
 def test_unknown_mode_is_refused() -> None:

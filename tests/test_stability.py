@@ -209,15 +209,16 @@ RANDOM_XFAIL: dict = {}
 test XPASS and fail)."""
 RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3), ("Hop", 0), ("TurnOverLeft", 0), ("TurnOverRight", 0)}
 """Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS: the env ends the episode with the named
-"motion too fast" warning, its energy within the bound.  Crawl (2 ms / 16 = 0.125 ms): |qvel| ~ 215 rad/s after
-5-22 s.  Hop and the turn-overs (N = 20, 1 ms, E = 5e7 Pa; the same random actions drive both turn-overs): after
-~24 s the beam, airborne 98 % of the time, spins about the vertical at up to ~200 rad/s.  That spin is numerical:
-the beam bends only in its vertical plane, so ground friction can only brake a yaw spin, yet the yaw angular
-momentum grows from 0 to ~40 kg m^2/s; the discrete integrator keeps the chain's gyroscopic terms explicit (package
-doc computation/index.rst: "gyroscopically-dominated mechanisms are better served by implicit", whose explicit
-stiffness would need dt < ~0.5 ms here).  With MAX_SUBSTEPS = 32 they run on to 4.8 kJ, so truncating is the
-honest outcome.  Every other mode refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; these run
-clean at half their timestep with a 2 ms contact time constant (test_random_max_actions_30s_resolved)."""
+"motion too fast" warning, its energy within the bound (python scripts/stress_random.py prints every case).  Crawl
+(2 ms / 16 = 0.125 ms): |qvel| ~ 215 rad/s after 5-22 s.  Hop and the turn-overs (N = 20, 1 ms, E = 5e7 Pa; the
+same random actions drive both turn-overs): |qvel| > 400 rad/s after 24 / 11 s.  Allowed to go on at / 32, the
+turn-overs' beam, airborne 98 % of the time, then spins up about the vertical to ~200 rad/s and 4.8 kJ by 28 s.
+That spin is numerical: the beam bends only in its vertical plane, so ground friction can only brake a yaw spin, yet
+the yaw angular momentum grows from 0 to ~40 kg m^2/s; the discrete integrator keeps the chain's gyroscopic terms
+explicit (package doc computation/index.rst: "gyroscopically-dominated mechanisms are better served by implicit",
+whose explicit stiffness would need dt < ~0.5 ms here).  So truncating is the honest outcome.  Every other case
+refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; these run clean at half their timestep with
+a contact time constant of at most 2 ms (test_random_max_actions_30s_resolved)."""
 
 
 def _random_params(seconds: float, known: dict) -> list:
