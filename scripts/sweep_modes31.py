@@ -5,7 +5,7 @@ This sweep measures, on short runs of each mode's paper gait (the same lengths a
 
 * ``material``: every mode at E = 3e6 / 1e7 (Crawl's) / 2e7 / 3e7 / 5e7 (default) Pa, with its paper checks passed
   or failed;
-* ``segments``: every mode at N = 20 / 40 (default) / 80 (convergence);
+* ``segments``: every mode at N = 20 / 40 / 80 (convergence; defaults per mode in envs/modes.py);
 * ``curvature``: CurvedTurn against its in-plane rest curvature (1/m);
 * ``sled``: the sled modes against the cross-link station, the beam spacing and the short beam's length.
 

@@ -88,7 +88,7 @@ def test_env_overhead_and_batch_on_tiny_runs() -> None:
 
 
 def test_batch_says_when_the_env_refined_its_step() -> None:
-    """SledRollOver's quick loading refines two env steps (fast motion), which one Batch.step cannot do per
+    """SledRollOver's quick loading makes the env refine its step (fast motion), which one Batch.step cannot do per
     simulation: the trajectories then differ and the result says why, instead of a bare "not identical"."""
     b = bench.batch_speedup("SledRollOver", ({}, {}), cycles=0.5, nthread=2, repeats=1)
     assert b["env_refined_steps"] > 0 and not b["bit_identical"]
