@@ -443,8 +443,10 @@ _RELEASE = 0.025
 """Default quick release of Figs 3d-g: over 0.025 P = 0.1 s at P = 4 s (release rate lambda = 10 full curvatures per
 second).  Chosen at E = 1e7 Pa as half the beam's first free-free bending period (2 pi / (22.4 sqrt(E I / (rho A
 L^4))) = 0.20 s there), kept at the section's 5e7 Pa, where it is about one period (0.09 s): quick against the
-gait period, no quicker than the beam unbends.  Quicker releases throw higher and also turn the beam over in the air
-(results/release_sweep.md: JumpForward eta vs lambda, tail length and E)."""
+gait period, no quicker than the beam unbends.  Quicker releases throw higher but turn the forward jump over in the
+air (lambda >= 20 / s: half a somersault, landing upside down, 1.1-1.6 L forward), which the paper's theta_R = pi / 2
+is chosen to avoid ("to lower the mass center and avoid flipping", Sec 3.1.1); results/release_sweep.md has both
+jumps against lambda, the tail length and E."""
 
 _add(
     _sec31(
@@ -512,9 +514,11 @@ _add(
         + " Release rate (paper: 'quickly'): lambda = 10 / s (release over 0.1 s, see _RELEASE).  Measured: airborne"
         " 0.63 s per jump, 0.53 m clear of the ground, lands forward with eta = 0.35, NOT the paper's ~2: the curled"
         " left half pushes off on the mu_1 = 0.05 end, so the ground force is almost vertical (take-off vx, vz ="
-        " 0.39, 2.81 m/s).  eta stays 0.15-1.31 for lambda = 1.25-100 / s, E = 3e6-5e7 Pa and a mu_1 end of"
-        " 0.025-0.1 L (1.31 at 0.025 L, where the push-off is on mu_2 = 0.4); a 2 m flight needs vz >= 5 m/s even"
-        " with the full mu_2 = 0.4 friction cone (results/release_sweep.md).",
+        " 0.39, 2.81 m/s); the paper's force diagram (Fig 3c) has mu_2 at that contact.  The first jump from rest"
+        " covers 0.15-1.58 L over lambda = 1.25-100 / s, E = 3e6-5e7 Pa and a mu_1 end of 0.025-0.1 L; above 1 L"
+        " only where it flips over (lambda >= 20 / s) or pushes off on mu_2 (an end of 0.025-0.05 L, which turns Rise"
+        " over instead of rising); a 2 m flight needs vz >= 5 m/s even with the full mu_2 = 0.4 friction cone"
+        " (results/release_sweep.md).",
     )
 )
 
@@ -530,8 +534,8 @@ _add(
         description="jumping backward: the mirror of JumpForward (pi/2 left, 7pi/6 right), friction unchanged",
         pattern=_jump_pattern(_PI / 2, 7 * _PI / 6),
         period=4.0,
-        episode_cycles=3.0,
-        settle_cycles=1.0,
+        episode_cycles=1.0,
+        settle_cycles=0.0,
         checks=(
             Check("airborne_time", ">", 0.0, paper="leaves the ground"),
             Check("displacement", "<", 0.0, paper="lands backward despite the friction asymmetry"),
@@ -540,10 +544,11 @@ _add(
         notes=_SEC31_MATERIAL
         + " Release as JumpForward (lambda = 10 / s).  Measured: the first jump, from rest, takes off at vx, vz ="
         " -2.18, 4.43 m/s (the curled right half pushes off on the mu_2 = 0.4 head), flies 0.87 m clear of the"
-        " ground, turns half a somersault (pi) and lands 1.47 m back, upside down; curling the upside-down beam, the"
-        " next cycles creep on backward, eta = 0.13 per cycle (cycles 2-3).  It takes off backward at every lambda"
-        " that leaves the ground (2.5-100 / s of 1.25-100 / s tried) and somersaults once per cycle for lambda >= 20"
-        " / s (results/release_sweep.md); at E = 3e6 Pa it does not jump back.",
+        " ground, turns half a somersault (pi) and lands 1.47 m back (eta 1.47), upside down.  The cycles after it"
+        " curl the upside-down beam, which creeps on backward (0.13 L per cycle), so one cycle per episode, as the"
+        " turn-overs.  It takes off backward at every lambda that leaves the ground (2.5-100 / s of"
+        " 1.25-100 / s tried) and somersaults once per jump for lambda >= 20 / s (results/release_sweep.md); at"
+        " E = 3e6 Pa it does not jump back.",
     )
 )
 

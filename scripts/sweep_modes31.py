@@ -27,7 +27,7 @@ from beamloco.envs.runner import run_paper_gait
 RUNS = {
     "Rise": (2.0, 1.0, "efficiency", "eta"),
     "JumpForward": (2.0, 1.0, "efficiency", "eta"),
-    "JumpBackward": (2.0, 1.0, "efficiency", "eta"),
+    "JumpBackward": (1.0, 0.0, "efficiency", "eta"),
     "Hop": (1.0, 0.0, "max_clearance", "m"),
     "TurnOverLeft": (1.0, 0.0, "flip", "pi"),
     "TurnOverRight": (1.0, 0.0, "flip", "pi"),

@@ -6,7 +6,7 @@ once over ``fall`` periods and lies flat for the rest: lambda = 1 / (fall P), fu
 E = 5e7 Pa, 0.20 s at Crawl's 1e7 Pa): quick against the period, no quicker than the beam itself unbends.  Also shown: the jump against the length of the low-friction tail end
 (``end_fraction``: where the curled left half pushes off) and against the Young's modulus.
 
-    python scripts/sweep_release.py [--cycles 2] [--out results/release_sweep.md]
+    python scripts/sweep_release.py [--cycles 1] [--out results/release_sweep.md]
 """
 
 from __future__ import annotations
@@ -24,10 +24,10 @@ YOUNG = (3e6, 1e7, 3e7, 5e7)
 
 
 def measure(name: str, cycles: float, **over) -> dict:
-    """One run; per-cycle figures from the steady cycles (the first is discarded, ``settle_cycles = 1``)."""
-    r = run_paper_gait(name, cycles=cycles, **over)
+    """One run from rest (``settle_cycles = 0``): the first jump, and with ``cycles > 1`` the ones after it."""
+    r = run_paper_gait(name, cycles=cycles, settle_cycles=0.0, **over)
     m, spec = r.metrics, r.spec
-    steady = max(cycles - spec.settle_cycles, 1e-12)
+    steady = cycles
     signed_eta = math.copysign(m["efficiency"], m["displacement"])
     return dict(
         mode=name,
@@ -67,7 +67,7 @@ HEADER = (
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cycles", type=float, default=2.0)
+    ap.add_argument("--cycles", type=float, default=1.0, help="periods from rest (default 1: the first jump)")
     ap.add_argument("--falls", type=float, nargs="*", default=FALLS)
     ap.add_argument("--out", default="results/release_sweep.md")
     args = ap.parse_args(argv)
@@ -85,8 +85,8 @@ def main(argv=None) -> int:
         "# JumpForward / JumpBackward: the jump against the release rate (paper: eta ~ 2 forward, Fig 3e)",
         "",
         f"`python scripts/sweep_release.py --cycles {args.cycles:g}`.  P = 4 s; the beam bends over 2 s, releases at "
-        "once over `fall` periods, then lies flat.  eta = steady displacement per cycle / L (first cycle discarded; "
-        "+ = forward, toward the head); take-off velocity = centre of mass at the first step off the ground; flips = "
+        "once over `fall` periods, then lies flat.  eta = displacement per cycle / L from rest (with one cycle: the "
+        "first jump; + = forward, toward the head); take-off velocity = centre of mass at the first step off the ground; flips = "
         "rotation about the lateral axis (+ = top toward the head).  Default: "
         f"fall = {default_fall:g} (lambda = {1 / (default_fall * 4.0):g} / s).",
         "",

@@ -208,7 +208,8 @@ def test_jump_backward_lands_backward() -> None:
     assert m["airborne_time"] > 0.3 and m["max_clearance"] > 0.5
     assert m["displacement"] < -1.0 and m["takeoff_vx"] < -1.0 and m["takeoff_vz"] > 3.0
     assert m["flip"] == pytest.approx(math.pi, abs=0.3)
-    m = run("JumpBackward", 2.0)  # cycle 2 measured
+    assert MODES["JumpBackward"].episode_cycles == 1.0  # one jump per episode, as the turn-overs
+    m = run("JumpBackward", 2.0, settle_cycles=1.0)  # cycle 2: the upside-down beam creeps on backward
     assert m["displacement"] < 0.0
 
 
