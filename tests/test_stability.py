@@ -323,3 +323,18 @@ def test_largest_timestep_full_episode(name: str) -> None:
         pytest.xfail(f"timestep={dt:g} > contact_timeconst / 2 (MuJoCo clamps the time constant; see above)")
     env = BeamEnv(name, young=1e10, timestep=dt, frame_skip=_frame_skip(name, dt))
     play(env, spec.episode_seconds).assert_clean()
+
+
+def test_stress_script_on_a_tiny_setting(tmp_path) -> None:
+    """scripts/stress_random.py (the 30 s table of results/random_actions.md) runs and reports a short case."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "stress_random.py"
+    spec = importlib.util.spec_from_file_location("stress_random", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "random.md"
+    assert mod.main(["--seconds", "0.2", "--modes", "Hop", "--seeds", "0", "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "| Hop | 0 | 0.2 |" in text and "| clean |" in text
