@@ -226,6 +226,13 @@ class ModeSpec:
                 raise ValueError("a second beam (beam2_length) with rest_curvature_yaw != 0 is not supported")
             if self.contact != "body":
                 raise ValueError(f"a second beam (beam2_length) needs contact='body', got contact={self.contact!r}")
+        uses_ends = self.tail_friction is not None or self.head_friction is not None
+        if uses_ends and self.end_fraction <= 0.5 / self.n_segments:
+            raise ValueError(
+                f"end_fraction={self.end_fraction:g} covers no segment at n_segments={self.n_segments} (an end region"
+                f" holds the segments whose centre lies within it, the first at s = {0.5 / self.n_segments:g} L): use"
+                f" end_fraction > {0.5 / self.n_segments:g} or more segments"
+            )
         if self.contact_timeconst < 2 * self.timestep:
             raise ValueError(
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "

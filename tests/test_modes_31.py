@@ -91,6 +91,8 @@ def test_section_31_beam(name: str) -> None:
         ("JumpForward", dict(hold=0.6), "exceeds one period"),
         ("Hop", dict(rise=1.5), "rise"),
         ("TurnOverLeft", dict(theta_tail=20.0), "theta_tail"),
+        # a mu_1 end shorter than half a segment would hold no segment: no friction asymmetry, silently
+        ("Rise", dict(end_fraction=0.025, n_segments=20), "end_fraction=0.025 covers no segment"),
     ],
 )
 def test_bad_parameters_are_refused(name: str, override: dict, word: str) -> None:
