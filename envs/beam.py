@@ -347,8 +347,7 @@ def second_beam(spec: ModeSpec) -> ModeSpec | None:
     segment length rounded to a whole number of segments), or None for a single beam."""
     if spec.beam2_length is None:
         return None
-    n2 = max(4, int(round(spec.n_segments * spec.beam2_length / spec.length)))
-    return dataclasses.replace(spec, length=spec.beam2_length, n_segments=n2, beam2_length=None)
+    return dataclasses.replace(spec, length=spec.beam2_length, n_segments=spec.beam2_segments, beam2_length=None)
 
 
 def link_segment(spec: ModeSpec, s_bar: float) -> tuple[int, float]:

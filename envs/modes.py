@@ -226,18 +226,31 @@ class ModeSpec:
                 raise ValueError("a second beam (beam2_length) with rest_curvature_yaw != 0 is not supported")
             if self.contact != "body":
                 raise ValueError(f"a second beam (beam2_length) needs contact='body', got contact={self.contact!r}")
+        beams = [(self.n_segments, f"n_segments={self.n_segments}")]
+        if self.beam2_length is not None:
+            beams.append((self.beam2_segments, f"the second beam's {self.beam2_segments} segments "
+                                               f"(beam2_length={self.beam2_length:g} m)"))
         uses_ends = self.tail_friction is not None or self.head_friction is not None
-        if uses_ends and self.end_fraction <= 0.5 / self.n_segments:
-            raise ValueError(
-                f"end_fraction={self.end_fraction:g} covers no segment at n_segments={self.n_segments} (an end region"
-                f" holds the segments whose centre lies within it, the first at s = {0.5 / self.n_segments:g} L): use"
-                f" end_fraction > {0.5 / self.n_segments:g} or more segments"
-            )
+        for n, beam in beams:
+            if uses_ends and self.end_fraction <= 0.5 / n:
+                raise ValueError(
+                    f"end_fraction={self.end_fraction:g} covers no segment at {beam}: an end region holds the"
+                    f" segments whose centre lies within it, the first at s = {0.5 / n:g} of the beam's length; use"
+                    f" end_fraction > {0.5 / n:g} or more segments"
+                )
         if self.contact_timeconst < 2 * self.timestep:
             raise ValueError(
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
                 f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
             )
+
+    @property
+    def beam2_segments(self) -> int | None:
+        """Segments of the second (sled) beam: its length in the first beam's segment length, rounded (at least 4);
+        None for a single beam."""
+        if self.beam2_length is None:
+            return None
+        return max(4, int(round(self.n_segments * self.beam2_length / self.length)))
 
     @property
     def segment_length(self) -> float:
@@ -730,8 +743,8 @@ _add(
         notes=_SLED_NOTES
         + "  Short beam 0.5 m (paper: none given), both at theta = pi (so the short beam has twice the curvature)."
         "  Measured: turns clockwise toward the short beam, 9.4 deg per cycle (90 deg in 10 cycles; CurvedTurn: 4.7)"
-        " on a 0.41 m radius (CurvedTurn: 0.51 m), tilting up to 28 deg; 8.0 / 6.0 deg per cycle with a 0.25 /"
-        " 0.75 m short beam.",
+        " on a 0.41 m radius (CurvedTurn: 0.51 m), tilting up to 28 deg; 9.8 / 6.0 deg per cycle with a 0.3 /"
+        " 0.75 m short beam (below 0.3 m its mu_1 end would hold no segment at N = 20).",
         **_SLED,
     )
 )

@@ -7,11 +7,12 @@ This sweep measures, on short runs of each mode's paper gait (the same lengths a
   or failed;
 * ``segments``: every mode at N = 20 / 40 / 80 (convergence; defaults per mode in envs/modes.py);
 * ``curvature``: CurvedTurn against its in-plane rest curvature (1/m);
-* ``sled``: the sled modes against the cross-link station, the beam spacing and the short beam's length.
+* ``sled``: the sled modes against the cross-link station, the beam spacing and the short beam's length;
+* ``tail``: the rise / turn-over boundary (Rise's loading, theta_R swept) for two lengths of the mu_1 tail end.
 
 The release rate of the jumps is in scripts/sweep_release.py.
 
-    python scripts/sweep_modes31.py [--parts material segments curvature sled] [--out results/modes31_sensitivity.md]
+    python scripts/sweep_modes31.py [--parts material segments curvature sled tail] [--out ...]
 """
 
 from __future__ import annotations
@@ -43,7 +44,12 @@ SEGMENTS = (20, 40, 80)
 CURVATURES = (0.1, 0.25, 0.3, 0.5, 1.0, 2.0, 3.0)
 STATIONS = (0.0, 0.5, 1.0)
 SPACINGS = (0.15, 0.2, 0.3, 0.5)
-SHORT_LENGTHS = (0.25, 0.5, 0.75)
+SHORT_LENGTHS = (0.3, 0.5, 0.75)
+"""SledTurnLength's short beam (m); shorter than 0.3 m its 0.1 L mu_1 end would hold no segment at N = 20."""
+TAIL_ENDS = (0.05, 0.1)
+"""Lengths of the mu_1 tail end (fraction of L) of the ``tail`` part; 0.1 is the default (Crawl's)."""
+HEAD_ANGLES = (0.5, 2 / 3, 0.75, 5 / 6, 11 / 12, 1.0)
+"""theta_R-max of the ``tail`` part, in units of pi (Rise: 5/6, TurnOverLeft: 1, the jumps: 1/2)."""
 
 
 def headline(name: str, metrics: dict) -> float:
@@ -166,7 +172,38 @@ def part_sled() -> tuple[list[str], list[dict]]:
     return lines, rows
 
 
-PARTS = {"material": part_material, "segments": part_segments, "curvature": part_curvature, "sled": part_sled}
+def part_tail() -> tuple[list[str], list[dict]]:
+    """One bend / unbend cycle from rest of Rise's loading (theta_L = 7 pi / 6) with theta_R swept."""
+    rows: list[dict] = []
+    lines = [
+        "## Rise / turn-over boundary against the length of the mu_1 tail end (paper: Rise at theta_R = 5 pi / 6,"
+        " turn-over at pi; its Fig 3c gives the push-off point mu_2)",
+        "",
+        "One cycle from rest of Rise's loading (theta_L = 7 pi / 6, P = 4 s) with theta_R swept: flip about the"
+        " lateral axis (units of pi; about -1 = turned over to the left) and displacement per cycle / L.",
+        "",
+        "| theta_R (pi) | " + " | ".join(f"end {e:g} L: flip (pi) | end {e:g} L: eta" for e in TAIL_ENDS) + " |",
+        "|---|" + "---|---|" * len(TAIL_ENDS),
+    ]
+    for th in HEAD_ANGLES:
+        cells = []
+        for e in TAIL_ENDS:
+            r = run_paper_gait("Rise", cycles=1.0, settle_cycles=0.0, theta_head=th * math.pi, end_fraction=e)
+            m = r.metrics
+            rows.append(dict(theta_head_pi=th, end_fraction=e, flip_pi=m["flip"] / math.pi,
+                             eta=math.copysign(m["efficiency"], m["displacement"]), warnings=r.warnings))
+            cells += [f"{m['flip'] / math.pi:+.2f}", f"{rows[-1]['eta']:+.2f}"]
+        lines.append(f"| {th:.3g} | " + " | ".join(cells) + " |")
+    return lines, rows
+
+
+PARTS = {
+    "material": part_material,
+    "segments": part_segments,
+    "curvature": part_curvature,
+    "sled": part_sled,
+    "tail": part_tail,
+}
 
 
 def main(argv=None) -> int:

@@ -93,6 +93,7 @@ def test_section_31_beam(name: str) -> None:
         ("TurnOverLeft", dict(theta_tail=20.0), "theta_tail"),
         # a mu_1 end shorter than half a segment would hold no segment: no friction asymmetry, silently
         ("Rise", dict(end_fraction=0.025, n_segments=20), "end_fraction=0.025 covers no segment"),
+        ("SledTurnLength", dict(beam2_length=0.25), "covers no segment at the second beam"),
     ],
 )
 def test_bad_parameters_are_refused(name: str, override: dict, word: str) -> None:
