@@ -706,17 +706,18 @@ def batch_speedup(
         if key != (spec0.frame_skip, spec0.n_segments, spec0.timestep):
             raise ValueError("a batched sweep needs one N, timestep and frame_skip")
 
-    refined = [0]
+    refined = 0  # env steps the sequential loop ran refined (fast motion), which Batch cannot replay
 
     def sequential() -> tuple[float, np.ndarray]:  # the environment loop that reproduce runs
+        nonlocal refined
         t0 = time.perf_counter()
-        final, refined[0] = [], 0
+        final, refined = [], 0
         for e in envs:
             policy = paper_gait(e)
             obs, _ = e.reset(seed=0)
             for _ in range(n_ctrl):
                 obs, _, _, _, info = e.step(policy(obs))
-                refined[0] += info["substeps"] > 1
+                refined += info["substeps"] > 1
             final.append(e.data.qpos.copy())
         return time.perf_counter() - t0, np.array(final)
 
@@ -774,7 +775,7 @@ def batch_speedup(
         "speedup_threads": t_b1 / t_bn,
         "max_abs_diff_qpos_vs_sequential": float(np.max(np.abs(qn - seq))),
         "bit_identical": bool(np.array_equal(qn, seq) and np.array_equal(q1, seq)),
-        "env_refined_steps": refined[0],
+        "env_refined_steps": refined,
         "env_steps": n_ctrl * len(envs),
     }
 

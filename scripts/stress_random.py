@@ -37,6 +37,7 @@ def main(argv: list[str] | None = None) -> int:
         for seed in args.seeds:
             env = BeamEnv(name)
             out = play(env, args.seconds, policy="random", seed=seed)
+            env.close()
             rec = dict(mode=name, seed=seed, seconds=out.seconds, truncated=out.truncated, warnings=out.warnings,
                        ke_max=out.ke_max, energy_bound=out.energy_bound, penetration_mm=1e3 * out.penetration_max)
             data.append(rec)

@@ -325,15 +325,9 @@ def test_largest_timestep_full_episode(name: str) -> None:
     play(env, spec.episode_seconds).assert_clean()
 
 
-def test_stress_script_on_a_tiny_setting(tmp_path) -> None:
+def test_stress_script_on_a_tiny_setting(tmp_path, script) -> None:
     """scripts/stress_random.py (the 30 s table of results/random_actions.md) runs and reports a short case."""
-    import importlib.util
-    import pathlib
-
-    path = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "stress_random.py"
-    spec = importlib.util.spec_from_file_location("stress_random", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = script("stress_random")
     out = tmp_path / "random.md"
     assert mod.main(["--seconds", "0.2", "--modes", "Hop", "--seeds", "0", "--out", str(out)]) == 0
     text = out.read_text()
