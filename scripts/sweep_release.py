@@ -27,7 +27,6 @@ def measure(name: str, cycles: float, **over) -> dict:
     """One run from rest (``settle_cycles = 0``): the first jump, and with ``cycles > 1`` the ones after it."""
     r = run_paper_gait(name, cycles=cycles, settle_cycles=0.0, **over)
     m, spec = r.metrics, r.spec
-    steady = cycles
     signed_eta = math.copysign(m["efficiency"], m["displacement"])
     return dict(
         mode=name,
@@ -45,7 +44,7 @@ def measure(name: str, cycles: float, **over) -> dict:
         penetration_mm=1e3 * m["max_penetration"],
         warnings=r.warnings,
         rtf=r.real_time_factor,
-        steady_cycles=steady,
+        cycles=cycles,
     )
 
 
