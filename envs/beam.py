@@ -32,7 +32,7 @@ import math
 import mujoco
 import numpy as np
 
-from beamloco.envs.modes import ModeSpec
+from beamloco.envs.modes import ModeSpec, end_segments
 
 GRAVITY = 9.81
 # Collision groups: ground/scene = 1, segment boxes = 2 (self-contact), edge spheres = 4 (ground only).
@@ -99,12 +99,12 @@ def _box_inertia(mass: float, a: float, b: float, c: float) -> list[float]:
 
 def segment_friction(spec: ModeSpec) -> np.ndarray:
     """Ground friction coefficient of each segment (tail region mu_1, head region, rest mu_2)."""
-    s = (np.arange(spec.n_segments) + 0.5) / spec.n_segments
-    mu = np.full(spec.n_segments, spec.friction)
+    n, k = spec.n_segments, end_segments(spec.n_segments, spec.end_fraction)
+    mu = np.full(n, spec.friction)
     if spec.tail_friction is not None:
-        mu[s < spec.end_fraction] = spec.tail_friction
+        mu[:k] = spec.tail_friction
     if spec.head_friction is not None:
-        mu[s > 1.0 - spec.end_fraction] = spec.head_friction
+        mu[n - k :] = spec.head_friction
     return mu
 
 

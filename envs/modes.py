@@ -51,6 +51,11 @@ class Check:
         return f"{self.metric} {self.op} {self.value:g}"
 
 
+def end_segments(n_segments: int, end_fraction: float) -> int:
+    """Segments of an end region of ``end_fraction`` of the length: those whose centre lies within it."""
+    return sum(1 for i in range(n_segments) if (i + 0.5) / n_segments < end_fraction)
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class ModeSpec:
     """Everything that defines one locomotion mode.  Frozen: use :func:`make_spec` to derive variants."""
@@ -232,7 +237,7 @@ class ModeSpec:
                                                f"(beam2_length={self.beam2_length:g} m)"))
         uses_ends = self.tail_friction is not None or self.head_friction is not None
         for n, beam in beams:
-            if uses_ends and self.end_fraction <= 0.5 / n:
+            if uses_ends and end_segments(n, self.end_fraction) == 0:
                 raise ValueError(
                     f"end_fraction={self.end_fraction:g} covers no segment at {beam}: an end region holds the"
                     f" segments whose centre lies within it, the first at s = {0.5 / n:g} of the beam's length; use"
