@@ -133,9 +133,9 @@ BENCH_MODES: dict[str, BenchMode] = {
     ),
     # The impulsive modes are measured on the event that defines them, from rest (one period, nothing discarded):
     # the jumps' apex, Hop's rise speed, SledRollOver's tilt.  Their multi-cycle outcomes chain landings, rebounds
-    # and slides, which depend on the contact resolution without converging on the ladder: one jump's landing
-    # displacement moved 0.28-0.40 m (JumpForward) and 0.60-0.77 m (JumpBackward) over N = 20-80, dt = 0.25-1 ms
-    # and contact time constants 1-4 ms, while the apex moved 0.41-0.46 m and 1.10-1.13 m.
+    # and slides, which depend on the contact resolution without converging on the ladder (measured at E = 1e7 Pa):
+    # one jump's landing displacement moved 0.28-0.40 m (JumpForward) and 0.60-0.77 m (JumpBackward) over N = 20-80,
+    # dt = 0.25-1 ms and contact time constants 1-4 ms, while the apex moved 0.41-0.46 m and 1.10-1.13 m.
     "JumpForward": _from_rest("max_clearance", "m", _APEX),
     "JumpBackward": _from_rest("max_clearance", "m", _APEX),
     "Hop": _from_rest(
