@@ -131,6 +131,16 @@ class TravellingWave:
     ``-kappa_max sin 2 pi (t_bar - s_bar)`` with ``kappa_max = 2 T_max / d`` for ``alpha = 1``.
     ``plane="pitch"`` drives top (``+``) and bottom (``-alpha``) faces instead (out-of-plane wave, Fig 7).
     The wave travels toward the head (+s) at ``L / (n P)``; ``direction=-1`` reverses it.
+
+    ``alpha < 1`` (differential excitation, Fig 6a) leaves a mean axial strain ``(1 - alpha) T / 2`` on the centre
+    line besides the curvature ``(1 + alpha) T / d``: the beam extends where one sign of bend passes and contracts
+    where the other does (:meth:`axial_amplitude`), which is what makes it turn.
+
+    ``opposed=True`` (spinning, Fig 6d): the head half ``s_bar >= 1/2`` carries the tail half's field turned by
+    180 degrees about the vertical through the beam's middle, ``strains(s_bar) = swap_lateral(strains_tail(1 -
+    s_bar))``: its wave runs the other way (head -> middle) and its strong face is the other lateral face.  Only
+    that point symmetry makes the halves' thrusts cancel and their turning moments add; the mirror image (wave
+    reversed, faces kept) would cancel the moments as well and cannot spin.
     """
 
     amplitude: float
@@ -143,6 +153,8 @@ class TravellingWave:
     """Amplitude ratio of the second face, 0 <= alpha <= 1 (Fig 6a); alpha < 1 shifts the neutral plane."""
     direction: int = 1
     """+1: wave travels tail -> head (cyan -> orange); -1: head -> tail."""
+    opposed: bool = False
+    """True: the head half carries the tail half's field turned by 180 degrees about the middle (Fig 6d, spinning)."""
 
     def __post_init__(self) -> None:
         check_range("amplitude", self.amplitude, -1.0, 1.0)
@@ -152,18 +164,76 @@ class TravellingWave:
             raise ValueError(f"plane={self.plane!r} must be 'yaw' or 'pitch'")
         if self.direction not in (1, -1):
             raise ValueError(f"direction={self.direction!r} must be +1 or -1")
+        if not isinstance(self.opposed, (bool, np.bool_)):
+            raise ValueError(f"opposed={self.opposed!r} must be True or False")
+
+    def _phase(self, s_bar: np.ndarray, t_bar: float) -> tuple[np.ndarray, np.ndarray]:
+        """Wave phase ``2 pi (t_bar - direction n s')`` and the head-half flag, with ``s' = 1 - s_bar`` on an
+        opposed head half."""
+        s_bar = np.asarray(s_bar, dtype=float).ravel()
+        turned = (s_bar >= 0.5) if self.opposed else np.zeros(s_bar.shape, dtype=bool)
+        s_src = np.where(turned, 1.0 - s_bar, s_bar)
+        return 2.0 * np.pi * (t_bar - self.direction * self.n_waves * s_src), turned
 
     def wave(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
-        """``sin 2 pi (t_bar - direction n s_bar)``."""
-        return np.sin(2.0 * np.pi * (t_bar - self.direction * self.n_waves * np.asarray(s_bar, dtype=float)))
+        """``sin 2 pi (t_bar - direction n s_bar)`` (``s_bar -> 1 - s_bar`` on an opposed head half)."""
+        return np.sin(self._phase(s_bar, t_bar)[0])
 
-    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
-        w = self.amplitude * self.wave(s_bar, t_bar)
+    def _faces(self, w: np.ndarray, turned: np.ndarray) -> np.ndarray:
         strains = np.zeros((4, w.size))
         first, second = (LEFT, RIGHT) if self.plane == "yaw" else (TOP, BOTTOM)
-        strains[first] = w
-        strains[second] = -self.alpha * w
+        strong, weak = w, -self.alpha * w
+        if self.opposed and self.plane == "yaw":  # the 180-degree turn about the vertical swaps the lateral faces
+            strong, weak = np.where(turned, weak, strong), np.where(turned, strong, weak)
+        strains[first] = strong
+        strains[second] = weak
         return strains
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        phase, turned = self._phase(s_bar, t_bar)
+        return self._faces(self.amplitude * np.sin(phase), turned)
+
+    def rate(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        """Time derivative of the face strains, ``d strains / d t_bar`` (per period), shape ``(4, n)``: exact."""
+        phase, turned = self._phase(s_bar, t_bar)
+        return self._faces(2.0 * np.pi * self.amplitude * np.cos(phase), turned)
+
+    def axial_amplitude(self) -> float:
+        """Peak mean axial strain of the centre line, ``|1 - alpha| |T_max| / 2`` (0 for the symmetric wave)."""
+        return 0.5 * abs(1.0 - self.alpha) * abs(self.amplitude)
+
+
+def excitation_mask(s_bar: np.ndarray, disabled: tuple[tuple[float, float], ...]) -> np.ndarray:
+    """True where a point ``s_bar`` keeps its excitation: outside every damaged range ``(s0, s1)`` (closed, as
+    fractions of L) of ``disabled``."""
+    s_bar = np.asarray(s_bar, dtype=float)
+    keep = np.ones(s_bar.shape, dtype=bool)
+    for s0, s1 in disabled:
+        keep &= ~((s_bar >= s0) & (s_bar <= s1))
+    return keep
+
+
+def disabled_ranges(value) -> tuple[tuple[float, float], ...]:
+    """``value`` (None, one range ``(s0, s1)``, a sequence of ranges, or a flat sequence ``s0, s1, s0', s1', ...``
+    as the CLI's ``--set disabled=0.4,0.6`` gives; fractions of L) as a tuple of ranges, validated:
+    ``0 <= s0 < s1 <= 1``; raises ``ValueError`` naming the bad range."""
+    if value is None:
+        return ()
+    ranges = list(value) if isinstance(value, (tuple, list)) else [value]
+    flat = all(isinstance(v, (int, float, np.integer, np.floating)) for v in ranges)
+    if flat and ranges and len(ranges) % 2 == 0:
+        ranges = [tuple(ranges[k : k + 2]) for k in range(0, len(ranges), 2)]
+    out = []
+    for r in ranges:
+        if not (isinstance(r, (tuple, list)) and len(r) == 2):
+            raise ValueError(f"disabled={value!r}: each damaged range must be a pair (s0, s1) of fractions of L, got {r!r}")
+        s0, s1 = r
+        check_range("disabled s0", s0, 0.0, 1.0)
+        check_range("disabled s1", s1, 0.0, 1.0)
+        if not s0 < s1:
+            raise ValueError(f"disabled range ({s0:g}, {s1:g}) is empty or inverted: need s0 < s1 (fractions of L)")
+        out.append((float(s0), float(s1)))
+    return tuple(out)
 
 
 def surface_to_curvature(strains: np.ndarray, height: float, width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
+from beamloco.actuation import excitation_mask
 from beamloco.envs.beam import SECOND_BEAM_PREFIX, build_model, edge_offsets, layout, second_beam
 from beamloco.envs.gait import gait_targets
 from beamloco.envs.media import medium_hook
@@ -65,6 +66,9 @@ class BeamEnv(gymnasium.Env):
     the first beam's command at the same s/L, scaled to ``beam2_load`` times its central angles (0: passive).
 
     The paper's open-loop gait is ``beamloco.paper_gait(env)``.
+
+    A damaged beam (``disabled``, Fig 12) keeps the full action space; the actuators of its damaged stretches get 0
+    whatever the action asks, so a policy can be tested on the same interface with part of its body failed.
 
     **Observation** (float64): joint curvatures / strains normalised by the action limit, every actuated joint (a
     sled's second beam included; n_dofs * (N-1) for one beam); their rates times the period over the same limit;
@@ -214,6 +218,12 @@ class BeamEnv(gymnasium.Env):
             self._joint_ds[n_drive:] = lay2.ds
         self.ctrl_limit = self._act_limit[:n_drive].copy()
         """Limits (physical units) of the actuators the action drives: the first beam's; +-1 maps to these."""
+        # damaged stretches (ModeSpec.disabled): their actuators get 0 whatever the action asks (1 = excited)
+        self._drive = np.tile(excitation_mask(self.layout.joint_s_bar, spec.disabled), len(spec.dofs)).astype(float)
+        self._ctrl_scale = self.ctrl_limit * self._drive
+        self._drive2 = None
+        if spec2 is not None and spec.disabled:
+            self._drive2 = np.tile(excitation_mask(lay2.joint_s_bar, spec.disabled), len(spec2.dofs)).astype(float)
         if spec.contact == "edges":
             self._edge_l = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
             self._edge_r = np.array([m.geom(f"edgeR{i}").id for i in range(n)])
@@ -306,21 +316,24 @@ class BeamEnv(gymnasium.Env):
     def _write_ctrl(self, a: np.ndarray) -> None:
         """MuJoCo ``ctrl`` for the clipped action ``a``; curvature actions are written in place."""
         if self._direct_ctrl:
-            np.multiply(a, self.ctrl_limit, out=self._v_ctrl1)
+            np.multiply(a, self._ctrl_scale, out=self._v_ctrl1)
             if self._follow is not None:  # the sled's second beam follows, clipped to its own limits
                 c2, lim = self._v_ctrl2, self._follow_limit
                 np.matmul(self._follow, self._v_ctrl1, out=c2)
                 np.minimum(np.maximum(c2, -lim, out=c2), lim, out=c2)
+                if self._drive2 is not None:
+                    c2 *= self._drive2
         else:
             self._v_ctrl[:] = self.actuator_controls(a)
 
     def actuator_controls(self, action: np.ndarray) -> np.ndarray:
         """MuJoCo ``ctrl`` (physical units, every actuator) for a valid, clipped ``action``; a sled's second beam
         follows the first beam's command (``beam2_load``).  In ``action_mode="gait"`` this advances the gait phase."""
-        ctrl = self._ctrl_from_action(action)
+        ctrl = self._ctrl_from_action(action) * self._drive
         if self._follow is not None:
             lim = self._follow_limit
-            ctrl = np.concatenate([ctrl, np.minimum(np.maximum(self._follow @ ctrl, -lim), lim)])
+            c2 = np.minimum(np.maximum(self._follow @ ctrl, -lim), lim)
+            ctrl = np.concatenate([ctrl, c2 if self._drive2 is None else c2 * self._drive2])
         return ctrl
 
     def _ctrl_from_action(self, action: np.ndarray) -> np.ndarray:

@@ -6,7 +6,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from beamloco.actuation import surface_to_curvature
+from beamloco.actuation import excitation_mask, surface_to_curvature
 from beamloco.envs.modes import ModeSpec
 
 
@@ -20,9 +20,12 @@ def ramp(spec: ModeSpec, t_bar: float) -> float:
 def gait_targets(spec: ModeSpec, joint_s_bar: np.ndarray, t_bar: float, scale: float = 1.0) -> np.ndarray:
     """Actuator controls (physical units: 1/m for bending, strain for axial) of the paper pattern at ``t_bar``.
 
-    Ordered like the actuators: for each DOF in ``spec.dofs``, one entry per joint from tail to head.
+    Ordered like the actuators: for each DOF in ``spec.dofs``, one entry per joint from tail to head; 0 at the joints
+    of a damaged stretch (``spec.disabled``).
     """
     strains = spec.pattern(joint_s_bar, t_bar) * (scale * ramp(spec, t_bar))
+    if spec.disabled:  # damaged stretches (Fig 12): no excitation
+        strains = strains * excitation_mask(joint_s_bar, spec.disabled)
     kappa_pitch, kappa_yaw, eps_axial = surface_to_curvature(strains, spec.height, spec.width)
     by_dof = {"pitch": kappa_pitch, "yaw": kappa_yaw, "axial": eps_axial}
     return np.concatenate([by_dof[d] for d in spec.dofs])

@@ -59,7 +59,10 @@ def run_paper_gait(
     settling time), ``efficiency`` (|displacement| per cycle / L), ``speed`` (m/s); whole-run metrics:
     ``total_displacement`` (m), ``heading_change`` (rad, unwrapped, + = counter-clockwise), ``max_height`` (m, highest
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
-    ``lateral`` (m); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off
+    ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
+    ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
+    wanders); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading``
+    over the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off
     velocity, head height, penetration, turning rate and radius).  ``on_frame(env)`` is called every ``frame_every``
     steps (for video).
     """
@@ -77,6 +80,7 @@ def run_paper_gait(
     max_clearance = -math.inf
     x_settle = env.com()[0]
     com_settle = env.com().copy()
+    turned_settle = 0.0
     mean_dir = np.zeros(2)
     warnings: list[str] = []
     wall = 0.0
@@ -98,6 +102,7 @@ def run_paper_gait(
         if k + 1 == settle_step:
             x_settle = com[0]
             com_settle = com.copy()
+            turned_settle = turned
         if k + 1 > settle_step:
             mean_dir += (math.cos(h), math.sin(h))
         if on_frame and (k + 1) % frame_every == 0:
@@ -117,6 +122,8 @@ def run_paper_gait(
         "speed_heading": steady_heading / (steady_cycles * spec.period),
         "total_displacement": m["displacement"],
         "heading_change": turned,
+        "steady_turn_rate": (turned - turned_settle) / steady_cycles,
+        "drift": float(np.linalg.norm((env.com() - com_settle)[:2])) / steady_cycles / spec.length,
         "max_height": float(max_height),
         "max_clearance": float(max_clearance),
         "lateral": m["lateral"],
@@ -124,7 +131,15 @@ def run_paper_gait(
     }
     metrics.update(tracker.metrics(turned, m["cycles"]))
     env.close()
+    if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
+        intact = run_paper_gait(dataclasses.replace(spec, disabled=()), cycles=cycles, seed=seed)
+        metrics["speed_kept"] = _ratio(metrics["speed_heading"], intact.metrics["speed_heading"])
+        metrics["intact_speed_heading"] = intact.metrics["speed_heading"]
     return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(traj))
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b != 0.0 else math.nan
 
 
 _CONJ = np.array([1.0, -1.0, -1.0, -1.0])

@@ -1,11 +1,12 @@
 """Mode specifications: one frozen :class:`ModeSpec` per paper mode, one registry :data:`MODES`.
 
 The dataclass, the registry and :func:`make_spec` live in :mod:`.spec`; the entries, one file per paper section, in
-:mod:`.sec2` (crawling, slithering), :mod:`.sec31` (the crawling beam's modes, Figs 3-5) and :mod:`.media`
-(swimming in water and in sand, Fig 10).  Importing this package registers them in that order.
+:mod:`.sec2` (crawling, slithering), :mod:`.sec31` (the crawling beam's modes, Figs 3-5), :mod:`.sec32`
+(turning and spinning by differential excitation, Fig 6c-e), :mod:`.media` (swimming in water and in sand, Fig 10)
+and :mod:`.damage` (tolerance to a damaged stretch, Fig 12).  Importing this package registers them in that order.
 """
 
 from beamloco.envs.modes.spec import DOFS, MODES, Check, ModeSpec, add, end_segments, make_spec, override_keys
-from beamloco.envs.modes import sec2, sec31, media  # noqa: F401  (registers the modes, in this order)
+from beamloco.envs.modes import sec2, sec31, sec32, media  # noqa: F401  (registers the modes, in this order)
 
 __all__ = ["DOFS", "MODES", "Check", "ModeSpec", "add", "end_segments", "make_spec", "override_keys"]

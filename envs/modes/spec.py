@@ -14,7 +14,7 @@ import dataclasses
 import math
 from typing import Any
 
-from beamloco.actuation import check_range
+from beamloco.actuation import check_range, disabled_ranges
 
 MEDIA = ("ground", "water", "sand", "rft")
 """Values of :attr:`ModeSpec.medium`."""
@@ -219,6 +219,11 @@ class ModeSpec:
     100 Hz pumped energy through the ground contact until the solver diverged (tests/test_stability.py)."""
     strain_limit: float = 0.4
     """Largest surface strain an action may ask for; action +-1 maps to curvature +-2 strain_limit / h."""
+    disabled: tuple[tuple[float, float], ...] = ()
+    """Damaged stretches (Fig 12): ranges ``(s0, s1)`` of arc length as fractions of L (tail 0, head 1; one range or
+    a tuple of them), whose joints get no excitation whatever the gait or the action asks: they stay elastic and
+    passive (no spontaneous curvature or strain), as a beam whose actuators failed.  A range must hold at least one
+    joint (joints sit at ``s/L = k/N``); a sled's second beam is damaged over the same ``s/L``.  () = intact."""
 
     # --- numerics ------------------------------------------------------------------------------------------------
     timestep: float = 0.001
@@ -270,6 +275,7 @@ class ModeSpec:
     """The choices made where the paper gives no value, why, and what the outcome does when they change."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "disabled", disabled_ranges(self.disabled))  # normalised: a tuple of ranges
         for name, (lo, hi, lo_open, hi_open) in _RANGES.items():
             value = getattr(self, name)
             if value is not None:
@@ -332,6 +338,19 @@ class ModeSpec:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
         if bad or len(set(self.dofs)) != len(self.dofs):
             raise ValueError(f"dofs={self.dofs!r} must be distinct entries of {DOFS}")
+        axial = getattr(self.pattern, "axial_amplitude", None)
+        if axial is not None and axial() > 0.0 and "axial" not in self.dofs:
+            raise ValueError(
+                f"alpha={self.pattern.alpha:g} drives a mean axial strain of up to {axial():.3g} ((1 - alpha) T_max / 2); "
+                f"the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it would bend "
+                "the beam without the extension that makes it turn)"
+            )
+        for s0, s1 in self.disabled:
+            if not any(s0 <= k / self.n_segments <= s1 for k in range(1, self.n_segments)):
+                raise ValueError(
+                    f"disabled range ({s0:g}, {s1:g}) holds no joint at n_segments={self.n_segments} (joints at s/L = "
+                    f"k/{self.n_segments}): widen it or use more segments"
+                )
         if abs(self.rest_curvature_yaw) * self.length >= 2 * math.pi:
             raise ValueError(
                 f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam by "
@@ -474,7 +493,9 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
     """The registered spec ``name`` with flat overrides applied and validated.
 
     Keys are :class:`ModeSpec` fields or fields of the mode's pattern (e.g. ``amplitude``, ``n_waves``,
-    ``theta_tail``).  Geometry the pattern depends on (``height``, ``length``) follows the beam.
+    ``theta_tail``).  Geometry the pattern depends on (``height``, ``length``) follows the beam.  A pattern override
+    that brings in a mean axial strain (``alpha < 1``) adds the ``axial`` DOF unless ``dofs`` is given too, so
+    ``make_spec("Slither", alpha=0.5)`` is the differentially excited beam, not a beam bent without its extension.
     """
     if isinstance(name, ModeSpec):
         base = name
@@ -499,9 +520,12 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
     if "dofs" in spec_over and isinstance(spec_over["dofs"], (list, str)):
         d = spec_over["dofs"]
         spec_over["dofs"] = tuple(d.split(",")) if isinstance(d, str) else tuple(d)
-    spec = dataclasses.replace(base, **spec_over)
-    pattern = spec.pattern
+    pattern = base.pattern
     if pattern is not None:
-        geo = {k: getattr(spec, k) for k in ("height", "length") if k in _pattern_fields(pattern)}
+        geo = {k: spec_over.get(k, getattr(base, k)) for k in ("height", "length") if k in _pattern_fields(pattern)}
         pattern = dataclasses.replace(pattern, **geo, **pat_over)
-    return dataclasses.replace(spec, pattern=pattern)
+        axial = getattr(pattern, "axial_amplitude", None)
+        dofs = tuple(spec_over.get("dofs", base.dofs))
+        if "dofs" not in spec_over and axial is not None and axial() > 0.0 and "axial" not in dofs:
+            spec_over["dofs"] = dofs + ("axial",)
+    return dataclasses.replace(base, **spec_over, pattern=pattern)

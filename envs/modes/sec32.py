@@ -1,0 +1,84 @@
+"""Section 3.2.1 of the paper: turning and spinning by differential excitation (Fig 6c-e), Slither's siblings.
+
+Both are the Slither beam (L = 2 m, h = d = 0.05 m, nu = -0.3, mu = 0.3, E = 1e6 Pa, P = 4 s, two waves; see
+:mod:`.sec2`) with the second lateral face driven at ``-alpha T`` instead of ``-T`` (Fig 6a).  Then the centre line
+carries the curvature ``(1 + alpha) T / d`` and a mean axial strain ``(1 - alpha) T / 2``: the ``axial`` slide of
+every joint is actuated with it, and each edge's Poisson offset follows its own fibre strain (the slide's actual
+extension plus the actual bend, :func:`beamloco.envs.beam.edge_offsets`).
+"""
+
+from __future__ import annotations
+
+from beamloco.actuation import TravellingWave
+from beamloco.envs.modes.spec import Check, ModeSpec, add
+
+_SLITHER_BEAM = dict(
+    length=2.0,
+    height=0.05,
+    width=0.05,
+    young=1.0e6,
+    poisson=-0.3,
+    friction=0.3,
+    contact="edges",
+    period=4.0,
+    ramp_cycles=0.5,
+    settle_cycles=1.0,
+)
+"""The Fig 2 / Fig 6 beam, material and gait timing (as Slither's, envs/modes/sec2.py)."""
+_SLITHER_NUMERICS = dict(n_segments=20, timestep=0.001, frame_skip=20, solver_iterations=20)
+"""Slither's numerics (N = 20, dt = 1 ms, CG <= 20 iterations); their ladder: results/speed_error/."""
+
+_TURN_RATE_FLOOR = 0.1
+"""rad per cycle: a beam "turns" when its steady heading changes faster than this, 2.5x the heading drift of the
+straight Slither gait over its first cycles (0.04 rad per cycle, a transient of the ramp)."""
+
+add(
+    ModeSpec(
+        name="SlitherTurn",
+        figure="Fig 6c",
+        description="turning on a curved path: the slithering wave with the second lateral face at alpha = 1/2",
+        **_SLITHER_BEAM,
+        **_SLITHER_NUMERICS,
+        dofs=("yaw", "axial"),
+        pattern=TravellingWave(amplitude=0.4, n_waves=2.0, plane="yaw", alpha=0.5),
+        episode_cycles=8.0,
+        checks=(
+            Check("steady_turn_rate", "<", -_TURN_RATE_FLOOR, paper="travels along a curved path (direction not "
+                  "given; here clockwise, toward the weakly driven right face: the bends convex on the left are "
+                  "extended, those convex on the right contracted)"),
+            Check("displacement", ">", 0.0, paper="still slithers with the wave (toward the head) while it turns"),
+        ),
+        paper_result="travels along a curved path (alpha = 1/2, T_max = 0.4)",
+        notes="The paper's alpha = 1/2, T_max = 0.4, two waves; the rest as Slither (E = 1e6 Pa, P = 4 s: the paper "
+        "gives neither).  The turn comes from the mean axial strain: without the axial DOF (the same curvature, no "
+        "extension) the beam turns about a quarter as fast (scripts/slither_siblings.py).  Turn rate and radius "
+        "against the quasi-static reference (envs/reference.py) at alpha = 1/4, 1/2, 3/4: "
+        "scripts/slither_siblings.py --part turn (results/slither_siblings.md).",
+    )
+)
+
+add(
+    ModeSpec(
+        name="Spin",
+        figure="Fig 6d-e",
+        description="spinning in place: opposite waves on the two halves, alpha = 1/3",
+        **_SLITHER_BEAM,
+        **_SLITHER_NUMERICS,
+        dofs=("yaw", "axial"),
+        # the head half carries the tail half's field turned by 180 degrees about the middle (TravellingWave.opposed)
+        pattern=TravellingWave(amplitude=0.3, n_waves=2.0, plane="yaw", alpha=1.0 / 3.0, opposed=True),
+        episode_cycles=8.0,
+        checks=(
+            Check("steady_turn_rate", "<", -_TURN_RATE_FLOOR, paper="spins (direction not given; here clockwise, as "
+                  "SlitherTurn: each half turns toward its weakly driven face)"),
+            Check("drift", "<", 0.05, paper="with the center of the model static (drift < 0.05 body lengths per "
+                  "cycle)"),
+        ),
+        paper_result="spins with its centre static (alpha = 1/3, T_max = 0.3)",
+        notes="'The strain field for the right half is reversed' is read as the tail half's field turned by 180 "
+        "degrees about the middle: wave reversed and lateral faces swapped.  That point symmetry is the one under "
+        "which the halves' thrusts cancel and their turning moments add; the mirror image (wave reversed, faces "
+        "kept) cancels both and does not spin (reference: scripts/slither_siblings.py --part spin).  alpha and the "
+        "width against the spin rate: the same script (results/slither_siblings.md).",
+    )
+)
