@@ -112,6 +112,49 @@ def _swim_reference(spec: ModeSpec) -> float:
     return float(r["V"])
 
 
+def _sibling_reference(metric: str) -> Callable[[ModeSpec], float]:
+    """``metric`` (``turn_rate``, rad per cycle, or ``V_heading``, m/s) of the quasi-static reference for a spec."""
+
+    def formula(spec: ModeSpec) -> float:
+        from beamloco.envs.reference import spec_reference
+
+        return float(spec_reference(spec)[metric])
+
+    return formula
+
+
+def _kept_reference(spec: ModeSpec) -> float:
+    """Speed kept (damaged / intact) of the quasi-static reference."""
+    v = _sibling_reference("V_heading")
+    return v(spec) / v(dataclasses.replace(spec, disabled=()))
+
+
+SLITHER_VARIANTS: tuple[dict[str, Any], ...] = (
+    {"contact_timeconst": 0.01},
+    {"solver": "Newton"},
+    {"solver_iterations": 10},
+    {"solver_iterations": 15},
+    {"solver_iterations": 30},
+    {"timestep": 0.00125, "frame_skip": 16, "solver_iterations": 15},
+    {"timestep": 0.0005, "frame_skip": 40, "solver_iterations": 15},
+)
+"""Solver and timestep variants of the slithering family at its default N (iteration caps, dt 1.25 ms: 16 steps per
+20 ms control period)."""
+
+
+def _turning(note: str) -> BenchMode:
+    return BenchMode(
+        variants=SLITHER_VARIANTS,
+        metric="steady_turn_rate",
+        unit="rad/cycle",
+        cycles=3.0,
+        formula=_sibling_reference("turn_rate"),
+        formula_label="no formula in the paper; column: the quasi-static reference (envs/reference.py)",
+        note=note,
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    )
+
+
 def _from_rest(metric: str, unit: str, note: str) -> BenchMode:
     """An impulsive mode measured on one period from rest (no settling), on the event that defines it."""
     return BenchMode(metric=metric, unit=unit, cycles=1.0, probes=({"settle_cycles": 0.0},), note=note)
@@ -133,6 +176,16 @@ BENCH_MODES: dict[str, BenchMode] = {
         "nu = -0.3 (the paper gait) and at nu = +0.3 (slithering against the wave, which N = 10 gets wrong)",
         probes=({}, {"poisson": 0.3}),
         # the default caps CG at 20 iterations; the reference is the finest grid setting solved to convergence
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    ),
+    "SlitherTurn": _turning("steady turn rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
+    "Spin": _turning("steady spin rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
+    "SlitherDamaged": BenchMode(
+        metric="speed_kept",
+        cycles=3.0,
+        formula=_kept_reference,
+        formula_label="no formula in the paper; column: the quasi-static reference's speed kept (envs/reference.py)",
+        note="speed along the mean heading over cycles 1-3, damaged / intact twin at the same setting",
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
     ),
     "Swim": BenchMode(

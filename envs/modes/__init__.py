@@ -7,6 +7,6 @@ and :mod:`.damage` (tolerance to a damaged stretch, Fig 12).  Importing this pac
 """
 
 from beamloco.envs.modes.spec import DOFS, MODES, Check, ModeSpec, add, end_segments, make_spec, override_keys
-from beamloco.envs.modes import sec2, sec31, sec32, media  # noqa: F401  (registers the modes, in this order)
+from beamloco.envs.modes import sec2, sec31, sec32, media, damage  # noqa: F401  (registers the modes, in this order)
 
 __all__ = ["DOFS", "MODES", "Check", "ModeSpec", "add", "end_segments", "make_spec", "override_keys"]

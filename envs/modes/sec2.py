@@ -80,9 +80,12 @@ add(
         ramp_cycles=0.5,
         # dt = 1 ms, at most 20 CG iterations: the cheapest setting within 5 % (4.4 %) of the finest solved to
         # convergence (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and nu = +0.3 speeds, ~7x real time
-        # (results/speed_error/speed_error.md).  10 iterations run at ~10x but are 6.9 % off (the cap leaves the
-        # edge contacts unconverged, worst at nu = +0.3).  dt = 2 ms is within 5 % too (3.9 %, ~14x) but misses the
-        # reference at nu = 0, Tmax = 0.2 (0.074 c vs 0.041 c; 1 ms: 0.056 c), so it is not the default.
+        # (results/speed_error/speed_error.md) that also runs bang-bang random actions clean.  The constraint solve is
+        # two thirds of a step and CG runs to its cap.  dt = 1.25 ms at 15 iterations reaches ~10x within 5 % (0.1 %
+        # / 4.2 %) and keeps the nine reference cases, but under bang-bang random actions the beam whips to
+        # |qvel| = 358 within 2.8 s, beyond what 1.25 ms / 16 resolves (tests/test_stability.py): not the default.
+        # 10 iterations at 1 ms are 6.5 % off at nu = +0.3; dt = 2 ms (~15x, 3.9 %) misses the reference at nu = 0,
+        # Tmax = 0.2 (0.075 c vs 0.041 c; 1 ms: 0.056 c): the level-edge load split on the roll hinges depends on dt.
         timestep=0.001,
         frame_skip=20,
         solver_iterations=20,

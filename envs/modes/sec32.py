@@ -26,7 +26,7 @@ _SLITHER_BEAM = dict(
 )
 """The Fig 2 / Fig 6 beam, material and gait timing (as Slither's, envs/modes/sec2.py)."""
 _SLITHER_NUMERICS = dict(n_segments=20, timestep=0.001, frame_skip=20, solver_iterations=20)
-"""Slither's numerics (N = 20, dt = 1 ms, CG <= 20 iterations); their ladder: results/speed_error/."""
+"""Slither's numerics (N = 20, dt = 1 ms, CG <= 20 iterations, envs/modes/sec2.py)."""
 
 _TURN_RATE_FLOOR = 0.1
 """rad per cycle: a beam "turns" when its steady heading changes faster than this, 2.5x the heading drift of the
@@ -38,7 +38,14 @@ add(
         figure="Fig 6c",
         description="turning on a curved path: the slithering wave with the second lateral face at alpha = 1/2",
         **_SLITHER_BEAM,
-        **_SLITHER_NUMERICS,
+        # N = 40, dt = 1 ms, CG <= 20: the curvature (1 + alpha) T_max / d = 12 / m turns a joint by kappa ds =
+        # 1.2 rad at N = 20, where the turn rate is unresolved (-0.24 .. -0.41 rad per cycle over dt and solver
+        # settings, a converged Newton solve -0.27); at N = 40 every setting lies within 3-7 % of the finest
+        # (N = 80, dt = 0.5 ms, Newton: -0.376), this one 3.7 % (results/speed_error_sec32/speed_error.md)
+        n_segments=40,
+        timestep=0.001,
+        frame_skip=20,
+        solver_iterations=20,
         dofs=("yaw", "axial"),
         pattern=TravellingWave(amplitude=0.4, n_waves=2.0, plane="yaw", alpha=0.5),
         episode_cycles=8.0,
@@ -63,6 +70,8 @@ add(
         figure="Fig 6d-e",
         description="spinning in place: opposite waves on the two halves, alpha = 1/3",
         **_SLITHER_BEAM,
+        # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate is within 1-7 % of the finest (N = 80,
+        # dt = 0.5 ms, Newton: -0.181 rad per cycle) over dt and solver settings (results/speed_error_sec32/)
         **_SLITHER_NUMERICS,
         dofs=("yaw", "axial"),
         # the head half carries the tail half's field turned by 180 degrees about the middle (TravellingWave.opposed)

@@ -1,0 +1,40 @@
+"""Section 4 of the paper: tolerance to partial body malfunction (Fig 12) -- the slithering beam with a damaged
+stretch that has lost its excitation (:attr:`ModeSpec.disabled`, which any mode accepts)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from beamloco.envs.modes.sec2 import slither_checks
+from beamloco.envs.modes.spec import MODES, Check, add
+
+DAMAGED_STRETCH = (0.0, 0.1)
+"""Default damaged stretch of SlitherDamaged, s/L from the tail.  The paper gives neither place nor length.  A tenth
+of the body: at the default N = 20 the shortest end stretch that takes out more than one joint (2 of the 19
+actuated ones).  At the tail: the end an animal most often loses or injures (the earthworm of the paper's analogy
+regrows its tail), and of the two ends the one the MuJoCo beam misses most.  The whole table -- 0.1 / 0.2 / 0.3 L at
+the tail, the middle and the head, against the quasi-static reference -- is published with it
+(scripts/slither_siblings.py --part damage): a damaged *middle* stops the beam in MuJoCo and reverses it in the
+reference, so the paper's "does not lose much of its speed" holds for a damaged end, not for every place."""
+
+add(
+    dataclasses.replace(
+        MODES["Slither"],
+        name="SlitherDamaged",
+        figure="Fig 12",
+        description="slithering with a damaged stretch: its joints get no excitation and stay elastic and passive",
+        disabled=(DAMAGED_STRETCH,),
+        checks=(
+            slither_checks()[0],
+            Check("speed_kept", ">", 0.5, paper="does not lose much of its speed (here: keeps more than half of the "
+                  "intact beam's speed, measured on the intact twin at the same settings)"),
+        ),
+        paper_result="slithers on with part of its body unexcited and does not lose much of its speed",
+        notes="Slither (Fig 2 / 6b) with its tail tenth unexcited (DAMAGED_STRETCH in envs/modes/damage.py: why "
+        "there).  The damaged joints' actuators get 0 whatever the gait or action asks; they stay elastic (E I) and "
+        "damped like the rest.  Speed kept against the damaged length and place, MuJoCo beside the quasi-static "
+        "reference (which takes the passive stretch straight): scripts/slither_siblings.py --part damage "
+        "(results/slither_siblings.md).  Damage at either end keeps most of the speed; in the middle it stops the "
+        "beam (MuJoCo) or reverses it (reference): there the paper's claim does not hold in this model.",
+    )
+)

@@ -1,0 +1,246 @@
+"""Slither's siblings in MuJoCo against the quasi-static reference: turning (Fig 6c), spinning (Fig 6d-e) and the
+damaged beam (Fig 12).
+
+Every MuJoCo row is the mode's paper gait at its registered numerics, measured after the settling cycle: the steady
+turn rate (rad per cycle, + = counter-clockwise), the turn radius (m: centre-of-mass path per radian of heading,
+both sampled once per cycle), the speed along the mean heading over the wave speed c = L / (n P), the centre-of-mass
+drift per cycle over L, and for a damaged beam the speed kept (damaged / intact).  The reference is
+:func:`beamloco.envs.reference.slither_reference` (prescribed shape with its axial strain, Poisson contact edge,
+Coulomb friction, force and torque balance), which shares nothing with MuJoCo but the actuation patterns.
+
+Parts (``--part``, repeatable; default all):
+
+* ``turn``: SlitherTurn at alpha = 1/4, 1/2, 3/4 (T_max = 0.4); the same curvature without the axial strain (a
+  symmetric wave of amplitude (1 + alpha) T_max / 2: what the extension adds); the constraint solve converged; the
+  period P = 2 / 4 / 8 / 16 s (the paper gives none); the reference with the foot springs' load sharing.  The
+  shape clearance column says where the prescribed shape crosses itself (< 0), where the reference (no
+  self-contact) does not apply.
+* ``spin``: Spin at alpha = 0, 1/3, 2/3, 1 (T_max = 0.3) and widths d = 0.025 / 0.05 / 0.1 m (h = 0.05 m): the
+  paper's claim that a smaller alpha or a wider beam spins faster; the reference's mirror-image reading of the
+  pattern (wave reversed, faces kept), which cannot spin.
+* ``damage``: Slither with a damaged stretch of 0.1 / 0.2 / 0.3 L at the tail, the middle and the head.
+
+Writes ``results/slither_siblings.md`` (+ ``.json``) and prints it.  Usage::
+
+    python scripts/slither_siblings.py                 # all parts, ~10 min on one core
+    python scripts/slither_siblings.py --part damage --cycles 3
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import pathlib
+import time
+from typing import Any
+
+import numpy as np
+
+from beamloco.bench import write_report
+from beamloco.envs.modes import MODES, make_spec
+from beamloco.envs.reference import slither_reference, spec_reference
+from beamloco.envs.runner import run_paper_gait
+
+OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "slither_siblings.md"
+PARTS = ("turn", "spin", "damage")
+CYCLES = 5.0
+"""Periods per MuJoCo run (the first, with the amplitude ramp, is discarded)."""
+PLACES = {"tail": lambda f: (0.0, f), "middle": lambda f: (0.5 - f / 2, 0.5 + f / 2), "head": lambda f: (1.0 - f, 1.0)}
+"""Where a damaged stretch of length f (fraction of L) sits."""
+
+
+def mujoco_row(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
+    """The steady measurements of one paper-gait run."""
+    r = run_paper_gait(mode, cycles=cycles, **overrides)
+    spec = r.spec
+    c = spec.length / spec.pattern.n_waves / spec.period
+    steps_per_cycle = int(round(spec.period / spec.control_dt))
+    settle = int(round(spec.settle_cycles * steps_per_cycle))
+    xy = r.trajectory[settle::steps_per_cycle, :2]
+    path = float(np.sum(np.linalg.norm(np.diff(xy, axis=0), axis=1)))
+    steady_cycles = max(r.metrics["cycles"] - spec.settle_cycles, 1e-12)
+    turned = r.metrics["steady_turn_rate"] * steady_cycles
+    row = {
+        "turn_rate": r.metrics["steady_turn_rate"],
+        "turn_radius": path / abs(turned) if turned != 0.0 else math.inf,
+        "V_over_c": r.metrics["speed_heading"] / c,
+        "drift": r.metrics["drift"],
+        "real_time_factor": r.real_time_factor,
+        "warnings": r.warnings,
+    }
+    if "speed_kept" in r.metrics:
+        row["speed_kept"] = r.metrics["speed_kept"]
+    return row
+
+
+def reference_row(mode: str, load: str = "uniform", **overrides: Any) -> dict[str, Any]:
+    """The quasi-static reference of the spec ``mode`` with ``overrides`` (``load="winkler"``: weight shared by foot
+    springs of the MuJoCo model's static sink, see :mod:`beamloco.envs.reference`)."""
+    return spec_reference(make_spec(mode, **overrides), load=load)
+
+
+def self_clearance(mode: str, n_t: int = 40, **overrides: Any) -> float:
+    """Smallest distance (m) between the prescribed centre lines of two parts of the beam more than 3 widths apart
+    along it, over one period, minus the width: < 0 means the prescribed shape crosses itself, which the reference
+    (no self-contact) allows and MuJoCo's body (self-contact) does not."""
+    from beamloco.envs.reference import body_shape
+
+    spec = make_spec(mode, **overrides)
+    worst = math.inf
+    for t_bar in np.arange(n_t) / n_t:
+        sh = body_shape(spec.pattern, t_bar, poisson=spec.poisson, length=spec.length, height=spec.height,
+                        width=spec.width, period=spec.period, n_s=201, disabled=spec.disabled or None)
+        r, s = sh.r.T, sh.s
+        dist = np.linalg.norm(r[:, None] - r[None], axis=-1)
+        far = np.abs(s[:, None] - s[None]) > 3 * spec.width
+        worst = min(worst, float(dist[far].min()))
+    return worst - spec.width
+
+
+def _f(x: float, fmt: str = "+.3f") -> str:
+    return "inf" if not math.isfinite(x) else format(x, fmt)
+
+
+def part_turn(cycles: float) -> tuple[list[str], list[dict]]:
+    lines = [
+        "## Turning (SlitherTurn, Fig 6c): T_max = 0.4, two waves",
+        "",
+        "| case | MuJoCo turn rate (rad/cycle) | reference | MuJoCo / reference | within max(20 %, 0.02 rad) "
+        "| MuJoCo radius (m) | reference radius (m) | MuJoCo V/c | reference V/c | shape clearance (m) | real time |",
+        "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    data = []
+    cases: list[tuple[str, str, dict]] = [(f"alpha = {a:g}", "SlitherTurn", dict(alpha=a)) for a in (0.25, 0.5, 0.75)]
+    base = MODES["SlitherTurn"].pattern
+    for a in (0.25, 0.5, 0.75):  # the same curvature amplitude (1 + alpha) T / d as a symmetric wave: no extension
+        cases.append((f"alpha = {a:g} bend only (no axial strain)", "SlitherTurn",
+                      dict(alpha=1.0, amplitude=(1 + a) * base.amplitude / 2, dofs=("yaw",))))
+    cases.append(("alpha = 0.5, Newton (converged solve)", "SlitherTurn", dict(solver="Newton")))
+    for period in (2.0, 8.0, 16.0):
+        cases.append((f"alpha = 0.5, P = {period:g} s", "SlitherTurn", dict(period=period)))
+    cases.append(("alpha = 0.5, Winkler-loaded reference", "SlitherTurn", dict()))
+    for label, mode, over in cases:
+        m = mujoco_row(mode, cycles, **over)
+        ref = reference_row(mode, **over, **({"load": "winkler"} if "Winkler" in label else {}))
+        gap = self_clearance(mode, **over)
+        ok = abs(m["turn_rate"] - ref["turn_rate"]) <= max(0.2 * abs(ref["turn_rate"]), 0.02)
+        ratio = m["turn_rate"] / ref["turn_rate"] if ref["turn_rate"] != 0 else math.nan
+        lines.append(
+            f"| {label} | {_f(m['turn_rate'])} | {_f(ref['turn_rate'])} | {_f(ratio, '.2f')} | {'yes' if ok else 'NO'} "
+            f"| {_f(m['turn_radius'], '.3f')} | {_f(ref['turn_radius'], '.3f')} | {_f(m['V_over_c'])} "
+            f"| {_f(ref['V_heading_over_c'])} | {gap:+.3f} | {m['real_time_factor']:.1f}x |"
+        )
+        data.append(dict(case=label, overrides=over, mujoco=m, self_clearance=gap, reference={k: ref[k] for k in
+                         ("turn_rate", "turn_radius", "V_heading_over_c", "drift_per_cycle_over_L")}))
+    return lines, data
+
+
+def part_spin(cycles: float) -> tuple[list[str], list[dict]]:
+    lines = [
+        "## Spinning (Spin, Fig 6d-e): T_max = 0.3, opposite waves on the two halves",
+        "",
+        "| case | MuJoCo turn rate (rad/cycle) | reference | MuJoCo / reference | MuJoCo drift (L/cycle) "
+        "| reference drift | real time |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    data = []
+    cases = [(f"alpha = {a:.3g}", dict(alpha=a)) for a in (0.0, 1 / 3, 2 / 3, 1.0)]
+    cases += [(f"alpha = 1/3, d = {w:g} m (T_max 0.3)", dict(width=w)) for w in (0.025, 0.1)]
+    # the same curvature (1 + alpha) T / d on a wider or narrower beam: T_max scaled with d
+    cases += [(f"alpha = 1/3, d = {w:g} m (T_max {0.3 * w / 0.05:g}, same curvature)",
+               dict(width=w, amplitude=0.3 * w / 0.05)) for w in (0.025, 0.1)]
+    for label, over in cases:
+        m = mujoco_row("Spin", cycles, **over)
+        ref = reference_row("Spin", **over)
+        ratio = m["turn_rate"] / ref["turn_rate"] if ref["turn_rate"] != 0 else math.nan
+        lines.append(
+            f"| {label} | {_f(m['turn_rate'])} | {_f(ref['turn_rate'])} | {_f(ratio, '.2f')} | {m['drift']:.4f} "
+            f"| {ref['drift_per_cycle_over_L']:.4f} | {m['real_time_factor']:.1f}x |"
+        )
+        data.append(dict(case=label, overrides=over, mujoco=m, reference={k: ref[k] for k in
+                         ("turn_rate", "drift_per_cycle_over_L")}))
+    spec = MODES["Spin"]
+    mirror = slither_reference(pattern=MirroredHalves(spec.pattern), poisson=spec.poisson, length=spec.length,
+                               height=spec.height, width=spec.width, period=spec.period)
+    lines += ["", f"Reference with the other reading of 'the strain field for the right half is reversed' (the tail "
+              f"half's field mirrored about the middle: wave reversed, faces kept): turn rate "
+              f"{mirror['turn_rate']:+.2e} rad per cycle, drift {mirror['drift_per_cycle_over_L']:.2e} L per cycle "
+              "(no spin: the mirror image cancels the halves' turning moments)."]
+    data.append(dict(case="mirrored halves (reference)", reference={k: mirror[k] for k in
+                     ("turn_rate", "drift_per_cycle_over_L")}))
+    return lines, data
+
+
+class MirroredHalves:
+    """The head half of ``wave`` mirrored about the middle instead of turned: ``strains(s) = strains_tail(1 - s)``
+    for ``s >= 1/2``, lateral faces kept (the reading of Fig 6d that cannot spin)."""
+
+    def __init__(self, wave: Any) -> None:
+        self.wave = dataclasses.replace(wave, opposed=False)
+
+    def _map(self, s_bar: np.ndarray) -> np.ndarray:
+        s_bar = np.asarray(s_bar, dtype=float).ravel()
+        return np.where(s_bar >= 0.5, 1.0 - s_bar, s_bar)
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        return self.wave(self._map(s_bar), t_bar)
+
+    def rate(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        return self.wave.rate(self._map(s_bar), t_bar)
+
+
+def part_damage(cycles: float) -> tuple[list[str], list[dict]]:
+    lines = [
+        "## Damaged beam (Fig 12): Slither with a stretch that has lost its excitation",
+        "",
+        "Speed kept = speed along the mean heading, damaged / intact (MuJoCo: the intact twin at the same settings).",
+        "",
+        "| damaged length | place | stretch (s/L) | MuJoCo speed kept | reference speed kept | MuJoCo V/c "
+        "| MuJoCo turn rate (rad/cycle) |",
+        "|---:|---|---|---:|---:|---:|---:|",
+    ]
+    data = []
+    intact_ref = reference_row("Slither")["V_heading"]
+    for frac in (0.1, 0.2, 0.3):
+        for place, where in PLACES.items():
+            stretch = tuple(round(x, 6) for x in where(frac))
+            m = mujoco_row("Slither", cycles, disabled=stretch)
+            ref = reference_row("Slither", disabled=stretch)
+            kept_ref = ref["V_heading"] / intact_ref
+            lines.append(
+                f"| {frac:g} L | {place} | {stretch[0]:g}-{stretch[1]:g} | {m['speed_kept']:.3f} | {kept_ref:.3f} "
+                f"| {_f(m['V_over_c'])} | {_f(m['turn_rate'])} |"
+            )
+            data.append(dict(length=frac, place=place, stretch=stretch, mujoco=m, reference_kept=kept_ref))
+    return lines, data
+
+
+def main(argv: list[str] | None = None) -> str:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--part", action="append", choices=PARTS, help="which part (repeatable; default all)")
+    ap.add_argument("--cycles", type=float, default=CYCLES, help="periods per MuJoCo run (first one discarded)")
+    ap.add_argument("--out", type=pathlib.Path, default=OUT)
+    args = ap.parse_args(argv)
+    parts = args.part or list(PARTS)
+    t0 = time.perf_counter()
+    lines = [
+        "# Slither's siblings: MuJoCo against the quasi-static reference",
+        "",
+        f"Paper gaits at the registered numerics, {args.cycles:g} periods per run, the first discarded; reference: "
+        "`beamloco.envs.reference.slither_reference`.  + turn rate = counter-clockwise seen from above.",
+        "",
+    ]
+    data: dict[str, Any] = {}
+    for part in parts:
+        part_lines, part_data = {"turn": part_turn, "spin": part_spin, "damage": part_damage}[part](args.cycles)
+        lines += part_lines + [""]
+        data[part] = part_data
+    lines.append(f"Wall time {time.perf_counter() - t0:.0f} s (`python scripts/slither_siblings.py`).")
+    text = "\n".join(lines)
+    write_report(args.out, text, data)
+    return text
+
+
+if __name__ == "__main__":
+    main()
