@@ -12,13 +12,16 @@ Parts (``--part``, repeatable; default all):
 
 * ``turn``: SlitherTurn at alpha = 1/4, 1/2, 3/4 (T_max = 0.4); the same curvature without the axial strain (a
   symmetric wave of amplitude (1 + alpha) T_max / 2: what the extension adds); the constraint solve converged; the
-  period P = 2 / 4 / 8 / 16 s (the paper gives none); the reference with the foot springs' load sharing.  The
+  period P = 2 / 4 / 8 / 16 s (the paper gives none), with and without the feet's roll hinges; the reference with
+  the foot springs' load sharing.  The
   shape clearance column says where the prescribed shape crosses itself (< 0), where the reference (no
   self-contact) does not apply.
-* ``spin``: Spin at alpha = 0, 1/3, 2/3, 1 (T_max = 0.3) and widths d = 0.025 / 0.05 / 0.1 m (h = 0.05 m): the
-  paper's claim that a smaller alpha or a wider beam spins faster; the reference's mirror-image reading of the
-  pattern (wave reversed, faces kept), which cannot spin.
-* ``damage``: Slither with a damaged stretch of 0.1 / 0.2 / 0.3 L at the tail, the middle and the head.
+* ``spin``: Spin at alpha = 0, 1/3, 2/3, 1 (T_max = 0.3) and widths d = 0.025 / 0.05 / 0.1 m (h = 0.05 m) at the
+  same strain and at the same curvature: the paper's claim that a smaller alpha or a wider beam spins faster; the
+  period, with and without the feet's roll hinges; the reference's mirror-image reading of the pattern (wave
+  reversed, faces kept), which cannot spin.
+* ``damage``: SlitherDamaged (Slither at N = 40) with a damaged stretch of 0.1 / 0.2 / 0.3 L at the tail, the
+  middle and the head.
 
 Writes ``results/slither_siblings.md`` (+ ``.json``) and prints it.  Usage::
 
@@ -119,6 +122,8 @@ def part_turn(cycles: float) -> tuple[list[str], list[dict]]:
     cases.append(("alpha = 0.5, Newton (converged solve)", "SlitherTurn", dict(solver="Newton")))
     for period in (2.0, 8.0, 16.0):
         cases.append((f"alpha = 0.5, P = {period:g} s", "SlitherTurn", dict(period=period)))
+    cases += [(f"alpha = 0.5, P = {p:g} s, rigid feet (no roll hinge)", "SlitherTurn",
+               dict(period=p, foot_roll_sink=None)) for p in (4.0, 16.0)]
     cases.append(("alpha = 0.5, Winkler-loaded reference", "SlitherTurn", dict()))
     for label, mode, over in cases:
         m = mujoco_row(mode, cycles, **over)
@@ -150,6 +155,9 @@ def part_spin(cycles: float) -> tuple[list[str], list[dict]]:
     # the same curvature (1 + alpha) T / d on a wider or narrower beam: T_max scaled with d
     cases += [(f"alpha = 1/3, d = {w:g} m (T_max {0.3 * w / 0.05:g}, same curvature)",
                dict(width=w, amplitude=0.3 * w / 0.05)) for w in (0.025, 0.1)]
+    cases += [(f"alpha = 1/3, P = {p:g} s", dict(period=p)) for p in (2.0, 8.0, 16.0)]
+    cases += [(f"alpha = 1/3, P = {p:g} s, rigid feet (no roll hinge)", dict(period=p, foot_roll_sink=None))
+              for p in (4.0, 16.0)]
     for label, over in cases:
         m = mujoco_row("Spin", cycles, **over)
         ref = reference_row("Spin", **over)
@@ -192,7 +200,7 @@ class MirroredHalves:
 
 def part_damage(cycles: float) -> tuple[list[str], list[dict]]:
     lines = [
-        "## Damaged beam (Fig 12): Slither with a stretch that has lost its excitation",
+        "## Damaged beam (Fig 12): Slither (at SlitherDamaged's N = 40) with a stretch that has lost its excitation",
         "",
         "Speed kept = speed along the mean heading, damaged / intact (MuJoCo: the intact twin at the same settings).",
         "",
@@ -201,12 +209,12 @@ def part_damage(cycles: float) -> tuple[list[str], list[dict]]:
         "|---:|---|---|---:|---:|---:|---:|",
     ]
     data = []
-    intact_ref = reference_row("Slither")["V_heading"]
+    intact_ref = reference_row("SlitherDamaged", disabled=())["V_heading"]
     for frac in (0.1, 0.2, 0.3):
         for place, where in PLACES.items():
             stretch = tuple(round(x, 6) for x in where(frac))
-            m = mujoco_row("Slither", cycles, disabled=stretch)
-            ref = reference_row("Slither", disabled=stretch)
+            m = mujoco_row("SlitherDamaged", cycles, disabled=stretch)
+            ref = reference_row("SlitherDamaged", disabled=stretch)
             kept_ref = ref["V_heading"] / intact_ref
             lines.append(
                 f"| {frac:g} L | {place} | {stretch[0]:g}-{stretch[1]:g} | {m['speed_kept']:.3f} | {kept_ref:.3f} "

@@ -1,6 +1,7 @@
 """Differential excitation (Fig 6a: the second lateral face at -alpha T, its mean axial strain on the axial DOF, each
 edge's Poisson offset from its own fibre strain) and damaged stretches (Fig 12, ``ModeSpec.disabled``)."""
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -24,6 +25,11 @@ def _run(mode, steps, seed=3, **overrides):
     return env, obs
 
 
+GOLDEN_MUJOCO = "4.1.0"
+"""The MuJoCo version that printed the golden trajectory (another version may round differently)."""
+
+
+@pytest.mark.skipif(mujoco.__version__ != GOLDEN_MUJOCO, reason=f"golden trajectory recorded with MuJoCo {GOLDEN_MUJOCO}")
 def test_slither_at_alpha_one_is_unchanged_to_every_digit():
     """The golden numbers were printed by the code before differential excitation existed (100 control steps, seed
     3): the root's pose and the observation's sum.  alpha = 1 adds no DOF and no strain, so they must not move."""

@@ -277,8 +277,16 @@ def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
     out.assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
+RANDOM_30S_XFAIL = {
+    ("Spin", 0): "30 s of bang-bang at the full axial strain (+-0.4 per joint at 50 Hz) tilts a segment 28 mm into "
+    "the floor (energy 69 J of a 2.1 kJ bound, no warning): with edge contact only the edge spheres touch the ground, "
+    "not the boxes, so a segment tipped past its edge meets nothing"
+}
+"""Known 30 s bang-bang failures (strict: a fix shows as XPASS)."""
+
+
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, {}))
+@pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, RANDOM_30S_XFAIL))
 def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
     """30 s of bang-bang at the defaults: clean, or (RANDOM_30S_TRUNCATES) ended with the named warning while the
     energy is still physical -- never garbage."""

@@ -10,8 +10,8 @@ from beamloco.envs.modes.spec import MODES, Check, add
 
 DAMAGED_STRETCH = (0.0, 0.1)
 """Default damaged stretch of SlitherDamaged, s/L from the tail.  The paper gives neither place nor length.  A tenth
-of the body: at the default N = 20 the shortest end stretch that takes out more than one joint (2 of the 19
-actuated ones).  At the tail: the end an animal most often loses or injures (the earthworm of the paper's analogy
+of the body, a round share that takes out more than one joint even at N = 20 (4 of the 39 actuated ones at the
+default N = 40).  At the tail: the end an animal most often loses or injures (the earthworm of the paper's analogy
 regrows its tail), and of the two ends the one the MuJoCo beam misses most.  The whole table -- 0.1 / 0.2 / 0.3 L at
 the tail, the middle and the head, against the quasi-static reference -- is published with it
 (scripts/slither_siblings.py --part damage): a damaged *middle* stops the beam in MuJoCo and reverses it in the
@@ -24,6 +24,10 @@ add(
         figure="Fig 12",
         description="slithering with a damaged stretch: its joints get no excitation and stay elastic and passive",
         disabled=(DAMAGED_STRETCH,),
+        # N = 40: the speed kept (a ratio of two runs) is 6.3 % off the finest (N = 80, dt = 0.5 ms, Newton: 0.78) at
+        # Slither's N = 20, 2.8 % at N = 40, dt = 1 ms (results/speed_error_spin/speed_error.md).  N = 20 at 2 ms is
+        # within 5 % too (4.3 %) but 2 ms misses Slither's nu = 0 reference (envs/modes/sec2.py)
+        n_segments=40,
         checks=(
             slither_checks()[0],
             Check("speed_kept", ">", 0.5, paper="does not lose much of its speed (here: keeps more than half of the "

@@ -53,14 +53,18 @@ add(
             Check("steady_turn_rate", "<", -_TURN_RATE_FLOOR, paper="travels along a curved path (direction not "
                   "given; here clockwise, toward the weakly driven right face: the bends convex on the left are "
                   "extended, those convex on the right contracted)"),
-            Check("displacement", ">", 0.0, paper="still slithers with the wave (toward the head) while it turns"),
+            Check("speed_heading", ">", 0.0, paper="still slithers with the wave (toward the head) along its curved "
+                  "path (m/s along its mean heading: its displacement along the initial axis circles back)"),
         ),
         paper_result="travels along a curved path (alpha = 1/2, T_max = 0.4)",
         notes="The paper's alpha = 1/2, T_max = 0.4, two waves; the rest as Slither (E = 1e6 Pa, P = 4 s: the paper "
-        "gives neither).  The turn comes from the mean axial strain: without the axial DOF (the same curvature, no "
-        "extension) the beam turns about a quarter as fast (scripts/slither_siblings.py).  Turn rate and radius "
-        "against the quasi-static reference (envs/reference.py) at alpha = 1/4, 1/2, 3/4: "
-        "scripts/slither_siblings.py --part turn (results/slither_siblings.md).",
+        "gives neither).  The turn comes from the mean axial strain alone: the same curvature as a symmetric wave "
+        "(no extension) does not turn, in MuJoCo or in the quasi-static reference.  MuJoCo turns 0.80x as fast as "
+        "the reference at alpha = 1/2 (0.81x with the constraint solve converged) and 0.88x at alpha = 1/4; at "
+        "alpha = 3/4 the prescribed shape crosses itself, which the reference ignores and MuJoCo's self-contact "
+        "stops.  The turn rate per cycle depends on the period (faster at P = 2 s, slower at 8-16 s), through the "
+        "feet's roll hinges (rigid feet: no such trend).  Measured by scripts/slither_siblings.py --part turn "
+        "(results/slither_siblings.md).",
     )
 )
 
@@ -87,7 +91,11 @@ add(
         notes="'The strain field for the right half is reversed' is read as the tail half's field turned by 180 "
         "degrees about the middle: wave reversed and lateral faces swapped.  That point symmetry is the one under "
         "which the halves' thrusts cancel and their turning moments add; the mirror image (wave reversed, faces "
-        "kept) cancels both and does not spin (reference: scripts/slither_siblings.py --part spin).  alpha and the "
-        "width against the spin rate: the same script (results/slither_siblings.md).",
+        "kept) cancels the moments too and does not spin (reference).  MuJoCo spins at 0.73x the quasi-static "
+        "reference's rate; both spin fastest near alpha = 1/3 (not at alpha = 0: the curvature (1 + alpha) T / d "
+        "shrinks with alpha), and a wider beam spins faster at the same curvature but slower at the same strain.  "
+        "The spin rate per cycle falls with the period (P = 16 s: 0.56x that at 4 s) through the feet's roll "
+        "hinges (rigid feet: period-independent).  scripts/slither_siblings.py --part spin "
+        "(results/slither_siblings.md).",
     )
 )
