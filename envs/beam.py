@@ -291,7 +291,7 @@ def add_beam(
                     axis=[1, 0, 0],
                     stiffness=k_roll,
                     armature=arm_roll,
-                    damping=2.0 * math.sqrt(k_roll * i_roll),
+                    damping=2.0 * spec.foot_roll_damping * math.sqrt(k_roll * i_roll),
                 )
             r = lay.edge_radius
             # sphere centres on the lateral faces: the contact point under each sphere is exactly at y = +-d/2

@@ -62,9 +62,9 @@ def run_paper_gait(
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
     wanders); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading``
-    over the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off
-    velocity, head height, penetration, turning rate and radius).  ``on_frame(env)`` is called every ``frame_every``
-    steps (for video).
+    over the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
+    (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
+    ``on_frame(env)`` is called every ``frame_every`` steps (for video).
     """
     env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, **overrides)
     spec = env.mode

@@ -20,6 +20,8 @@ Parts (``--part``, repeatable; default all):
   same strain and at the same curvature: the paper's claim that a smaller alpha or a wider beam spins faster; the
   period, with and without the feet's roll hinges; the reference's mirror-image reading of the pattern (wave
   reversed, faces kept), which cannot spin.
+* ``roll``: the feet's roll hinges (damping ratio 1 and 10, rigid feet) against the period, for Spin, SlitherTurn
+  and Slither at nu = -0.3, 0, +0.3.
 * ``damage``: SlitherDamaged (Slither at N = 40) with a damaged stretch of 0.1 / 0.2 / 0.3 L at the tail, the
   middle and the head.
 
@@ -46,7 +48,7 @@ from beamloco.envs.reference import slither_reference, spec_reference
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "slither_siblings.md"
-PARTS = ("turn", "spin", "damage")
+PARTS = ("turn", "spin", "damage", "roll")
 CYCLES = 5.0
 """Periods per MuJoCo run (the first, with the amplitude ramp, is discarded)."""
 PLACES = {"tail": lambda f: (0.0, f), "middle": lambda f: (0.5 - f / 2, 0.5 + f / 2), "head": lambda f: (1.0 - f, 1.0)}
@@ -77,10 +79,11 @@ def mujoco_row(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
     return row
 
 
-def reference_row(mode: str, load: str = "uniform", **overrides: Any) -> dict[str, Any]:
+def reference_row(mode: str, load: str = "uniform", flat_contact: str = "centre", **overrides: Any) -> dict[str, Any]:
     """The quasi-static reference of the spec ``mode`` with ``overrides`` (``load="winkler"``: weight shared by foot
-    springs of the MuJoCo model's static sink, see :mod:`beamloco.envs.reference`)."""
-    return spec_reference(make_spec(mode, **overrides), load=load)
+    springs of the MuJoCo model's static sink, see :mod:`beamloco.envs.reference`; ``flat_contact="edges"``: both
+    edges loaded at nu = 0, as the MuJoCo feet)."""
+    return spec_reference(make_spec(mode, **overrides), load=load, flat_contact=flat_contact)
 
 
 def self_clearance(mode: str, n_t: int = 40, **overrides: Any) -> float:
@@ -209,7 +212,12 @@ def part_damage(cycles: float) -> tuple[list[str], list[dict]]:
         "|---:|---|---|---:|---:|---:|---:|",
     ]
     data = []
-    intact_ref = reference_row("SlitherDamaged", disabled=())["V_heading"]
+    intact = mujoco_row("SlitherDamaged", cycles, disabled=())
+    intact_ref = reference_row("SlitherDamaged", disabled=())
+    lines.append(f"| 0 (intact) | - | - | 1 | 1 | {_f(intact['V_over_c'])} | {_f(intact['turn_rate'])} |")
+    data.append(dict(length=0.0, place="intact", stretch=(), mujoco=intact, reference_kept=1.0,
+                     reference_V_over_c=intact_ref["V_heading_over_c"]))
+    intact_ref = intact_ref["V_heading"]
     for frac in (0.1, 0.2, 0.3):
         for place, where in PLACES.items():
             stretch = tuple(round(x, 6) for x in where(frac))
@@ -221,6 +229,33 @@ def part_damage(cycles: float) -> tuple[list[str], list[dict]]:
                 f"| {_f(m['V_over_c'])} | {_f(m['turn_rate'])} |"
             )
             data.append(dict(length=frac, place=place, stretch=stretch, mujoco=m, reference_kept=kept_ref))
+    return lines, data
+
+
+def part_roll(cycles: float) -> tuple[list[str], list[dict]]:
+    """The feet's roll hinges against the period: damping ratio 1 (default) and 10, P = 4 and 16 s."""
+    lines = [
+        "## The feet's roll hinges: rate dependence",
+        "",
+        "Quasi-static physics makes the motion per cycle independent of the period; MuJoCo's depends on it through the "
+        "roll hinges' damping ratio (`foot_roll_damping`; rigid feet: `foot_roll_sink=None`).",
+        "",
+        "| case | measured | damping 1, P = 4 s | damping 1, P = 16 s | damping 10, P = 4 s | damping 10, P = 16 s "
+        "| rigid feet, P = 4 s | rigid feet, P = 16 s | reference |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    data = []
+    cases = [(mode, "turn rate (rad/cycle)", "turn_rate", {}) for mode in ("Spin", "SlitherTurn")]
+    cases += [("Slither", f"V/c at nu = {nu:+g}", "V_over_c", {"poisson": nu}) for nu in (-0.3, 0.0, 0.3)]
+    for mode, label, key, over in cases:
+        row = []
+        for feet in ({"foot_roll_damping": 1.0}, {"foot_roll_damping": 10.0}, {"foot_roll_sink": None}):
+            for period in (4.0, 16.0):
+                row.append(mujoco_row(mode, min(cycles, 3.0), period=period, **feet, **over)[key])
+        ref = reference_row(mode, flat_contact="edges", **over) if mode == "Slither" else reference_row(mode, **over)
+        ref_value = ref["turn_rate"] if key == "turn_rate" else ref["V_heading_over_c"]
+        lines.append(f"| {mode} | {label} | " + " | ".join(_f(v) for v in row) + f" | {_f(ref_value)} |")
+        data.append(dict(mode=mode, metric=key, overrides=over, values=row, reference=ref_value))
     return lines, data
 
 
@@ -241,7 +276,8 @@ def main(argv: list[str] | None = None) -> str:
     ]
     data: dict[str, Any] = {}
     for part in parts:
-        part_lines, part_data = {"turn": part_turn, "spin": part_spin, "damage": part_damage}[part](args.cycles)
+        parts_by_name = {"turn": part_turn, "spin": part_spin, "damage": part_damage, "roll": part_roll}
+        part_lines, part_data = parts_by_name[part](args.cycles)
         lines += part_lines + [""]
         data[part] = part_data
     lines.append(f"Wall time {time.perf_counter() - t0:.0f} s (`python scripts/slither_siblings.py`).")

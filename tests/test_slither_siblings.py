@@ -35,8 +35,8 @@ def _within(measured, reference, rel=0.2, floor=0.02):
 def test_slither_turn_rate_against_the_reference(turn):
     """MuJoCo within max(20 %, 0.02 rad per cycle) of the quasi-static reference at alpha = 1/4 (the defaults) and
     1/2 (the constraint solve converged, Newton: the default's CG cap sits 3.7 % from the finest setting and lands
-    at 20.3 % from the reference, the tolerance's edge; README "Turning and spinning").  Not at alpha = 3/4: there
-    the prescribed shape crosses itself (the reference has no self-contact; MuJoCo's body does)."""
+    at 20.3 % from the reference, the tolerance's edge; README "Turning, spinning and a damaged beam").  Not at
+    alpha = 3/4: there the prescribed shape crosses itself (the reference has no self-contact; MuJoCo's body does)."""
     quarter = run_paper_gait("SlitherTurn", cycles=3, alpha=0.25)
     assert _within(quarter.metrics["steady_turn_rate"], _reference(quarter.spec)["turn_rate"])
     half = run_paper_gait("SlitherTurn", cycles=3, solver="Newton")

@@ -136,6 +136,11 @@ class ModeSpec:
     nu = 0.3), so a protruding edge still carries its segment alone.  nu = -0.3 hardly depends on it, nu = +0.3 by
     8 %, nu = 0 strongly (0.031-0.096 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
     None = no roll hinge (rigid foot)."""
+    foot_roll_damping: float = 1.0
+    """``contact="edges"``: damping ratio of the feet's roll hinges (1 = critical).  The slithering family's turn and
+    spin rates per cycle depend on it, and on the period, where quasi-static physics has neither: Spin turns -0.16 /
+    -0.18 / -0.20 rad per cycle at 0.1 / 1 / 10 (P = 4 s), -0.03 / -0.10 / -0.18 at P = 16 s; 10 also moves
+    Slither's nu = 0 speed off its reference (scripts/slither_siblings.py --part roll; README Known gaps)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
 
@@ -341,9 +346,9 @@ class ModeSpec:
         axial = getattr(self.pattern, "axial_amplitude", None)
         if axial is not None and axial() > 0.0 and "axial" not in self.dofs:
             raise ValueError(
-                f"alpha={self.pattern.alpha:g} drives a mean axial strain of up to {axial():.3g} ((1 - alpha) T_max / 2); "
-                f"the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it would bend "
-                "the beam without the extension that makes it turn)"
+                f"alpha={self.pattern.alpha:g} drives a mean axial strain of up to {axial():.3g} ((1 - alpha) T_max "
+                f"/ 2); the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it "
+                "would bend the beam without the extension that makes it turn)"
             )
         for s0, s1 in self.disabled:
             if not any(s0 <= k / self.n_segments <= s1 for k in range(1, self.n_segments)):
@@ -432,6 +437,7 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "self_friction": (0.0, 10.0, False, False),
     "foot_sink": (1e-5, 0.05, False, False),
     "foot_roll_sink": (1e-7, 0.05, False, False),
+    "foot_roll_damping": (0.0, 100.0, False, False),
     "contact_timeconst": (1e-4, 1.0, False, False),
     "fluid_density": (0.0, 1e5, True, False),
     "fluid_viscosity": (0.0, 1e3, False, False),
