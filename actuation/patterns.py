@@ -226,7 +226,9 @@ def disabled_ranges(value) -> tuple[tuple[float, float], ...]:
     out = []
     for r in ranges:
         if not (isinstance(r, (tuple, list)) and len(r) == 2):
-            raise ValueError(f"disabled={value!r}: each damaged range must be a pair (s0, s1) of fractions of L, got {r!r}")
+            raise ValueError(
+                f"disabled={value!r}: each damaged range must be a pair (s0, s1) of fractions of L, got {r!r}"
+            )
         s0, s1 = r
         check_range("disabled s0", s0, 0.0, 1.0)
         check_range("disabled s1", s1, 0.0, 1.0)
