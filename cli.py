@@ -71,6 +71,7 @@ HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
     ("episode_cycles", "cycles", ""),
     ("dofs", "dofs", ""),
     ("contact", "contact", ""),
+    ("disabled", "damaged", "s/L"),
 )
 
 
@@ -214,8 +215,10 @@ def headline_settings(spec: ModeSpec) -> str:
     parts = []
     for field, symbol, unit in HEADLINE_SETTINGS:
         value = getattr(spec, field, None)
-        if value is None:
+        if value is None or value == ():
             continue
+        if field == "disabled":
+            value = " ".join(f"{s0:g}-{s1:g}" for s0, s1 in value)
         parts.append(f"{symbol} = {_fmt(value)}{' ' + unit if unit else ''}")
     return ", ".join(parts) + f"; pattern {pattern_summary(spec.pattern)}"
 

@@ -136,3 +136,12 @@ def test_damaged_joints_get_no_excitation_whatever_the_action(mode):
     # the paper gait asks nothing of them either
     action = paper_gait(env)(None)
     assert np.all(action[dead] == 0.0)
+
+
+def test_listing_names_the_damaged_stretch():
+    from beamloco.cli import headline_settings
+
+    assert "damaged = 0-0.1 s/L" in headline_settings(MODES["SlitherDamaged"])
+    assert "damaged" not in headline_settings(MODES["Slither"])
+    two = make_spec("Slither", disabled=[(0.0, 0.1), (0.8, 1.0)])
+    assert "damaged = 0-0.1 0.8-1 s/L" in headline_settings(two)
