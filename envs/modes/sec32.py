@@ -9,43 +9,29 @@ extension plus the actual bend, :func:`beamloco.envs.beam.edge_offsets`).
 
 from __future__ import annotations
 
-from beamloco.actuation import TravellingWave
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+import dataclasses
 
-_SLITHER_BEAM = dict(
-    length=2.0,
-    height=0.05,
-    width=0.05,
-    young=1.0e6,
-    poisson=-0.3,
-    friction=0.3,
-    contact="edges",
-    period=4.0,
-    ramp_cycles=0.5,
-    settle_cycles=1.0,
-)
-"""The Fig 2 / Fig 6 beam, material and gait timing (as Slither's, envs/modes/sec2.py)."""
-_SLITHER_NUMERICS = dict(n_segments=20, timestep=0.001, frame_skip=20, solver_iterations=20)
-"""Slither's numerics (N = 20, dt = 1 ms, CG <= 20 iterations, envs/modes/sec2.py)."""
+from beamloco.actuation import TravellingWave
+from beamloco.envs.modes.spec import MODES, Check, add
+
+_SLITHER = MODES["Slither"]
+"""Beam, material, friction, contact, gait timing and numerics of both modes: Slither's (envs/modes/sec2.py)."""
 
 _TURN_RATE_FLOOR = 0.1
 """rad per cycle: a beam "turns" when its steady heading changes faster than this, 2.5x the heading drift of the
 straight Slither gait over its first cycles (0.04 rad per cycle, a transient of the ramp)."""
 
 add(
-    ModeSpec(
+    dataclasses.replace(
+        _SLITHER,
         name="SlitherTurn",
         figure="Fig 6c",
         description="turning on a curved path: the slithering wave with the second lateral face at alpha = 1/2",
-        **_SLITHER_BEAM,
-        # N = 40, dt = 1 ms, CG <= 20: the curvature (1 + alpha) T_max / d = 12 / m turns a joint by kappa ds =
-        # 1.2 rad at N = 20, where the turn rate is unresolved (-0.24 .. -0.41 rad per cycle over dt and solver
-        # settings, a converged Newton solve -0.27); at N = 40 every setting lies within 3-7 % of the finest
-        # (N = 80, dt = 0.5 ms, Newton: -0.376), this one 3.7 % (results/speed_error_sec32/speed_error.md)
+        # N = 40 (Slither's dt = 1 ms, CG <= 20): the curvature (1 + alpha) T_max / d = 12 / m turns a joint by
+        # kappa ds = 1.2 rad at N = 20, where the turn rate is unresolved (-0.24 .. -0.41 rad per cycle over dt and
+        # solver settings, a converged Newton solve -0.27); at N = 40 every setting lies within 1-7 % of the finest
+        # (N = 80, dt = 0.5 ms, Newton: -0.376), this one 3.7 % (results/speed_error_turn/speed_error.md)
         n_segments=40,
-        timestep=0.001,
-        frame_skip=20,
-        solver_iterations=20,
         dofs=("yaw", "axial"),
         pattern=TravellingWave(amplitude=0.4, n_waves=2.0, plane="yaw", alpha=0.5),
         episode_cycles=8.0,
@@ -69,14 +55,13 @@ add(
 )
 
 add(
-    ModeSpec(
+    dataclasses.replace(
+        _SLITHER,
         name="Spin",
         figure="Fig 6d-e",
         description="spinning in place: opposite waves on the two halves, alpha = 1/3",
-        **_SLITHER_BEAM,
-        # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate is within 1-7 % of the finest (N = 80,
-        # dt = 0.5 ms, Newton: -0.181 rad per cycle) over dt and solver settings (results/speed_error_sec32/)
-        **_SLITHER_NUMERICS,
+        # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate is within 0.1-8 % of the finest (N = 80,
+        # dt = 0.5 ms, Newton: -0.181 rad per cycle) over dt and solver settings (results/speed_error_spin/)
         dofs=("yaw", "axial"),
         # the head half carries the tail half's field turned by 180 degrees about the middle (TravellingWave.opposed)
         pattern=TravellingWave(amplitude=0.3, n_waves=2.0, plane="yaw", alpha=1.0 / 3.0, opposed=True),
