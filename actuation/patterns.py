@@ -203,6 +203,83 @@ class TravellingWave:
         return 0.5 * abs(1.0 - self.alpha) * abs(self.amplitude)
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SquareWave:
+    """Travelling square wave of surface strain (Fig 9): a region of length ``delta = region L`` sweeps the beam once
+    per period, strain ``T_max`` inside it and none outside.
+
+    ``H(s_bar, t_bar) = 1`` where ``(1 + region) (t_bar - n) - s_bar`` lies in ``(0, region]`` (``n`` = whole periods,
+    ``s_bar`` measured from the tail; from the head for ``direction = -1``): the region enters at the tail at the
+    start of each period and leaves at the head at its end, travelling at ``v = (1 + region) L / P``.  The paper's
+    Fig 9e is ``region = 1/3``: ``4 (t_bar - n) - 3 s_bar in (0, 1]``, ``v = delta / (P / 4)``.
+
+    ``surfaces="opposite"`` (Fig 9a): top ``+T``, bottom ``-T`` -- bending, curvature ``2 T / h`` (turning over).
+    ``surfaces="same"`` (Fig 9c): top and bottom both ``+T`` -- pure axial strain ``T`` (squirming).
+    ``profile="uniform"``: ``T = T_max`` over the whole region (Figs 9a-e).  ``profile="extend-middle"`` (creeping,
+    Figs 9f-g, as read here): ``+T_max`` on the region's middle half and ``-T_max`` on its two outer quarters, so that
+    with ``surfaces="opposite"`` the region bends into a bump whose net turning angle is zero (the beam ahead of and
+    behind it stays parallel to the ground) and with ``"same"`` it is an extension flanked by contractions of zero
+    net length change.
+    ``plane="yaw"`` puts the field on the left (first) and right faces instead of top and bottom.
+    """
+
+    amplitude: float
+    """T_max, strain of the first face inside the region (dimensionless, extension positive)."""
+    region: float = 1.0 / 3.0
+    """Region length delta / L, in (0, 1]; the paper's 1/3."""
+    surfaces: str = "opposite"
+    """``"opposite"``: the second face gets ``-T`` (bending); ``"same"``: ``+T`` (axial strain)."""
+    profile: str = "uniform"
+    """``"uniform"`` or ``"extend-middle"`` (see the class docstring)."""
+    plane: str = "pitch"
+    """``"pitch"``: top (first) / bottom faces; ``"yaw"``: left (first) / right faces."""
+    direction: int = 1
+    """+1: the region travels tail -> head (cyan -> orange); -1: head -> tail."""
+
+    def __post_init__(self) -> None:
+        check_range("amplitude", self.amplitude, -1.0, 1.0)
+        check_range("region", self.region, 0.0, 1.0, lo_open=True)
+        if self.surfaces not in ("opposite", "same"):
+            raise ValueError(f"surfaces={self.surfaces!r} must be 'opposite' (bending) or 'same' (axial)")
+        if self.profile not in ("uniform", "extend-middle"):
+            raise ValueError(f"profile={self.profile!r} must be 'uniform' or 'extend-middle'")
+        if self.plane not in ("yaw", "pitch"):
+            raise ValueError(f"plane={self.plane!r} must be 'yaw' or 'pitch'")
+        if self.direction not in (1, -1):
+            raise ValueError(f"direction={self.direction!r} must be +1 or -1")
+
+    @property
+    def speed(self) -> float:
+        """Travelling speed of the region, in body lengths per period: ``1 + region`` (the paper's
+        ``v = delta / (P / 4)`` at ``region = 1/3``)."""
+        return 1.0 + self.region
+
+    def profile_at(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        """``H`` (and the creeping profile's -1 flanks): +1 / -1 / 0 at each ``s_bar``."""
+        s_bar = np.asarray(s_bar, dtype=float).ravel()
+        s_src = s_bar if self.direction == 1 else 1.0 - s_bar
+        tau = float(t_bar) - math.floor(float(t_bar))
+        u = self.speed * tau - s_src  # position behind the region's front, in L: (0, region] is inside
+        inside = (u > 0.0) & (u <= self.region)
+        if self.profile == "uniform":
+            return inside.astype(float)
+        x = u / self.region  # 0 at the front, 1 at the back
+        middle = (x > 0.25) & (x <= 0.75)
+        return np.where(inside, np.where(middle, 1.0, -1.0), 0.0)
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        f = self.amplitude * self.profile_at(s_bar, t_bar)
+        strains = np.zeros((4, f.size))
+        first, second = (TOP, BOTTOM) if self.plane == "pitch" else (LEFT, RIGHT)
+        strains[first] = f
+        strains[second] = -f if self.surfaces == "opposite" else f
+        return strains
+
+    def axial_amplitude(self) -> float:
+        """Peak axial strain of the centre line: ``|T_max|`` for ``surfaces="same"``, 0 for bending."""
+        return abs(self.amplitude) if self.surfaces == "same" else 0.0
+
+
 def excitation_mask(s_bar: np.ndarray, disabled: tuple[tuple[float, float], ...]) -> np.ndarray:
     """True where a point ``s_bar`` keeps its excitation: outside every damaged range ``(s0, s1)`` (closed, as
     fractions of L) of ``disabled``."""

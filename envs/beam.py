@@ -63,7 +63,8 @@ class BeamLayout:
     inertia_yaw: float
     """Second moment of area about the vertical axis, h d^3 / 12 (m^4)."""
     joint_s_bar: np.ndarray
-    """Arc-length position s/L of each of the N-1 joints (tail = 0, head = 1)."""
+    """Arc-length position s/L of each joint (tail = 0, head = 1): N - 1 of them, N round a ring (the closing
+    joint at s/L = 1, i.e. 0)."""
     segment_s_bar: np.ndarray
     """Arc-length position s/L of each segment centre."""
     edge_radius: float
@@ -88,7 +89,7 @@ def layout(spec: ModeSpec) -> BeamLayout:
         area=h * d,
         inertia_pitch=d * h**3 / 12.0,
         inertia_yaw=h * d**3 / 12.0,
-        joint_s_bar=np.arange(1, n) / n,
+        joint_s_bar=np.arange(1, spec.joints_per_dof + 1) / n,
         segment_s_bar=(np.arange(n) + 0.5) / n,
         edge_radius=0.1 * min(h, d),
     )
@@ -192,7 +193,9 @@ def add_beam(
     if root_index > 0 and "axial" in spec.dofs:
         raise ValueError("a beam rooted at an inner segment (root_index > 0) supports hinge DOFs only, not 'axial'")
     centres, angles = rest_shape(spec)
-    turn = spec.rest_curvature_yaw * ds  # rest rotation of each segment about z relative to its tail-side neighbour
+    # rest rotation of each segment relative to its tail-side neighbour: about z for an arc on the ground, about y
+    # (top face outward) for a ring standing up
+    bend_axis, turn = ("pitch", 2.0 * math.pi / n) if spec.ring else ("yaw", spec.rest_curvature_yaw * ds)
     bodies: dict[int, mujoco.MjsBody] = {}
     r = root_index
     for i in [*range(r, n), *range(r - 1, -1, -1)]:
@@ -200,14 +203,14 @@ def add_beam(
             host = mj.worldbody if parent is None else parent
             pos = [float(centres[r, 0]), float(centres[r, 1]), z0] if root_pos is None else list(root_pos)
             quat = _zquat(float(angles[r])) if parent is None else [1.0, 0.0, 0.0, 0.0]
+            if parent is None and (spec.ring or spec.init_tilt != 0.0):
+                pos, quat = _standing_root_pose(spec)
         elif i > r:  # grows toward the head: joint at the child's tail end
             host, side = bodies[i - 1], 1.0
         else:  # grows toward the tail: joint at the child's head end
             host, side = bodies[i + 1], -1.0
         if i != r:
-            a = side * turn
-            pos = [side * (ds / 2 + ds / 2 * math.cos(a)), side * ds / 2 * math.sin(a), 0.0]
-            quat = _zquat(a)
+            pos, quat = _child_pose(bend_axis, side * turn, side, ds)
         body = host.add_body(name=f"{prefix}seg{i}", pos=pos)
         if quat != [1.0, 0.0, 0.0, 0.0]:
             body.quat = quat
@@ -222,27 +225,7 @@ def add_beam(
         elif i == r:
             body.add_joint(name=f"{prefix}link", type=mujoco.mjtJoint.mjJNT_HINGE, **root_hinge)
         else:
-            # The joint between i-1 and i is named by i.  Its axes are the beam's material axes at the joint, i.e.
-            # halfway between the two segments' rest orientations: the relative rotation of a head-ward child is
-            # Q(turn / 2) J_1(q_1) ... J_n(q_n) Q(turn / 2) (Q: rest turn about z), second-order accurate for a
-            # pre-curved beam (with the joint axes of the child frame, Q(turn) J_1 ... J_n, a pre-curved beam bent
-            # out of plane turned at half the converged rate at N = 40).  A tail-ward child (side = -1) carries the
-            # inverse, Q(-turn) prod_k R(-Q(turn / 2) a_k, q_k): the same joints in reverse order, axes negated, so
-            # q keeps its meaning (curvature * ds) whichever segment is the parent.
-            dofs = spec.dofs if side > 0 else spec.dofs[::-1]
-            c, s_ = math.cos(-side * turn / 2), math.sin(-side * turn / 2)
-            for dof in dofs:
-                k = lay.stiffness(dof, spec.young)
-                jtype = mujoco.mjtJoint.mjJNT_SLIDE if dof == "axial" else mujoco.mjtJoint.mjJNT_HINGE
-                axis = np.array({"pitch": [0.0, 1.0, 0.0], "yaw": [0.0, 0.0, 1.0], "axial": [1.0, 0.0, 0.0]}[dof])
-                axis = side * np.array([c * axis[0] - s_ * axis[1], s_ * axis[0] + c * axis[1], axis[2]])
-                body.add_joint(
-                    name=f"{prefix}{dof}{i if side > 0 else i + 1}",
-                    type=jtype,
-                    axis=axis.tolist(),
-                    pos=[-side * ds / 2, 0.0, 0.0],
-                    damping=k * spec.damping_time,
-                )
+            _add_beam_joints(body, spec, lay, prefix, i if side > 0 else i + 1, side, bend_axis, turn)
         body.add_geom(
             name=f"{prefix}box{i}",
             type=mujoco.mjtGeom.mjGEOM_BOX,
@@ -308,13 +291,15 @@ def add_beam(
                     condim=3,
                     density=0.0,
                 )
+    if spec.ring:
+        _close_ring(mj, spec, lay, bodies, prefix, turn)
     # one position actuator per joint DOF, control = spontaneous curvature (1/m) or axial strain
     for dof in spec.dofs:
         limit = 2.0 * spec.strain_limit / (spec.height if dof == "pitch" else spec.width)
         if dof == "axial":
             limit = spec.strain_limit
         k = lay.stiffness(dof, spec.young)
-        for i in range(1, n):
+        for i in range(1, spec.joints_per_dof + 1):
             act = mj.add_actuator(
                 name=f"{prefix}{dof}{i}",
                 target=f"{prefix}{dof}{i}",
@@ -330,6 +315,106 @@ def add_beam(
             act.ctrllimited = True
             act.ctrlrange = [-limit, limit]
     return lay
+
+
+def _rotation(axis: str, angle: float) -> np.ndarray:
+    """Rotation matrix by ``angle`` (rad) about local z (``"yaw"``) or local y (``"pitch"``)."""
+    c, s = math.cos(angle), math.sin(angle)
+    if axis == "yaw":
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _child_pose(axis: str, a: float, side: float, ds: float) -> tuple[list[float], list[float]]:
+    """Position and orientation of a segment in its neighbour's frame, turned by its rest rotation ``a`` about
+    ``axis``; the joint sits at the neighbour's end ``side * ds / 2`` (side = +1 toward the head)."""
+    c, s = math.cos(a), math.sin(a)
+    if axis == "yaw":
+        return [side * (ds / 2 + ds / 2 * c), side * ds / 2 * s, 0.0], _zquat(a)
+    return [side * (ds / 2 + ds / 2 * c), 0.0, -side * ds / 2 * s], [math.cos(a / 2), 0.0, math.sin(a / 2), 0.0]
+
+
+def _standing_root_pose(spec: ModeSpec) -> tuple[list[float], list[float]]:
+    """World pose of segment 0 for a ring (the top of the ring, heading +x, the ring's lowest face on z = 0) or a
+    beam tilted up by ``init_tilt`` about its tail end (tail end centred on x = 0 for an upright beam, its lowest
+    corner on z = 0)."""
+    n, ds, h = spec.n_segments, spec.segment_length, spec.height
+    if spec.ring:
+        apothem = 0.5 * ds / math.tan(math.pi / n)  # centre of the N-gon to each segment's centre
+        return [0.0, 0.0, 2.0 * apothem + 0.5 * h + spec.init_height], [1.0, 0.0, 0.0, 0.0]
+    t = spec.init_tilt
+    tail = np.array([-0.5 * spec.length * math.cos(t), 0.0, 0.5 * h * abs(math.cos(t)) + spec.init_height])
+    centre = tail + 0.5 * ds * np.array([math.cos(t), 0.0, math.sin(t)])
+    return centre.tolist(), [math.cos(-t / 2), 0.0, math.sin(-t / 2), 0.0]
+
+
+def _add_beam_joints(
+    body: mujoco.MjsBody, spec: ModeSpec, lay: BeamLayout, prefix: str, index: int, side: float, bend_axis: str,
+    turn: float,
+) -> None:
+    """The joints between a segment ``body`` and its parent, named ``<prefix><dof><index>``.
+
+    Their axes are the beam's material axes at the joint, i.e. halfway between the two segments' rest orientations:
+    the relative rotation of a head-ward child is Q(turn / 2) J_1(q_1) ... J_n(q_n) Q(turn / 2) (Q: rest turn about
+    ``bend_axis``), second-order accurate for a pre-curved beam (with the joint axes of the child frame,
+    Q(turn) J_1 ... J_n, a pre-curved beam bent out of plane turned at half the converged rate at N = 40).  A
+    tail-ward child (side = -1) carries the inverse, Q(-turn) prod_k R(-Q(turn / 2) a_k, q_k): the same joints in
+    reverse order, axes negated, so q keeps its meaning (curvature * ds) whichever segment is the parent.
+    """
+    ds = lay.ds
+    dofs = spec.dofs if side > 0 else spec.dofs[::-1]
+    half = _rotation(bend_axis, -side * turn / 2)
+    for dof in dofs:
+        k = lay.stiffness(dof, spec.young)
+        jtype = mujoco.mjtJoint.mjJNT_SLIDE if dof == "axial" else mujoco.mjtJoint.mjJNT_HINGE
+        axis = np.array({"pitch": [0.0, 1.0, 0.0], "yaw": [0.0, 0.0, 1.0], "axial": [1.0, 0.0, 0.0]}[dof])
+        axis = side * (half @ axis)
+        body.add_joint(
+            name=f"{prefix}{dof}{index}",
+            type=jtype,
+            axis=axis.tolist(),
+            pos=[-side * ds / 2, 0.0, 0.0],
+            damping=k * spec.damping_time,
+        )
+
+
+RING_CLOSURE_SHARE = 0.5
+"""Share of segment 0's mass and inertia carried by the ring's closure body, which is welded to it (the two are one
+segment).  An equal share makes the weld as stiff as the segments it joins: MuJoCo scales a soft constraint's
+stiffness with the mass it acts on, and a closure body of 1 % of a segment let the ring's gap reach 1.1 % of ds at
+N = 40 (0.5: see tests/test_wheel.py)."""
+
+
+def _close_ring(
+    mj: mujoco.MjSpec, spec: ModeSpec, lay: BeamLayout, bodies: dict, prefix: str, turn: float
+) -> None:
+    """Close a ring (``spec.ring``): a light body ``<prefix>ring_close`` hangs from the last segment through the N-th
+    joint (every DOF, stiffness, damping and actuator as the others), placed where segment 0 is in the rest shape,
+    and a weld equality holds it on segment 0.  So every joint of the ring, the closing one included, is an elastic,
+    actuated MuJoCo joint, and the constraint only has to hold two coincident frames together (its violation is the
+    gap, tests/test_wheel.py).  The two boxes beside the closing joint do not collide, as a parent and child do not."""
+    n, ds = lay.n, lay.ds
+    pos, quat = _child_pose("pitch", turn, 1.0, ds)
+    close = bodies[n - 1].add_body(name=f"{prefix}ring_close", pos=pos, quat=quat)
+    seg0 = bodies[0]
+    close.explicitinertial = True
+    close.ipos = [0.0, 0.0, 0.0]
+    close.iquat = [1.0, 0.0, 0.0, 0.0]
+    close.mass = RING_CLOSURE_SHARE * seg0.mass
+    close.inertia = [RING_CLOSURE_SHARE * i for i in seg0.inertia]
+    seg0.mass = (1.0 - RING_CLOSURE_SHARE) * seg0.mass
+    seg0.inertia = [(1.0 - RING_CLOSURE_SHARE) * i for i in seg0.inertia]
+    _add_beam_joints(close, spec, lay, prefix, n, 1.0, "pitch", turn)
+    mj.add_equality(
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        name1=f"{prefix}ring_close",
+        name2=f"{prefix}seg0",
+        solref=[2.0 * spec.timestep, 1.0],
+        # impedance near 1 from zero violation: the weld stands for material, not for a soft contact
+        solimp=[0.99, 0.999, 0.001, 0.5, 2.0],
+    )
+    mj.add_exclude(bodyname1=f"{prefix}seg{n - 1}", bodyname2=f"{prefix}seg0")
 
 
 def add_fluid_slice(body: mujoco.MjsBody, spec: ModeSpec, ds: float, prefix: str, i: int) -> mujoco.MjsGeom:
@@ -378,6 +463,13 @@ def configure_options(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
     opt.tolerance = spec.solver_tolerance
     opt.gravity = [0.0, 0.0, -GRAVITY]
     mj.default.geom.solref = [spec.contact_timeconst, 1.0]
+    if spec.contact == "edges":
+        # The edge spheres move inside their foot body at run time (Poisson offsets, BeamEnv._update_contact_geometry),
+        # but the midphase tests a body's bounding-volume tree built at compile time: a sphere lowered below its
+        # compiled box was not collided at all until the whole foot had sunk by the offset (an extended, thickened
+        # segment carried no load; tests/test_square.py::test_lowered_edges_take_the_load).  Without the midphase
+        # every sphere pair goes to the narrow phase, which reads the current geom_pos; same speed on these chains.
+        opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
     if spec.medium == "water":
         opt.density = spec.fluid_density
         opt.viscosity = spec.fluid_viscosity

@@ -55,9 +55,9 @@ class BeamEnv(gymnasium.Env):
 
     **Action space** (``action_mode``):
 
-    * ``"curvature"`` (default): ``Box(-1, 1, (n_dofs * (N - 1),))``, the spontaneous curvature (or axial strain)
-      target of every joint, for each DOF of the mode in order, tail to head; +-1 is the material's limit
-      ``2 strain_limit / h`` (1/m; ``strain_limit`` for axial).  The beam's own stiffness pulls each joint toward it.
+    * ``"curvature"`` (default): ``Box(-1, 1, (n_dofs * (N - 1),))`` (``N`` joints per DOF round a ring), the
+      spontaneous curvature (or axial strain) target of every joint, for each DOF of the mode in order, tail to head;
+      +-1 is the material's limit ``2 strain_limit / h`` (1/m; ``strain_limit`` for axial).  The beam's own stiffness pulls each joint toward it.
     * ``"gait"``: ``Box(-1, 1, (3,))`` = (amplitude, rate, bias): the paper pattern scaled by ``1 + amplitude``,
       played at ``2**rate`` times its frequency, plus a uniform curvature ``bias * strain_limit / h`` on the first
       DOF (steering).  The zero action is the paper gait.
@@ -82,8 +82,9 @@ class BeamEnv(gymnasium.Env):
 
     **Starting state**: the straight beam (or the arc of ``rest_curvature_yaw``, chord along +x; a sled's second beam
     parallel on the -y side) resting on the ground along +x, head at ``x = +L/2``, at rest, with uniform
-    noise of ``reset_noise_scale`` on joint angles (rad) and on the horizontal position (m); raised by
-    ``init_height``.  In water (``medium="water"``) it floats at its buoyant equilibrium or hangs neutrally buoyant
+    noise of ``reset_noise_scale`` on joint angles (rad; not on a ring's, which would open it) and on the horizontal
+    position (m); raised by ``init_height``.  A ring (``ring``) stands on the floor, a tilted beam (``init_tilt``)
+    on its tail end.  In water (``medium="water"``) it floats at its buoyant equilibrium or hangs neutrally buoyant
     0.5 m deep; in sand (``"sand"``) it lies buried in the shipped (or cached) settled bed, which every reset
     restores; ``"rft"`` holds it at the same depth.
 
@@ -205,7 +206,7 @@ class BeamEnv(gymnasium.Env):
         self._joint_ds = np.full(nb, self._ds)  # joint coordinate / ds = curvature (or strain)
         # the sled's second beam: its segments and the fixed map from the first beam's command to its actuators
         spec2 = second_beam(spec)
-        n_drive = len(spec.dofs) * (n - 1)
+        n_drive = len(spec.dofs) * spec.joints_per_dof
         self._all_seg_body = self._seg_body
         self._follow: np.ndarray | None = None
         if spec2 is not None:
@@ -235,7 +236,7 @@ class BeamEnv(gymnasium.Env):
         if dof not in self.mode.dofs:
             return None
         k = self.mode.dofs.index(dof)
-        n1 = self.mode.n_segments - 1
+        n1 = self.mode.joints_per_dof
         return slice(k * n1, (k + 1) * n1)
 
     # ------------------------------------------------------------------------------------------- gym interface
@@ -245,7 +246,10 @@ class BeamEnv(gymnasium.Env):
         mujoco.mj_resetData(m, d)
         noise = spec.reset_noise_scale
         if noise > 0:
-            d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
+            if spec.ring:  # random joint angles would open a ring (its closure is a weld); only the position is noisy
+                self.np_random.uniform(-noise, noise, self._joint_qpos.size)  # same random stream as an open beam
+            else:
+                d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
             d.qpos[self._root_qpos : self._root_qpos + 2] += self.np_random.uniform(-noise, noise, 2)
         self._phase = 0.0
         self._substeps = 1
@@ -343,7 +347,7 @@ class BeamEnv(gymnasium.Env):
         amp, rate, bias = action
         self._phase += spec.control_dt / spec.period * 2.0**rate
         ctrl = gait_targets(spec, self.layout.joint_s_bar, self._phase, scale=1.0 + amp)
-        n1 = spec.n_segments - 1
+        n1 = spec.joints_per_dof
         ctrl[:n1] += 0.5 * bias * self.ctrl_limit[:n1]
         return np.clip(ctrl, -self.ctrl_limit, self.ctrl_limit)
 

@@ -61,7 +61,7 @@ def run_paper_gait(
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
-    wanders); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading``
+    wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading``
     over the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
     (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
     ``on_frame(env)`` is called every ``frame_every`` steps (for video).
@@ -124,6 +124,7 @@ def run_paper_gait(
         "heading_change": turned,
         "steady_turn_rate": (turned - turned_settle) / steady_cycles,
         "drift": float(np.linalg.norm((env.com() - com_settle)[:2])) / steady_cycles / spec.length,
+        "climb": float(env.com()[2] - com_settle[2]) / steady_cycles,
         "max_height": float(max_height),
         "max_clearance": float(max_clearance),
         "lateral": m["lateral"],

@@ -1,7 +1,7 @@
 """Scenes: what the beam moves on or in.  Built into the same MjSpec as the beam; only what a mode needs.
 
 One function per medium (:data:`~beamloco.envs.modes.spec.MEDIA`), chosen by ``spec.medium`` in :func:`add_scene`:
-a floor, open water (no floor: the fluid acts through MuJoCo's ellipsoid model on the beam's slices), a sand bed of
+a floor (with two walls for climbing, ``walls_gap``), open water (no floor: the fluid acts through MuJoCo's ellipsoid model on the beam's slices), a sand bed of
 free grains in a box (:mod:`beamloco.envs.sand`), or sand as resistive forces (nothing to build but a view).
 """
 
@@ -73,10 +73,38 @@ def add_water(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
         )
 
 
+WALL_HEIGHT = 2.0
+"""Height (m) of the walls of ``walls_gap``: twice the beam's length at the default L = 1 m, room for a climb."""
+
+
+def add_walls(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
+    """Two parallel vertical walls, normal to x, their faces at ``x = +-walls_gap / 2`` (either side of an upright
+    beam's tail end at x = 0), standing on the floor: thin boxes 1 m wide (along y), ``WALL_HEIGHT`` high.
+
+    Their friction ``wall_friction`` acts on the beam through geom priority (MuJoCo otherwise takes the larger of the
+    two geoms' coefficients); the far wall (+x) is drawn translucent so that a camera can look through it."""
+    half_t, half_w = 0.02, 0.5
+    for name, sign, alpha in (("wall_near", -1.0, 1.0), ("wall_far", 1.0, 0.25)):
+        mj.worldbody.add_geom(
+            name=name,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[half_t, half_w, WALL_HEIGHT / 2],
+            pos=[sign * (spec.walls_gap / 2 + half_t), 0.0, WALL_HEIGHT / 2],
+            rgba=[0.6, 0.62, 0.68, alpha],
+            friction=[spec.wall_friction, 0.0, 0.0],
+            priority=1,
+            contype=GROUND_BITS,
+            conaffinity=GROUND_BITS | BOX_BITS,
+            condim=3,
+        )
+
+
 def add_scene(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
     add_lights(mj)
     if spec.medium == "ground":
         add_floor(mj)
+        if spec.walls_gap is not None:
+            add_walls(mj, spec)
     elif spec.medium == "water":
         add_water(mj, spec)
     else:

@@ -31,14 +31,17 @@ GOLDEN_MUJOCO = "4.1.0"
 
 @pytest.mark.skipif(mujoco.__version__ != GOLDEN_MUJOCO, reason=f"golden trajectory recorded with MuJoCo {GOLDEN_MUJOCO}")
 def test_slither_at_alpha_one_is_unchanged_to_every_digit():
-    """The golden numbers were printed by the code before differential excitation existed (100 control steps, seed
-    3): the root's pose and the observation's sum.  alpha = 1 adds no DOF and no strain, so they must not move."""
+    """The golden numbers (100 control steps, seed 3: the root's pose and the observation's sum) pin Slither's
+    physics.  They were first printed by the code before differential excitation existed (alpha = 1 adds no DOF and
+    no strain, so they did not move), and printed again once, when the edge spheres lowered below their compiled
+    bounding box started to collide (``envs/beam.py`` ``configure_options``: the midphase is off for edge contact;
+    before, the root's x moved 0.5 mm less in these 100 steps)."""
     env, obs = _run("Slither", 100, **SLITHER_NUMERICS)
-    golden = [-0.6833143606772805, -0.037890155532382376, 0.025013733140512757, 0.7744863524334709,
-              5.60564184820766e-05, -5.472106469173148e-05, 0.6325906130805145]
+    golden = [-0.6828341871117489, -0.032897672706659345, 0.02576423846463319, 0.7802366572721483,
+              8.380792076008362e-05, -8.914459823053352e-05, 0.6254844072223198]
     assert env.model.nq == 66 and env.model.nu == 19  # free joint + 19 yaw + 20 x (foot slide + foot roll)
     np.testing.assert_allclose(env.data.qpos[:7], golden, rtol=1e-12, atol=1e-15)
-    assert float(obs.sum()) == pytest.approx(0.060938005677447116, rel=1e-10)
+    assert float(obs.sum()) == pytest.approx(0.020673510977641918, rel=1e-10)
 
 
 def test_siblings_reduce_to_slither_at_alpha_one():

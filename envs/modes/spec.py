@@ -14,6 +14,8 @@ import dataclasses
 import math
 from typing import Any
 
+import numpy as np
+
 from beamloco.actuation import check_range, disabled_ranges
 
 MEDIA = ("ground", "water", "sand", "rft")
@@ -91,6 +93,23 @@ class ModeSpec:
     """In-plane curvature of the stress-free beam (1/m, + = counter-clockwise seen from above, tail to head): the beam
     is built as an arc of central angle ``rest_curvature_yaw * L`` lying on the ground, chord along +x, its segments
     pre-rotated about the vertical axis (Fig 5a); 0 = straight.  ``|rest_curvature_yaw| L`` must stay below 2 pi."""
+
+    ring: bool = False
+    """True: the beam is a closed ring standing vertically (Fig 7c): its stress-free shape is a circle of
+    circumference L in the vertical x-z plane (regular N-gon of the segments), top face outward, resting on the floor
+    under its lowest segment.  MuJoCo's kinematic tree is open, so the ring is closed by an N-th joint (with every DOF
+    of ``dofs``, stiffness and actuator like the others) on a light closure body welded to segment 0 (equality
+    constraint); the action has N joints per DOF instead of N - 1.  The pattern must be periodic round the ring
+    (a travelling wave needs a whole number of waves)."""
+    init_tilt: float = 0.0
+    """The beam starts with its axis raised by this angle (rad) about the tail end, tail end on the floor: pi / 2
+    stands it upright on its tail (WallClimb, Fig 7d); 0 = lying on the ground."""
+    walls_gap: float | None = None
+    """Distance (m) between the faces of two parallel vertical walls standing either side of the tail end, normal
+    to the world x axis (the plane of a pitch-plane wave of an upright beam, so its crests press on them); None =
+    no walls.  Must exceed ``height``, the beam's thickness across the gap."""
+    wall_friction: float = 0.8
+    """Coulomb friction of the beam on the walls (the walls' geom priority makes theirs the one that acts)."""
 
     # --- second, parallel beam (the "sled" of Figs 5c-h) --------------------------------------------------------
     beam2_length: float | None = None
@@ -287,6 +306,8 @@ class ModeSpec:
                 check_range(name, value, lo, hi, lo_open, hi_open)
         if not isinstance(self.n_segments, int) or isinstance(self.n_segments, bool):
             raise ValueError(f"n_segments={self.n_segments!r} must be an integer")
+        if not isinstance(self.ring, (bool, np.bool_)):
+            raise ValueError(f"ring={self.ring!r} must be True or False")
         if not isinstance(self.bed_seed, int) or isinstance(self.bed_seed, bool):
             raise ValueError(f"bed_seed={self.bed_seed!r} must be an integer")
         if not isinstance(self.frame_skip, int) or isinstance(self.frame_skip, bool):
@@ -345,10 +366,14 @@ class ModeSpec:
             raise ValueError(f"dofs={self.dofs!r} must be distinct entries of {DOFS}")
         axial = getattr(self.pattern, "axial_amplitude", None)
         if axial is not None and axial() > 0.0 and "axial" not in self.dofs:
+            source = (
+                f"alpha={self.pattern.alpha:g} drives a mean axial strain of up to {axial():.3g} ((1 - alpha) T_max / 2)"
+                if hasattr(self.pattern, "alpha")
+                else f"the pattern drives an axial strain of up to {axial():.3g}"
+            )
             raise ValueError(
-                f"alpha={self.pattern.alpha:g} drives a mean axial strain of up to {axial():.3g} ((1 - alpha) T_max "
-                f"/ 2); the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it "
-                "would bend the beam without the extension that makes it turn)"
+                f"{source}; the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it "
+                "would leave out the strain the pattern asks for)"
             )
         for s0, s1 in self.disabled:
             if not any(s0 <= k / self.n_segments <= s1 for k in range(1, self.n_segments)):
@@ -356,6 +381,18 @@ class ModeSpec:
                     f"disabled range ({s0:g}, {s1:g}) holds no joint at n_segments={self.n_segments} (joints at s/L = "
                     f"k/{self.n_segments}): widen it or use more segments"
                 )
+        if self.ring:
+            self._check_ring()
+        if self.init_tilt != 0.0 and (self.rest_curvature_yaw != 0.0 or self.beam2_length is not None):
+            raise ValueError("init_tilt needs a single straight beam (no rest_curvature_yaw, no beam2_length)")
+        if self.walls_gap is not None:
+            if self.walls_gap <= self.height:
+                raise ValueError(
+                    f"walls_gap={self.walls_gap:g} m is not wider than the beam's thickness height={self.height:g} m: "
+                    "the beam would not fit between the walls"
+                )
+            if self.medium != "ground" or self.contact != "body":
+                raise ValueError("walls (walls_gap) need medium='ground' and contact='body'")
         if abs(self.rest_curvature_yaw) * self.length >= 2 * math.pi:
             raise ValueError(
                 f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam by "
@@ -387,6 +424,33 @@ class ModeSpec:
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
                 f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
             )
+
+    def _check_ring(self) -> None:
+        """A ring must be buildable: one beam on a floor, body contact, a periodic pattern, no overlapping boxes."""
+        if self.contact != "body" or self.medium != "ground" or self.beam2_length is not None:
+            raise ValueError("ring=True needs contact='body', medium='ground' and a single beam (no beam2_length)")
+        if self.rest_curvature_yaw != 0.0 or self.init_tilt != 0.0 or self.walls_gap is not None:
+            raise ValueError("ring=True is its own rest shape: rest_curvature_yaw, init_tilt and walls_gap must be unset")
+        if self.n_segments < 8:
+            raise ValueError(f"ring=True needs n_segments >= 8 (a polygon close to the circle), got {self.n_segments}")
+        n, ds, h = self.n_segments, self.segment_length, self.height
+        apothem = 0.5 * ds / math.tan(math.pi / n)
+        if apothem <= 0.5 * h or h * math.tan(2 * math.pi / n) >= ds:
+            raise ValueError(
+                f"a ring of circumference length={self.length:g} m and n_segments={n} is too tight for "
+                f"height={h:g} m: its segments would overlap (need the inner radius {apothem:.3g} - h/2 > 0 and "
+                f"h tan(2 pi / N) = {h * math.tan(2 * math.pi / n):.3g} < ds = {ds:.3g} m)"
+            )
+        waves = getattr(self.pattern, "n_waves", None)
+        if waves is not None and abs(waves - round(waves)) > 1e-9:
+            raise ValueError(
+                f"n_waves={waves:g} is not a whole number: a wave round a ring must close on itself (ring=True)"
+            )
+
+    @property
+    def joints_per_dof(self) -> int:
+        """Joints of each DOF: N - 1 along an open beam, N round a ring (the closing joint)."""
+        return self.n_segments if self.ring else self.n_segments - 1
 
     @property
     def beam2_segments(self) -> int | None:
@@ -426,6 +490,9 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "poisson": (-1.0, 0.5, True, True),
     "damping_time": (0.0, 1.0, False, False),
     "rest_curvature_yaw": (-1e3, 1e3, False, False),
+    "init_tilt": (-math.pi, math.pi, False, False),
+    "walls_gap": (0.0, 10.0, True, False),
+    "wall_friction": (0.0, 10.0, False, False),
     "beam2_length": (0.0, 100.0, True, False),
     "beam2_spacing": (0.0, 10.0, True, False),
     "beam2_load": (-10.0, 10.0, False, False),

@@ -1,0 +1,118 @@
+"""Section 3.2.2 of the paper: wheeling -- the slithering wave turned out of plane (Fig 7): on the ground (Wheel), round
+a closed ring (RingWheel) and between two walls (WallClimb).
+
+All three are the Crawl beam (L = 1 m, h = d = 0.05 m, rho = 1100 kg/m^3, E = 1e7 Pa, tau = 0.01 s) with uniform
+friction 0.4 (no low-friction end: the wave needs none) and body contact: the beam touches the ground with the
+bottom face at the troughs of its wave, where the section has turned, and every point of that face can touch, so the
+Poisson edge model of the in-plane modes is not needed.  Its Poisson thickening enters here only as a change of the
+contact's distance below the centre line, of order nu kappa h^2 / 8 (0.8 mm on h / 2 = 25 mm at T_max = 0.2): the
+numpy reference puts the speed's spread over nu = -0.3 .. 0.3 at a few per cent (envs/reference_wheel.py), below
+the issue's 10 %, and MuJoCo's body contact has none.  The wave is the paper's slithering field
+``T_max sin 2 pi (t_bar - 2 s_bar)`` on the top and bottom faces (two waves along the beam, Sec 3.2.2).
+Choices where the paper gives none (period, wall gap and friction, start pose) and what they do: README and
+scripts/modes32_wheel.py (results/modes32_wheel.md).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from beamloco.actuation import TravellingWave
+from beamloco.envs.modes.spec import Check, ModeSpec, add
+
+_MATERIAL = (
+    "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4 everywhere; body "
+    "contact; N = 40, dt = 1 ms (speed-error ladder, README)."
+)
+
+
+def _wheel_beam(**fields: Any) -> ModeSpec:
+    """A section 3.2.2 mode: the Crawl beam with uniform friction, body contact and the numerics above."""
+    common: dict[str, Any] = dict(
+        length=1.0,
+        height=0.05,
+        width=0.05,
+        n_segments=40,
+        young=1.0e7,
+        density=1100.0,
+        poisson=0.3,
+        damping_time=0.01,
+        friction=0.4,
+        self_friction=0.4,
+        contact="body",
+        dofs=("pitch",),
+        timestep=0.001,
+        frame_skip=20,
+        solver="Newton",
+        # P = 2 s, Crawl's: the wheel is quasi-static (eta 0.1444 / 0.1465 at P = 2 / 4 s), so the period sets only
+        # the speed in m/s (scripts/modes32_wheel.py --part period)
+        period=2.0,
+        ramp_cycles=0.5,
+        episode_cycles=6.0,
+        settle_cycles=1.0,
+    )
+    common.update(fields)
+    return ModeSpec(**common)
+
+
+add(
+    _wheel_beam(
+        name="Wheel",
+        figure="Fig 7a-b",
+        description="wheeling: the slithering wave on the top/bottom faces, the troughs roll the beam along",
+        pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),
+        checks=(
+            Check("displacement", ">", 0.0, paper="pushed along like wheels (the paper states no direction)"),
+            Check("efficiency", ">", 0.02, paper="no figure in the paper; the no-slip reference: envs/reference_wheel.py"),
+        ),
+        paper_result="moves like wheels; the Poisson ratio no longer affects speed or direction",
+        notes=_MATERIAL
+        + " It moves with the wave (toward the head): no slip of the bottom face at the troughs, which lies h/2 below "
+        "the centre line on a turning section, carries the wave's frame forward (envs/reference_wheel.py).",
+    )
+)
+
+add(
+    _wheel_beam(
+        name="RingWheel",
+        figure="Fig 7c",
+        description="a closed ring standing up, an out-of-plane wave travelling round it: it rolls",
+        ring=True,
+        dofs=("pitch", "axial"),
+        # outer (top) face 0.2, inner (bottom) face 0.1: alpha = 1/2; two waves round the ring (the paper's field)
+        pattern=TravellingWave(amplitude=0.2, alpha=0.5, n_waves=2.0, plane="pitch"),
+        checks=(
+            Check("displacement", "<", 0.0, paper="self-actuated wheeling (the paper states no direction)"),
+            Check("flip", "<", -math.pi, paper="the ring turns about its axis as it rolls"),
+        ),
+        paper_result="the ring rolls (self-actuated wheeling)",
+        notes=_MATERIAL
+        + " The ring starts with segment 0 on top heading +x; the wave runs clockwise (seen from +y), i.e. toward "
+        "-x along the bottom, and the ring rolls that way, like a tank track: in the frame where its shape is steady "
+        "the material circulates and does not slip where it touches (envs/reference_wheel.py).",
+    )
+)
+
+add(
+    _wheel_beam(
+        name="WallClimb",
+        figure="Fig 7d",
+        description="the wheeling wave on a beam standing between two walls: its crests press on them and it climbs",
+        init_tilt=math.pi / 2,
+        # 0.14 m between the walls: the straight beam (0.05 m) stands free, the formed wave (outer extent ~0.15 m)
+        # presses on both; friction 0.8 (rubber on a rough wall).  How both change the climb:
+        # scripts/modes32_wheel.py --part walls
+        walls_gap=0.14,
+        wall_friction=0.8,
+        # the wave forms at once (no ramp): an upright beam tips sideways within a few seconds unless its crests hold it
+        ramp_cycles=0.0,
+        pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),
+        checks=(
+            Check("climb", ">", 0.0, paper="crawls up through two close parallel vertical walls"),
+        ),
+        paper_result="crawls up between two parallel vertical walls",
+        notes=_MATERIAL
+        + " Start: standing on its tail end between the walls, the wave formed within the first activation time.",
+    )
+)

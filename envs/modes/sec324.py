@@ -1,0 +1,116 @@
+"""Section 3.2.4 of the paper: square waves (Fig 9) -- turning over, 1-D squirming and creeping.
+
+A region of length delta = L / 3 sweeps the beam once per period (:class:`~beamloco.actuation.SquareWave`, the paper's
+``4 (t_bar - n) - 3 s_bar in (0, 1]``).  All three are the Crawl beam (L = 1 m, h = d = 0.05 m, rho = 1100 kg/m^3,
+E = 1e7 Pa, tau = 0.01 s) with uniform friction 0.4.  The square wave switches each joint's strain on and off; the
+actuators follow through their first-order response (``activation_time``), 0.1 s here (P / 40): at Crawl's 0.02 s a
+0.24 strain step accelerates the beam's parts faster than friction can hold them (~15 m/s^2 against mu g = 4 m/s^2),
+and Squirm moved against the wave at both signs of nu, driven by the steps' impulses rather than by the Poisson
+contact (scripts/modes32_square.py --part activation).  Choices and their effect: README and results/modes32_square.md.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from beamloco.actuation import SquareWave
+from beamloco.envs.modes.spec import Check, ModeSpec, add
+
+_MATERIAL = (
+    "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4; actuator response "
+    "0.1 s (see envs/modes/sec324.py); N and dt by the speed-error ladder (README)."
+)
+
+
+def _square_beam(**fields: Any) -> ModeSpec:
+    """A section 3.2.4 mode: the Crawl beam with uniform friction, P = 4 s and the numerics above."""
+    common: dict[str, Any] = dict(
+        length=1.0,
+        height=0.05,
+        width=0.05,
+        n_segments=40,
+        young=1.0e7,
+        density=1100.0,
+        poisson=0.3,
+        damping_time=0.01,
+        friction=0.4,
+        self_friction=0.4,
+        contact="body",
+        dofs=("pitch",),
+        # P = 4 s: the region passes a point in P / 4 = 1 s, ten actuator response times
+        period=4.0,
+        activation_time=0.1,
+        timestep=0.0005,
+        frame_skip=40,
+        contact_timeconst=0.002,
+        solver="Newton",
+        episode_cycles=5.0,
+        settle_cycles=1.0,
+    )
+    common.update(fields)
+    return ModeSpec(**common)
+
+
+add(
+    _square_beam(
+        name="SquareTurnOver",
+        figure="Fig 9a-b",
+        description="square-wave bending region (top +T, bottom -T) sweeping the beam: it turns over every cycle",
+        pattern=SquareWave(amplitude=0.24),
+        checks=(
+            Check("displacement", "<", 0.0, paper="moves opposite to the wave propagation direction"),
+            Check("flip", "<", -0.9 * math.pi * 5.0, paper="stable turnover locomotion, cycle after cycle"),
+        ),
+        paper_result="turns over stably, moving against the wave",
+        notes=_MATERIAL
+        + " The region bends to 2 T delta / h = 3.2 rad: the beam folds over itself and lands upside down once per "
+        "period, each turnover a half turn toward the tail (flip -pi per cycle).",
+    )
+)
+
+add(
+    _square_beam(
+        name="Squirm",
+        figure="Fig 9c-d",
+        description="square-wave axial extension (both faces +T) sweeping the beam, Poisson contact: 1-D squirming",
+        pattern=SquareWave(amplitude=0.24, surfaces="same"),
+        poisson=-0.3,
+        # the Poisson edge contact with the axial strain: an extended segment's edges drop by -nu T h / 2 = 1.8 mm
+        contact="edges",
+        dofs=("axial",),
+        # 0.2 mm: the feet's own compliance must be small beside the 1.8 mm Poisson thickening, or every segment
+        # keeps its share of the weight and the thickened region cannot take the load (3 mm, the slithering beam's,
+        # moves against the wave at both signs of nu); 0.2 mm keeps the foot's natural period, 28 ms, 56 steps
+        foot_sink=2e-4,
+        # rigid out of plane (no pitch joints): the paper's squirm is 1-D; a beam bending under its weight onto the
+        # ground beside the thickened region hands the load back to the rest (scripts/modes32_square.py)
+        checks=(
+            Check("displacement", ">", 0.0, paper="nu = -0.3: moves in the direction of the travelling wave"),
+            Check("efficiency", ">", 0.01, paper="no figure in the paper; the quasi-static reference: envs/reference_square.py"),
+        ),
+        paper_result="nu = -0.3 squirms with the wave; nu > 0 against it",
+        notes=_MATERIAL
+        + " Edge contact with the axial strain (nu = -0.3: the extended region thickens by -nu T h = 3.6 mm, its "
+        "bottom edges drop 1.8 mm, and it carries the beam), feet of 0.2 mm sink, no pitch joints (see envs/modes/sec324.py).",
+    )
+)
+
+add(
+    _square_beam(
+        name="Creep",
+        figure="Fig 9f-h",
+        description="square-wave bump (top face: extension in the middle, contraction on both sides) creeping forward",
+        # read from Fig 9f-g: on the top face +T over the region's middle half and -T over its two outer quarters,
+        # the bottom face the opposite: a bump with zero net turning angle that runs along the beam like a ruck in
+        # a rug (make_spec("Creep", surfaces="same") is the other reading, axial extension and contraction)
+        pattern=SquareWave(amplitude=0.16, profile="extend-middle"),
+        checks=(
+            Check("displacement", ">", 0.0, paper="worm-like creeping (forward)"),
+        ),
+        paper_result="creeps forward like some worms",
+        notes=_MATERIAL
+        + " The bump's excess length (arc minus chord) is carried along the beam each period, so the flat parts "
+        "that stick on the ground step forward by it (envs/reference_square.py).",
+    )
+)
