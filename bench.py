@@ -142,6 +142,30 @@ SLITHER_VARIANTS: tuple[dict[str, Any], ...] = (
 20 ms control period)."""
 
 
+def _wheel_reference(spec: ModeSpec) -> float:
+    """Wheel: no-slip distance per cycle / L of the steady wave rolling on its troughs (envs/reference_wheel.py)."""
+    from beamloco.envs.reference_wheel import wheel_no_slip
+
+    return abs(wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, width=spec.width)["speed"])
+
+
+def _ring_reference(spec: ModeSpec) -> float:
+    """RingWheel: no-slip (tank-track) distance per cycle / L (envs/reference_wheel.py)."""
+    from beamloco.envs.reference_wheel import ring_contact_analytic
+
+    p = spec.pattern
+    return ring_contact_analytic(p.amplitude, p.alpha, p.n_waves, length=spec.length, height=spec.height)["distance"]
+
+
+def _wall_reference(spec: ModeSpec) -> float:
+    """WallClimb: no-slip climb per cycle (m) of the wave squeezed to the gap (envs/reference_wheel.py)."""
+    from beamloco.envs.reference_wheel import wall_climb_no_slip
+
+    r = wall_climb_no_slip(spec.pattern, gap=spec.walls_gap, length=spec.length, height=spec.height,
+                           width=spec.width)
+    return r["speed"] * spec.length
+
+
 def _turning(note: str) -> BenchMode:
     return BenchMode(
         variants=SLITHER_VARIANTS,
@@ -187,6 +211,28 @@ BENCH_MODES: dict[str, BenchMode] = {
         formula_label="no formula in the paper; column: the quasi-static reference's speed kept (envs/reference.py)",
         note="speed along the mean heading over cycles 1-3, damaged / intact twin at the same setting",
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    ),
+    "Wheel": BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula=_wheel_reference,
+        formula_label="no formula in the paper; column: the no-slip reference (envs/reference_wheel.py)",
+        note="distance per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    "RingWheel": BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula=_ring_reference,
+        formula_label="no formula in the paper; column: the no-slip (tank-track) reference (envs/reference_wheel.py)",
+        note="distance rolled per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    "WallClimb": BenchMode(
+        metric="climb",
+        unit="m/cycle",
+        cycles=3.0,
+        formula=_wall_reference,
+        formula_label="no formula in the paper; column: the no-slip climb of the squeezed wave (envs/reference_wheel.py)",
+        note="rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)",
     ),
     "Swim": BenchMode(
         metric="speed",

@@ -147,6 +147,7 @@ class BeamEnv(gymnasium.Env):
         # constants of the hot path (step / _get_obs)
         self._action_shape = self.action_space.shape
         self._edges = spec.contact == "edges"
+        self._ring = spec.ring
         self._forward_weight = spec.forward_reward_weight / spec.control_dt
         self._warn_counts: list[int] = [0] * _N_WARN  # warning counters at the last check
         self._n_obs_joint = n_act
@@ -478,7 +479,12 @@ class BeamEnv(gymnasium.Env):
         return self.data.xquat[self._all_seg_body].copy()
 
     def heading(self) -> float:
-        """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step)."""
+        """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step).  A ring,
+        whose head meets its tail, heads where it rolls: perpendicular to its axis (the segments' common lateral
+        axis y), ``y x z_world``, 0 along +x at the start."""
+        if self._ring:
+            rt = self._v_tail_mat.tolist()  # local y = second column of xmat: entries 1, 4 (x, y)
+            return math.atan2(-rt[1], rt[4])
         half = 0.5 * self._ds
         ph, pt = self._v_head_pos.tolist(), self._v_tail_pos.tolist()
         rh, rt = self._v_head_mat.tolist(), self._v_tail_mat.tolist()

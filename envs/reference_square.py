@@ -533,7 +533,7 @@ def squirm_quasi_static(amplitude: float = 0.24, region: float = 1.0 / 3.0, load
 
 # ------------------------------------------------------------------------------------------------ load share
 def beam_on_rigid_ground(gap: np.ndarray, *, bending_stiffness: float, weight: float, length: float = LENGTH,
-                         max_iter: int = 200, active: np.ndarray | None = None) -> dict:
+                         max_iter: int | None = None, active: np.ndarray | None = None) -> dict:
     r"""Heavy linear (Euler-Bernoulli) beam on rigid frictionless ground with a prescribed obstacle: unilateral
     contact by a quadratic program.
 
@@ -548,7 +548,8 @@ def beam_on_rigid_ground(gap: np.ndarray, *, bending_stiffness: float, weight: f
     (``m_i`` = trapezoid lengths; free ends: no other boundary terms), whose KKT conditions ``K w + f = lambda``,
     ``lambda >= 0``, ``lambda (w - g) = 0`` give the nodal ground reactions ``lambda`` (N); they sum to the weight
     ``q L`` exactly (``K`` annihilates constants).  Solved by a primal-dual active set (semismooth Newton) iteration,
-    with a one-change-at-a-time primal active set as the fallback.  Returns ``w``, ``reactions``, ``active`` (bool,
+    warm-started from ``active`` (default: all nodes in contact), with a one-change-at-a-time primal active set as
+    the fallback should it cycle.  Returns ``w``, ``reactions``, ``active`` (bool,
     in contact), ``iterations``.
     """
     gap = np.asarray(gap, dtype=float)
@@ -575,36 +576,133 @@ def beam_on_rigid_ground(gap: np.ndarray, *, bending_stiffness: float, weight: f
         return w, lam
 
     act = np.ones(n + 1, dtype=bool) if active is None else np.asarray(active, bool).copy()
+    if max_iter is None:
+        max_iter = 4 * (n + 1)
     seen = set()
-    tol_w = 1e-12 * max(1.0, float(np.abs(gap).max()) / max(length, 1e-300))
+    lam_tol = 1e-9 * weight * dx
+    w_tol = 1e-12 * max(float(np.abs(gap).max()), 1e-12 * length)
     for it in range(max_iter):
         if act.sum() < 2:
             act[[0, -1]] = True
         w, lam = solve(act)
-        new = (lam + scale * (gap - w)) > 1e-12 * weight * dx
+        new = (lam + scale * (gap - w)) > lam_tol
+        if np.array_equal(new, act) and lam.min() >= -lam_tol and (w - gap).min() >= -w_tol:
+            return {"w": w, "reactions": lam, "active": act, "iterations": it + 1}
         key = new.tobytes()
-        if np.array_equal(new, act):
-            if lam.min() >= -1e-9 * weight * dx and (w - gap).min() >= -tol_w * length - 1e-14:
-                return {"w": w, "reactions": lam, "active": act, "iterations": it + 1}
-            break
-        if key in seen:
+        if key in seen:  # cycling: fall back
             break
         seen.add(key)
         act = new
-    # fallback: primal active set, one change at a time
-    act = np.ones(n + 1, dtype=bool)
+    # fallback: primal active set, one change at a time (finite, monotone)
     for it in range(20 * (n + 1)):
         w, lam = solve(act)
         viol = gap - w
         viol[act] = -np.inf
         j_add = int(np.argmax(viol))
-        if viol[j_add] > 1e-14:
+        if viol[j_add] > w_tol:
             act[j_add] = True
             continue
         lam_a = np.where(act, lam, np.inf)
         j_drop = int(np.argmin(lam_a))
-        if lam_a[j_drop] < -1e-9 * weight * dx and act.sum() > 2:
+        if lam_a[j_drop] < -lam_tol and act.sum() > 2:
             act[j_drop] = False
             continue
-        return {"w": w, "reactions": lam, "active": act, "iterations": it + 1}
+        return {"w": w, "reactions": lam, "active": act, "iterations": max_iter + it + 1}
     raise RuntimeError("beam_on_rigid_ground: active set did not converge")
+
+
+def squirm_gap(s_bar: np.ndarray, t_bar: float, *, amplitude: float = 0.24, region: float = 1.0 / 3.0,
+               poisson: float = -0.3, height: float = HEIGHT) -> np.ndarray:
+    """Obstacle of :func:`beam_on_rigid_ground` for the squirm at ``t_bar`` (m): the extended region's thickness
+    changes by ``-nu T h`` (lateral contraction ``-nu`` times the axial strain ``T``), half of it at the bottom, so its
+    bottom face protrudes by ``g = -nu T h / 2`` (``nu < 0``: thickened, ``g > 0``; ``nu > 0``: thinned, ``g < 0``)
+    at the nodes inside the region, 0 elsewhere."""
+    pat = SquareWave(amplitude=amplitude, region=region, surfaces="same")
+    s_bar = np.asarray(s_bar, dtype=float)
+    h_node = np.zeros_like(s_bar)
+    for lo, hi, v in square_pieces(pat, t_bar):
+        h_node += abs(v) * ((s_bar >= lo) & (s_bar < hi))
+    return -poisson * amplitude * height / 2.0 * h_node
+
+
+def squirm_load_share(young: float = 1.0e7, poisson: float = -0.3, amplitude: float = 0.24,
+                      region: float = 1.0 / 3.0, t_bar: float = 0.5, *, n_elements: int = 300,
+                      length: float = LENGTH, height: float = HEIGHT, width: float = WIDTH,
+                      density: float = DENSITY, gravity: float = GRAVITY, active: np.ndarray | None = None) -> dict:
+    r"""Share of the weight carried by the squirm's extended region: a heavy elastic beam (``EI``, ``I = h^4 / 12``
+    for the square section, ``q = rho g h d``) on rigid ground whose region's bottom face protrudes by
+    ``g = -nu T h / 2`` (:func:`squirm_gap`), solved by :func:`beam_on_rigid_ground`; default ``t_bar = 0.5``, the
+    region in the middle ``[L/3, 2L/3]``.
+
+    Scaling: in linear beam theory the solution depends only on ``EI |g| / q`` against ``L`` and ``delta`` (``w = |g|
+    w~`` removes ``|g|`` from the potential divided by ``q |g|``); its length is the lift-off length beside a step of
+    height ``g`` (zero slope on the step, ``w = w' = w'' = 0`` at touchdown): ``l_lift = (72 EI |g| / q)^(1/4)``,
+    carried 2/3 by the step's corner and 1/3 by the touchdown point.  Limits: ``l_lift << delta`` (soft): the beam
+    conforms and the region carries its length fraction ``delta / L`` (+ O(l_lift / L)); ``l_lift >~ L`` (stiff): a
+    thickened region carries everything (the beam rides on the region's corners), a thinned one nothing (the beam
+    spans it).  Returns ``share``, ``gap`` (m), ``bending_stiffness`` (N m^2), ``weight`` (q, N/m),
+    ``lift_length`` (m), ``contacts`` (number of nodes in contact), ``active`` (for warm starts), ``w`` (m).
+    """
+    inertia = height**4 / 12.0 if height == width else width * height**3 / 12.0
+    ei = young * inertia
+    q = weight_per_length(height, width, density, gravity)
+    s_bar = np.linspace(0.0, 1.0, n_elements + 1)
+    gap = squirm_gap(s_bar, t_bar, amplitude=amplitude, region=region, poisson=poisson, height=height)
+    res = beam_on_rigid_ground(gap, bending_stiffness=ei, weight=q, length=length, active=active)
+    in_region = squirm_gap(s_bar, t_bar, amplitude=1.0, region=region, poisson=-1.0, height=2.0) > 0
+    dz = abs(poisson * amplitude * height / 2.0)
+    return {"share": float(res["reactions"][in_region].sum() / (q * length)), "gap": float(gap.max() if poisson < 0
+            else gap.min()), "bending_stiffness": ei, "weight": q, "lift_length": (72.0 * ei * dz / q) ** 0.25,
+            "contacts": int(res["active"].sum()), "active": res["active"], "w": res["w"]}
+
+
+def squirm_share_threshold(poisson: float = -0.3, amplitude: float = 0.24, region: float = 1.0 / 3.0,
+                           t_bar: float = 0.5, *, share: float = 0.5, young_range: tuple[float, float] = (1e3, 1e10),
+                           n_elements: int = 300, rel_tol: float = 1e-3, **beam) -> float:
+    """Young's modulus (Pa) above which the thickened (``poisson < 0``) region carries more than ``share`` of the
+    weight (bisection in ``log E`` on :func:`squirm_load_share`, which rises monotonically with ``E``).  It scales as
+    ``1 / (|nu| T)`` (only ``E I |g| / q`` matters)."""
+    if poisson >= 0:
+        raise ValueError("only a thickened region (poisson < 0) can carry more than its length fraction")
+    lo, hi = math.log(young_range[0]), math.log(young_range[1])
+    act = None
+    f_lo = squirm_load_share(math.exp(lo), poisson, amplitude, region, t_bar, n_elements=n_elements, **beam)["share"]
+    f_hi = squirm_load_share(math.exp(hi), poisson, amplitude, region, t_bar, n_elements=n_elements, **beam)["share"]
+    if not f_lo < share < f_hi:
+        raise ValueError(f"share {share} not bracketed by E in {young_range}: {f_lo:.3f} .. {f_hi:.3f}")
+    while hi - lo > rel_tol:
+        mid = 0.5 * (lo + hi)
+        r = squirm_load_share(math.exp(mid), poisson, amplitude, region, t_bar, n_elements=n_elements, active=act,
+                              **beam)
+        act = r["active"]
+        if r["share"] > share:
+            hi = mid
+        else:
+            lo = mid
+    return math.exp(0.5 * (lo + hi))
+
+
+def squirm_beam_loads(young: float = 1.0e7, poisson: float = -0.3, amplitude: float = 0.24,
+                      region: float = 1.0 / 3.0, **beam) -> Callable[[float, np.ndarray], np.ndarray]:
+    """``loads(t_bar, s_bar)`` for :func:`squirm_quasi_static`: the nodal ground reactions (N) of
+    :func:`squirm_load_share`'s beam at every instant (warm-started from the previous instant), so that the
+    friction capacities follow the region as it enters, travels and leaves."""
+    state: dict = {"active": None}
+    inertia_h = beam.pop("height", HEIGHT)
+    width = beam.pop("width", WIDTH)
+    inertia = inertia_h**4 / 12.0 if inertia_h == width else width * inertia_h**3 / 12.0
+    q = weight_per_length(inertia_h, width, beam.pop("density", DENSITY), beam.pop("gravity", GRAVITY))
+    length = beam.pop("length", LENGTH)
+    if beam:
+        raise TypeError(f"unexpected arguments {sorted(beam)}")
+
+    def loads(t_bar: float, s_bar: np.ndarray) -> np.ndarray:
+        gap = squirm_gap(s_bar, t_bar, amplitude=amplitude, region=region, poisson=poisson, height=inertia_h)
+        act = state["active"]
+        if act is not None and act.size != s_bar.size:
+            act = None
+        res = beam_on_rigid_ground(gap, bending_stiffness=young * inertia, weight=q, length=length, active=act)
+        state["active"] = res["active"]
+        return np.maximum(res["reactions"], 0.0)
+
+    return loads

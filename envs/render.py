@@ -173,7 +173,7 @@ class TrackingCamera:
     ``follow_time`` (s), but never more than ``max_lag`` (m) behind it: within-cycle wobble of the centre of mass
     does not shake the picture, steady motion shows as the beam running slightly ahead of the frame centre, and a
     jump or a fast roll cannot leave the frame.  Out-of-plane modes (no in-plane ``yaw`` DOF) are filmed from the
-    side, in-plane modes from higher up so the body's shape is visible.
+    side, in-plane modes from higher up so the body's shape is visible, a climb between walls nearly level.
     """
 
     def __init__(self, spec: ModeSpec, follow_time: float = 0.3, max_lag: float | None = None) -> None:
@@ -187,6 +187,8 @@ class TrackingCamera:
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.camera.azimuth = 90.0  # looking along +y: world +x is image right
         self.camera.elevation = -50.0 if in_plane else -25.0  # -25: the horizon stays above the frame
+        if spec.walls_gap is not None:  # a climb between walls: nearly level, looking into the slot between them
+            self.camera.elevation = -8.0
         self.camera.distance = 1.0 * spec.length + 10.0 * spec.height
         self._time: float | None = None
 

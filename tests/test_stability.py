@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import beamloco  # noqa: F401  (registers the envs)
-from beamloco.envs.beam import GRAVITY, rest_height
+from beamloco.envs.beam import GRAVITY
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
@@ -206,8 +206,9 @@ def test_fast_bend_release_jumps_cleanly(fall: float) -> None:
 @pytest.mark.parametrize("name", MODE_NAMES)
 def test_drop_from_20cm_lands_and_rests(name: str) -> None:
     """A straight beam dropped from 0.2 m: kinetic energy never exceeds the potential energy released (no source but
-    gravity), penetration stays bounded, and it comes to rest lying on the ground -- or, in water, floating at its
-    buoyant equilibrium, or (neutrally buoyant, nothing to fall onto) where it was let go."""
+    gravity), penetration stays bounded, and it comes to rest in its starting pose on the ground (lying, a ring
+    standing, a beam standing on its tail between walls) -- or, in water, floating at its buoyant equilibrium, or
+    (neutrally buoyant, nothing to fall onto) where it was let go."""
     spec = MODES[name]
     if spec.medium in ("sand", "rft"):
         pytest.skip("buried in sand: tests/test_sand.py checks the bed at rest instead")
@@ -218,7 +219,10 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
     assert out.ke_max <= 1.02 * mass * GRAVITY * 0.2 + 1e-3, out.ke_max
     assert out.ke_final < 1e-3 * mass * GRAVITY * 0.2, f"still moving: {out.ke_final:.3g} J"
     neutral = spec.medium == "water" and spec.immersion == "submerged"
-    assert abs(out.com_final[2] - rest_height(spec) - (0.2 if neutral else 0.0)) < 0.005, out.com_final
+    # at rest: where the undropped beam starts (lying, standing on its tail, a ring on the floor, floating)
+    resting = BeamEnv(name, reset_noise_scale=0.0)
+    resting.reset(seed=0)
+    assert abs(out.com_final[2] - resting.com()[2] - (0.2 if neutral else 0.0)) < 0.005, out.com_final
 
 
 # ------------------------------------------------------------------------------------------ random max actions

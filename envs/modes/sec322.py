@@ -100,10 +100,12 @@ add(
         figure="Fig 7d",
         description="the wheeling wave on a beam standing between two walls: its crests press on them and it climbs",
         init_tilt=math.pi / 2,
-        # 0.14 m between the walls: the straight beam (0.05 m) stands free, the formed wave (outer extent ~0.15 m)
-        # presses on both; friction 0.8 (rubber on a rough wall).  How both change the climb:
-        # scripts/modes32_wheel.py --part walls
-        walls_gap=0.14,
+        # 0.13 m between the walls: the straight beam (0.05 m) stands free and the formed wave (free outer extent
+        # 0.147 m) is squeezed by 17 mm, enough for the crests' friction to carry its weight; the climb stops where
+        # the squeeze fades (none at 0.145 m) and slows as the walls flatten the wave (the no-slip reference), so
+        # the default sits between, where MuJoCo climbs at the no-slip rate.  Friction 0.8 (rubber on a rough wall).
+        # The climb against both: scripts/modes32_wheel.py --part walls (results/modes32_wheel.md)
+        walls_gap=0.13,
         wall_friction=0.8,
         # the wave forms at once (no ramp): an upright beam tips sideways within a few seconds unless its crests hold it
         ramp_cycles=0.0,
