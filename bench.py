@@ -234,6 +234,23 @@ BENCH_MODES: dict[str, BenchMode] = {
         formula_label="no formula in the paper; column: the no-slip climb of the squeezed wave (envs/reference_wheel.py)",
         note="rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)",
     ),
+    "SquareTurnOver": BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded; the beam turns over once per cycle)",
+    ),
+    "Squirm": BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded); error = the larger of the errors at "
+        "nu = -0.3 (the paper gait, with the wave) and at nu = +0.3 (against it)",
+        probes=({}, {"poisson": 0.3}),
+    ),
+    "Creep": BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded)",
+    ),
     "Swim": BenchMode(
         metric="speed",
         unit="m/s",

@@ -54,6 +54,7 @@ METRIC_LABELS: dict[str, tuple[str, str]] = {
     "max_height": ("max height (centre of mass)", "m"),
     "max_clearance": ("max clearance (lowest point)", "m"),
     "lateral": ("lateral drift (+y)", "m"),
+    "climb": ("climb per cycle (centre of mass)", "m"),
     "cycles": ("cycles run", ""),
 }
 
@@ -72,6 +73,7 @@ HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
     ("dofs", "dofs", ""),
     ("contact", "contact", ""),
     ("disabled", "damaged", "s/L"),
+    ("walls_gap", "walls", "m apart"),
 )
 
 
@@ -219,6 +221,9 @@ def headline_settings(spec: ModeSpec) -> str:
             continue
         if field == "disabled":
             value = " ".join(f"{s0:g}-{s1:g}" for s0, s1 in value)
+        if field == "length" and spec.ring:
+            parts.append(f"ring of circumference L = {_fmt(value)} m")
+            continue
         parts.append(f"{symbol} = {_fmt(value)}{' ' + unit if unit else ''}")
     return ", ".join(parts) + f"; pattern {pattern_summary(spec.pattern)}"
 
