@@ -11,16 +11,16 @@ Parts (``--part``, repeatable; default all):
 
 * ``activation``: the actuators' response time (0.02 / 0.05 / 0.1 / 0.2 s) for the three modes: how the square
   wave's steps drive the beam when the actuators follow them faster than friction can hold its parts.
-* ``squirm``: Squirm at nu = -0.3 / +0.3 over the feet's sink (3 / 1 / 0.5 / 0.2 / 0.1 mm), with passive pitch
-  joints at E = 1e7 / 1e8 Pa (a beam that can bend onto the ground beside the thickened region), the period and N;
-  the share of the weight the extended region carries.
+* ``squirm``: Squirm at nu = -0.3 / +0.3 over the feet's sink (3 / 1 / 0.2 mm), with passive pitch joints (a beam
+  that can bend onto the ground beside the thickened region) and the period; the share of the weight the extended
+  region carries.
 * ``turnover``: SquareTurnOver over the period, E, friction and the square length delta / L.
 * ``creep``: Creep over the period and friction, and the other reading of Fig 9f-g (the same strains on both faces:
   axial extension between contractions).
 
 Writes ``results/modes32_square.md`` (+ ``.json``) and prints it.  Usage::
 
-    python scripts/modes32_square.py                 # all parts, ~10 min on one core
+    python scripts/modes32_square.py --cycles 3      # all parts, ~20 min on one core
     python scripts/modes32_square.py --part squirm --cycles 3
 """
 
@@ -112,11 +112,10 @@ def part_squirm(cycles: float) -> tuple[list[str], list[dict]]:
         "|---|---|---|---|---|---|",
     ]
     data = []
-    rows = [("default (rigid out of plane, feet 0.2 mm, N = 40, P = 4 s)", {})]
-    rows += [(f"feet {s * 1e3:g} mm", {"foot_sink": s}) for s in (3e-3, 1e-3, 5e-4, 1e-4)]
-    rows += [(f"passive pitch joints, E = {e:g} Pa", {"dofs": ("pitch", "axial"), "young": e}) for e in (1e7, 1e8)]
-    rows += [(f"P = {p:g} s", {"period": p}) for p in (2.0, 8.0)]
-    rows += [(f"N = {n}", {"n_segments": n}) for n in (20,)]
+    rows = [("default (rigid out of plane, feet 0.2 mm, N = 40, dt = 0.25 ms, P = 4 s)", {})]
+    rows += [(f"feet {s * 1e3:g} mm", {"foot_sink": s}) for s in (3e-3, 1e-3)]
+    rows += [("passive pitch joints, E = 1e7 Pa", {"dofs": ("pitch", "axial")})]
+    rows += [(f"P = {p:g} s", {"period": p}) for p in (8.0,)]
     for label, over in rows:
         neg = _run("Squirm", cycles, **over)
         pos = _run("Squirm", cycles, poisson=0.3, **over)
@@ -138,11 +137,11 @@ def part_turnover(cycles: float) -> tuple[list[str], list[dict]]:
         "|---|---|---|---|---|",
     ]
     data = []
-    rows = [("default (N = 40, P = 4 s, E = 1e7 Pa, mu = 0.4, delta = L/3)", {})]
+    rows = [("default (N = 20, dt = 1 ms, P = 4 s, E = 1e7 Pa, mu = 0.4, delta = L/3)", {})]
     rows += [(f"P = {p:g} s", {"period": p}) for p in (2.0, 8.0)]
     rows += [("E = 5e7 Pa", {"young": 5e7}), ("mu = 0.2", {"friction": 0.2}), ("mu = 0.8", {"friction": 0.8})]
     rows += [(f"delta = {r:g} L", {"region": r}) for r in (0.25, 0.5)]
-    rows += [(f"N = {n}", {"n_segments": n}) for n in (20, 80)]
+    rows += [(f"N = {n}", {"n_segments": n}) for n in (40, 80)]
     for label, over in rows:
         row = _run("SquareTurnOver", cycles, **over)
         lines.append(f"| {label} | {_f(row['eta'])} | {_f(row['flip'], '+.3f')} | {row['max_height']:.3f} | "
@@ -159,10 +158,10 @@ def part_creep(cycles: float) -> tuple[list[str], list[dict]]:
         "|---|---|---|---|",
     ]
     data = []
-    rows = [("default (bending bump, N = 40, P = 4 s, mu = 0.4)", {})]
+    rows = [("default (bending bump, N = 80, dt = 1 ms, P = 4 s, mu = 0.4)", {})]
     rows += [(f"P = {p:g} s", {"period": p}) for p in (2.0, 8.0)]
     rows += [("mu = 0.2", {"friction": 0.2}), ("mu = 0.8", {"friction": 0.8})]
-    rows += [(f"N = {n}", {"n_segments": n}) for n in (20, 80)]
+    rows += [(f"N = {n}", {"n_segments": n}) for n in (40,)]
     rows += [("other reading: both faces the same (axial), body contact",
               {"surfaces": "same", "dofs": ("pitch", "axial")})]
     for label, over in rows:

@@ -71,8 +71,10 @@ def part_wheel(cycles: float) -> tuple[list[str], list[dict]]:
         "|---|---|---|---|---|",
     ]
     data = []
-    rows = [("default (N = 40, P = 2 s, nu = 0.3, mu = 0.4, E = 1e7 Pa)", {})]
-    rows += [(f"N = {n}", {"n_segments": n}) for n in (20, 80)]
+    d = make_spec("Wheel")
+    rows = [(f"default (N = {d.n_segments}, dt = {d.timestep * 1e3:g} ms, P = {d.period:g} s, nu = {d.poisson:g}, "
+             f"mu = {d.friction:g}, E = {d.young:g} Pa)", {})]
+    rows += [(f"N = {n}", {"n_segments": n}) for n in (10, 20, 40, 80) if n != d.n_segments]
     rows += [(f"P = {p:g} s", {"period": p}) for p in (1.0, 4.0)]
     rows += [(f"nu = {nu:+g}", {"poisson": nu}) for nu in (-0.3, 0.0)]
     rows += [(f"mu = {mu:g}", {"friction": mu}) for mu in (0.2, 0.8)]
@@ -103,8 +105,9 @@ def part_ring(cycles: float) -> tuple[list[str], list[dict]]:
         "|---|---|---|---|---|---|",
     ]
     data = []
-    rows = [("default (N = 40, P = 2 s)", {})]
-    rows += [(f"N = {n}", {"n_segments": n}) for n in (20, 80)]
+    d = make_spec("RingWheel")
+    rows = [(f"default (N = {d.n_segments}, dt = {d.timestep * 1e3:g} ms, P = {d.period:g} s)", {})]
+    rows += [(f"N = {n}", {"n_segments": n}) for n in (20, 40, 80) if n != d.n_segments]
     rows += [(f"P = {p:g} s", {"period": p}) for p in (1.0, 4.0)]
     rows += [("E = 5e7 Pa", {"young": 5e7})]
     for label, over in rows:

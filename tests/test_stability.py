@@ -189,6 +189,12 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
             reason="a steel-stiff (1e10 Pa) beam pushes the grains 31-32 mm into each other (3 cm grains): MuJoCo's "
             "soft 10 ms contacts cannot hold its push; at the default 1e7 Pa the grains stay within one radius",
         ))
+    if "stiffest" in case and MODES[name].walls_gap is not None:
+        request.applymarker(pytest.mark.xfail(
+            strict=True,
+            reason="a steel-stiff (1e10 Pa) beam squeezed into walls 17 mm narrower than its wave: the soft contact is "
+            "the only compliance left and gives 10.3 mm (1.2 / 1.7 / 4.0 mm at 1e7 / 1e8 / 1e9 Pa)",
+        ))
     env = BeamEnv(name, **over)
     play(env, MODES[name].period).assert_clean()
 

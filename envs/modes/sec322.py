@@ -23,7 +23,7 @@ from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 _MATERIAL = (
     "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4 everywhere; body "
-    "contact; N = 40, dt = 1 ms (speed-error ladder, README)."
+    "contact; N and dt by the speed-error ladder (README)."
 )
 
 
@@ -42,8 +42,10 @@ def _wheel_beam(**fields: Any) -> ModeSpec:
         self_friction=0.4,
         contact="body",
         dofs=("pitch",),
-        timestep=0.001,
-        frame_skip=20,
+        # N = 40, dt = 2 ms: within 2.2 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
+        # (results/speed_error_wheel/speed_error.md); Wheel alone converges at N = 20 (0.3 %, overridden there)
+        timestep=0.002,
+        frame_skip=10,
         solver="Newton",
         # P = 2 s, Crawl's: the wheel is quasi-static (eta 0.1444 / 0.1465 at P = 2 / 4 s), so the period sets only
         # the speed in m/s (scripts/modes32_wheel.py --part period)
@@ -61,6 +63,7 @@ add(
         name="Wheel",
         figure="Fig 7a-b",
         description="wheeling: the slithering wave on the top/bottom faces, the troughs roll the beam along",
+        n_segments=20,
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),
         checks=(
             Check("displacement", ">", 0.0, paper="pushed along like wheels (the paper states no direction)"),
@@ -107,6 +110,9 @@ add(
         # The climb against both: scripts/modes32_wheel.py --part walls (results/modes32_wheel.md)
         walls_gap=0.13,
         wall_friction=0.8,
+        # the stiffest contact a 2 ms step resolves (2 dt): a steel-stiff beam (1e10 Pa) squeezed into the gap sank
+        # 10.4 mm into the walls at 5 ms (tests/test_stability.py); the climb moves by < 1 % (results/speed_error_wheel)
+        contact_timeconst=0.004,
         # the wave forms at once (no ramp): an upright beam tips sideways within a few seconds unless its crests hold it
         ramp_cycles=0.0,
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),

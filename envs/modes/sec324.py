@@ -57,6 +57,10 @@ add(
         name="SquareTurnOver",
         figure="Fig 9a-b",
         description="square-wave bending region (top +T, bottom -T) sweeping the beam: it turns over every cycle",
+        # N = 20, dt = 1 ms: 2.5 % from the finest (N = 80, dt = 0.25 ms; results/speed_error_square/speed_error.md)
+        n_segments=20,
+        timestep=0.001,
+        frame_skip=20,
         pattern=SquareWave(amplitude=0.24),
         checks=(
             Check("displacement", "<", 0.0, paper="moves opposite to the wave propagation direction"),
@@ -83,6 +87,10 @@ add(
         # keeps its share of the weight and the thickened region cannot take the load (3 mm, the slithering beam's,
         # moves against the wave at both signs of nu); 0.2 mm keeps the foot's natural period, 28 ms, 56 steps
         foot_sink=2e-4,
+        # N = 40, dt = 0.25 ms: the cheapest setting within 5 % of the finest (N = 80) on both nu = -0.3 and +0.3
+        # (4.2 %; 0.5 ms: 6.0 %, results/speed_error_square/speed_error.md): slow (~0.5-1x real time), the feet
+        timestep=0.00025,
+        frame_skip=80,
         # rigid out of plane (no pitch joints): the paper's squirm is 1-D; a beam bending under its weight onto the
         # ground beside the thickened region hands the load back to the rest (scripts/modes32_square.py)
         checks=(
@@ -105,6 +113,11 @@ add(
         # the bottom face the opposite: a bump with zero net turning angle that runs along the beam like a ruck in
         # a rug (make_spec("Creep", surfaces="same") is the other reading, axial extension and contraction)
         pattern=SquareWave(amplitude=0.16, profile="extend-middle"),
+        # N = 80, dt = 1 ms: the bump's outer quarters are L / 12 long and need segments of L / 80 (N = 40 creeps
+        # 15 % slower, N = 20 45 %; 0.1 % from the finest at 0.25 ms: results/speed_error_square/speed_error.md)
+        n_segments=80,
+        timestep=0.001,
+        frame_skip=20,
         checks=(
             Check("displacement", ">", 0.0, paper="worm-like creeping (forward)"),
         ),
