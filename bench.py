@@ -166,6 +166,34 @@ def _wall_reference(spec: ModeSpec) -> float:
     return r["speed"] * spec.length
 
 
+def _squirm_reference(spec: ModeSpec) -> float:
+    """Squirm: quasi-static distance per cycle / L when the thickened (nu < 0) region sticks, T, or when the rest
+    sticks (nu > 0), T delta / L (envs/reference_square.py): the Poisson sign picks the part that carries the beam."""
+    from beamloco.envs.reference_square import squirm_closed_form
+
+    r = squirm_closed_form(spec.pattern.amplitude, spec.pattern.region, share_model="constant")
+    return abs(r["region_sticks"] if spec.poisson < 0 else r["outside_sticks"])
+
+
+def _turnover_reference(spec: ModeSpec) -> float:
+    """SquareTurnOver: quasi-static distance per cycle / L of the shape-changing body pivoting on its supports, two
+    cycles (an upright and an upside-down one; envs/reference_square.py)."""
+    from beamloco.envs.reference_square import turnover_quasi_static
+
+    p = spec.pattern
+    r = turnover_quasi_static(p.amplitude, p.region, n_cycles=2, length=spec.length, height=spec.height)
+    return float(abs(np.mean(r["displacement"])))
+
+
+def _creep_reference(spec: ModeSpec) -> float:
+    """Creep: the bump's excess length (arc - chord) per L, carried once along the beam per cycle while the flat
+    parts stick (envs/reference_square.py)."""
+    from beamloco.envs.reference_square import creep_bump
+
+    p = spec.pattern
+    return creep_bump(p.amplitude, p.region, length=spec.length, height=spec.height)["excess"] / spec.length
+
+
 def _turning(note: str) -> BenchMode:
     return BenchMode(
         variants=SLITHER_VARIANTS,
@@ -237,6 +265,9 @@ BENCH_MODES: dict[str, BenchMode] = {
     "SquareTurnOver": BenchMode(
         metric="efficiency",
         cycles=3.0,
+        formula=_turnover_reference,
+        formula_label="no formula in the paper; column: the quasi-static reference, an end-over-end flip about an "
+        "end that never slides (envs/reference_square.py)",
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded; the beam turns over once per cycle)",
     ),
     "Squirm": BenchMode(
@@ -245,10 +276,16 @@ BENCH_MODES: dict[str, BenchMode] = {
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded); error = the larger of the errors at "
         "nu = -0.3 (the paper gait, with the wave) and at nu = +0.3 (against it)",
         probes=({}, {"poisson": 0.3}),
+        formula=_squirm_reference,
+        formula_label="no formula in the paper; column: the quasi-static reference with the thickened region "
+        "sticking, T (envs/reference_square.py)",
     ),
     "Creep": BenchMode(
         metric="efficiency",
         cycles=3.0,
+        formula=_creep_reference,
+        formula_label="no formula in the paper; column: the bump's excess length / L, rug-ruck kinematics "
+        "(envs/reference_square.py)",
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded)",
     ),
     "Swim": BenchMode(

@@ -14,8 +14,8 @@ of the body, a round share that takes out more than one joint even at N = 20 (4 
 default N = 40).  At the tail: the end an animal most often loses or injures (the earthworm of the paper's analogy
 regrows its tail), and of the two ends the one the MuJoCo beam misses most.  The whole table -- 0.1 / 0.2 / 0.3 L at
 the tail, the middle and the head, against the quasi-static reference -- is published with it
-(scripts/slither_siblings.py --part damage): a damaged *middle* nearly stops the beam in MuJoCo (keeps 0.04-0.17)
-and reverses it in the reference, so the paper's "does not lose much of its speed" holds for a damaged end, not for
+(scripts/slither_siblings.py --part damage): a damaged *middle* nearly stops the beam in MuJoCo and reverses it in
+the reference, so the paper's "does not lose much of its speed" holds for a damaged end, not for
 every place."""
 
 add(
@@ -25,9 +25,9 @@ add(
         figure="Fig 12",
         description="slithering with a damaged stretch: its joints get no excitation and stay elastic and passive",
         disabled=(DAMAGED_STRETCH,),
-        # N = 40: the speed kept (a ratio of two runs) is 6.3 % off the finest (N = 80, dt = 0.5 ms, Newton: 0.78) at
-        # Slither's N = 20, 2.8 % at N = 40, dt = 1 ms (results/speed_error_spin/speed_error.md).  N = 20 at 2 ms is
-        # within 5 % too (4.3 %) but 2 ms misses Slither's nu = 0 reference (envs/modes/sec2.py)
+        # N = 40: the speed kept (a ratio of two runs) was 6.3 % off the finest (N = 80, dt = 0.5 ms, Newton) at
+        # Slither's N = 20, 2.8 % at N = 40, dt = 1 ms (results/speed_error_spin/speed_error.md, measured before the
+        # edge contact fix of 2026-12-17 and not re-run since: README Known gaps)
         n_segments=40,
         checks=(
             slither_checks()[0],

@@ -45,12 +45,10 @@ add(
         paper_result="travels along a curved path (alpha = 1/2, T_max = 0.4)",
         notes="The paper's alpha = 1/2, T_max = 0.4, two waves; the rest as Slither (E = 1e6 Pa, P = 4 s: the paper "
         "gives neither).  The turn comes from the mean axial strain alone: the same curvature as a symmetric wave "
-        "(no extension) does not turn, in MuJoCo or in the quasi-static reference.  MuJoCo turns 0.80x as fast as "
-        "the reference at alpha = 1/2 (0.81x with the constraint solve converged) and 0.88x at alpha = 1/4; at "
-        "alpha = 3/4 the prescribed shape crosses itself, which the reference ignores and MuJoCo's self-contact "
-        "stops.  The turn rate per cycle depends on the period (faster at P = 2 s, slower at 8-16 s), through the "
-        "feet's roll hinges (rigid feet: no such trend).  Measured by scripts/slither_siblings.py --part turn "
-        "(results/slither_siblings.md).",
+        "(no extension) does not turn, in MuJoCo or in the quasi-static reference.  MuJoCo turns slower than the "
+        "reference with a uniform load and close to the one whose foot springs follow the Poisson offsets (README "
+        "Known gaps); at alpha = 3/4 the prescribed shape crosses itself, which the reference ignores and MuJoCo's "
+        "self-contact stops.  Measured by scripts/slither_siblings.py --part turn (results/slither_siblings.md).",
     )
 )
 
@@ -60,8 +58,9 @@ add(
         name="Spin",
         figure="Fig 6d-e",
         description="spinning in place: opposite waves on the two halves, alpha = 1/3",
-        # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate is within 0.1-8 % of the finest (N = 80,
-        # dt = 0.5 ms, Newton: -0.181 rad per cycle) over dt and solver settings (results/speed_error_spin/)
+        # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate was within 0.1-8 % of the finest (N = 80,
+        # dt = 0.5 ms, Newton) over dt and solver settings (results/speed_error_spin/, measured before the edge
+        # contact fix of 2026-12-17 and not re-run since: README Known gaps)
         dofs=("yaw", "axial"),
         # the head half carries the tail half's field turned by 180 degrees about the middle (TravellingWave.opposed)
         pattern=TravellingWave(amplitude=0.3, n_waves=2.0, plane="yaw", alpha=1.0 / 3.0, opposed=True),
@@ -76,11 +75,9 @@ add(
         notes="'The strain field for the right half is reversed' is read as the tail half's field turned by 180 "
         "degrees about the middle: wave reversed and lateral faces swapped.  That point symmetry is the one under "
         "which the halves' thrusts cancel and their turning moments add; the mirror image (wave reversed, faces "
-        "kept) cancels the moments too and does not spin (reference).  MuJoCo spins at 0.73x the quasi-static "
-        "reference's rate; both spin fastest near alpha = 1/3 (not at alpha = 0: the curvature (1 + alpha) T / d "
-        "shrinks with alpha), and a wider beam spins faster at the same curvature but slower at the same strain.  "
-        "The spin rate per cycle falls with the period (P = 16 s: 0.56x that at 4 s) through the feet's roll "
-        "hinges (rigid feet: period-independent).  scripts/slither_siblings.py --part spin "
+        "kept) cancels the moments too and does not spin (reference).  MuJoCo spins a little faster than the "
+        "quasi-static reference; both spin fastest near alpha = 1/3 (not at alpha = 0: the curvature "
+        "(1 + alpha) T / d shrinks with alpha).  scripts/slither_siblings.py --part spin "
         "(results/slither_siblings.md).",
     )
 )

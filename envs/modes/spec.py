@@ -156,10 +156,10 @@ class ModeSpec:
     8 %, nu = 0 strongly (0.031-0.096 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
     None = no roll hinge (rigid foot)."""
     foot_roll_damping: float = 1.0
-    """``contact="edges"``: damping ratio of the feet's roll hinges (1 = critical).  The slithering family's turn and
-    spin rates per cycle depend on it, and on the period, where quasi-static physics has neither: Spin turns -0.16 /
-    -0.18 / -0.20 rad per cycle at 0.1 / 1 / 10 (P = 4 s), -0.03 / -0.10 / -0.18 at P = 16 s; 10 also moves
-    Slither's nu = 0 speed off its reference (scripts/slither_siblings.py --part roll; README Known gaps)."""
+    """``contact="edges"``: damping ratio of the feet's roll hinges (1 = critical).  Since the lowered edges collide
+    (``envs/beam.py`` ``configure_options``) the turn and spin rates hardly depend on it (nor on rigid feet); the
+    level-edge load split of nu = 0 still does, and 10 moves Slither's nu = 0 speed off its reference
+    (scripts/slither_siblings.py --part roll, results/slither_siblings.md)."""
     contact_timeconst: float = 0.005
     """MuJoCo contact ``solref`` time constant (s)."""
 
