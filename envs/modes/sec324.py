@@ -3,10 +3,11 @@
 A region of length delta = L / 3 sweeps the beam once per period (:class:`~beamloco.actuation.SquareWave`, the paper's
 ``4 (t_bar - n) - 3 s_bar in (0, 1]``).  All three are the Crawl beam (L = 1 m, h = d = 0.05 m, rho = 1100 kg/m^3,
 E = 1e7 Pa, tau = 0.01 s) with uniform friction 0.4.  The square wave switches each joint's strain on and off; the
-actuators follow through their first-order response (``activation_time``), 0.1 s here (P / 40): at Crawl's 0.02 s a
-0.24 strain step accelerates the beam's parts faster than friction can hold them (~15 m/s^2 against mu g = 4 m/s^2),
-and Squirm moved against the wave at both signs of nu, driven by the steps' impulses rather than by the Poisson
-contact (scripts/modes32_square.py --part activation).  Choices and their effect: README and results/modes32_square.md.
+actuators follow through their first-order response (``activation_time``), 0.1 s here (P / 40, the order of a
+pneumatic or dielectric actuator's response): at Crawl's 0.02 s a 0.24 strain step accelerates the beam's parts
+faster than friction can hold them (6 mm in 20 ms, ~15 m/s^2 against mu g = 4 m/s^2), and the steps' impulses add a
+motion the quasi-static references (envs/reference_square.py) do not have.  All three modes keep their direction
+over 0.02-0.2 s; the table is scripts/modes32_square.py --part activation (README "Square waves").
 """
 
 from __future__ import annotations
