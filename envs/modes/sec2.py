@@ -7,6 +7,14 @@ import math
 from beamloco.actuation import TravellingWave, crawl_bend
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
+CRAWL_BEAM: dict = dict(
+    length=1.0, height=0.05, width=0.05, young=1.0e7, density=1100.0, poisson=0.3, damping_time=0.01, friction=0.4,
+    self_friction=0.4,
+)
+"""The Crawl beam of Fig 1 (geometry, material, friction without the low-friction tail end): the beam of the
+wheeling and square-wave modes (envs/modes/sec322.py, sec324.py; the paper: "L = 1.0 m in all figures here")."""
+
+
 def slither_checks() -> tuple[Check, ...]:
     return (
         Check("displacement", ">", 0.0, paper="nu < 0 slithers in the wave's direction (toward the head)"),

@@ -19,6 +19,7 @@ import math
 from typing import Any
 
 from beamloco.actuation import TravellingWave
+from beamloco.envs.modes.sec2 import CRAWL_BEAM
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 _MATERIAL = (
@@ -30,16 +31,8 @@ _MATERIAL = (
 def _wheel_beam(**fields: Any) -> ModeSpec:
     """A section 3.2.2 mode: the Crawl beam with uniform friction, body contact and the numerics above."""
     common: dict[str, Any] = dict(
-        length=1.0,
-        height=0.05,
-        width=0.05,
+        **CRAWL_BEAM,
         n_segments=40,
-        young=1.0e7,
-        density=1100.0,
-        poisson=0.3,
-        damping_time=0.01,
-        friction=0.4,
-        self_friction=0.4,
         contact="body",
         dofs=("pitch",),
         # N = 40, dt = 2 ms: within 2.2 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
@@ -47,8 +40,8 @@ def _wheel_beam(**fields: Any) -> ModeSpec:
         timestep=0.002,
         frame_skip=10,
         solver="Newton",
-        # P = 2 s, Crawl's: the wheel is quasi-static (eta 0.1444 / 0.1465 at P = 2 / 4 s), so the period sets only
-        # the speed in m/s (scripts/modes32_wheel.py --part period)
+        # P = 2 s, Crawl's: the wheel is quasi-static from P = 2 s on (distance per cycle within 2 % of P = 4 s;
+        # P = 1 s loses 8 % to inertia), so the period sets the speed in m/s (scripts/modes32_wheel.py --part wheel)
         period=2.0,
         ramp_cycles=0.5,
         episode_cycles=6.0,

@@ -16,6 +16,7 @@ import math
 from typing import Any
 
 from beamloco.actuation import SquareWave
+from beamloco.envs.modes.sec2 import CRAWL_BEAM
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 _MATERIAL = (
@@ -27,16 +28,8 @@ _MATERIAL = (
 def _square_beam(**fields: Any) -> ModeSpec:
     """A section 3.2.4 mode: the Crawl beam with uniform friction, P = 4 s and the numerics above."""
     common: dict[str, Any] = dict(
-        length=1.0,
-        height=0.05,
-        width=0.05,
+        **CRAWL_BEAM,
         n_segments=40,
-        young=1.0e7,
-        density=1100.0,
-        poisson=0.3,
-        damping_time=0.01,
-        friction=0.4,
-        self_friction=0.4,
         contact="body",
         dofs=("pitch",),
         # P = 4 s: the region passes a point in P / 4 = 1 s, ten actuator response times
