@@ -38,7 +38,7 @@ def test_wheel_speed_does_not_depend_on_poisson(wheel_speeds):
 @pytest.mark.parametrize("overrides", [{}, {"n_segments": 20}, {"period": 4.0}])
 def test_wheel_within_10_percent_of_the_no_slip_reference(overrides):
     """The troughs roll without slip (envs/reference_wheel.py): MuJoCo within 10 % over N and the period (measured
-    2-3 %; at P = 1 s the beam's inertia costs 7.5 %: results/modes32_wheel.md)."""
+    0-1 %; at P = 1 s the beam's inertia costs 4 %: results/modes32_wheel.md)."""
     r = run_paper_gait("Wheel", cycles=3.0, **overrides)
     spec = r.spec
     ref = wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, poisson=spec.poisson)["speed"]

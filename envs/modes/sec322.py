@@ -36,7 +36,7 @@ def _wheel_beam(**fields: Any) -> ModeSpec:
         contact="body",
         dofs=("pitch",),
         # N = 40, dt = 2 ms: within 2.2 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
-        # (results/speed_error_wheel/speed_error.md); Wheel alone converges at N = 20 (0.3 %, overridden there)
+        # (results/speed_error_wheel/speed_error.md); Wheel converges at N = 20 (overridden there)
         timestep=0.002,
         frame_skip=10,
         solver="Newton",
@@ -56,7 +56,13 @@ add(
         name="Wheel",
         figure="Fig 7a-b",
         description="wheeling: the slithering wave on the top/bottom faces, the troughs roll the beam along",
+        # N = 20 (0.2 % from the finest at 1 ms); 2 ms (0.3 %, ~35x) outruns even 2 ms / 16 within 5-17 s of bang-bang
+        # random actions (|qvel| 206-241 rad/s, tests/test_stability.py --long), 1 ms runs them clean
         n_segments=20,
+        timestep=0.001,
+        frame_skip=20,
+        # the stiffest contact 1 ms resolves (2 dt): 30 s of bang-bang sank 31 mm into the floor at 5 ms
+        contact_timeconst=0.002,
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),
         checks=(
             Check("displacement", ">", 0.0, paper="pushed along like wheels (the paper states no direction)"),
