@@ -392,7 +392,8 @@ def _close_ring(
     joint (every DOF, stiffness, damping and actuator as the others), placed where segment 0 is in the rest shape,
     and a weld equality holds it on segment 0.  So every joint of the ring, the closing one included, is an elastic,
     actuated MuJoCo joint, and the constraint only has to hold two coincident frames together (its violation is the
-    gap, tests/test_wheel.py).  The two boxes beside the closing joint do not collide, as a parent and child do not."""
+    gap, tests/test_wheel.py).  The two boxes beside the closing joint do not collide, as a parent and child do
+    not."""
     n, ds = lay.n, lay.ds
     pos, quat = _child_pose("pitch", turn, 1.0, ds)
     close = bodies[n - 1].add_body(name=f"{prefix}ring_close", pos=pos, quat=quat)
@@ -464,8 +465,8 @@ def configure_options(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
     opt.gravity = [0.0, 0.0, -GRAVITY]
     mj.default.geom.solref = [spec.contact_timeconst, 1.0]
     if spec.contact == "edges":
-        # The edge spheres move inside their foot body at run time (Poisson offsets, BeamEnv._update_contact_geometry),
-        # but the midphase tests a body's bounding-volume tree built at compile time: a sphere lowered below its
+        # The edge spheres move inside their foot body at run time (Poisson offsets,
+        # BeamEnv._update_contact_geometry), but the midphase tests a body's bounding-volume tree built at compile time: a sphere lowered below its
         # compiled box was not collided at all until the whole foot had sunk by the offset (an extended, thickened
         # segment carried no load; tests/test_square.py::test_lowered_edges_take_the_load).  Without the midphase
         # every sphere pair goes to the narrow phase, which reads the current geom_pos; same speed on these chains.

@@ -57,7 +57,8 @@ class BeamEnv(gymnasium.Env):
 
     * ``"curvature"`` (default): ``Box(-1, 1, (n_dofs * (N - 1),))`` (``N`` joints per DOF round a ring), the
       spontaneous curvature (or axial strain) target of every joint, for each DOF of the mode in order, tail to head;
-      +-1 is the material's limit ``2 strain_limit / h`` (1/m; ``strain_limit`` for axial).  The beam's own stiffness pulls each joint toward it.
+      +-1 is the material's limit ``2 strain_limit / h`` (1/m; ``strain_limit`` for axial).  The beam's own
+      stiffness pulls each joint toward it.
     * ``"gait"``: ``Box(-1, 1, (3,))`` = (amplitude, rate, bias): the paper pattern scaled by ``1 + amplitude``,
       played at ``2**rate`` times its frequency, plus a uniform curvature ``bias * strain_limit / h`` on the first
       DOF (steering).  The zero action is the paper gait.

@@ -61,9 +61,9 @@ def run_paper_gait(
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
-    wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading``
-    over the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
-    (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
+    wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall); a damaged
+    beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over the intact beam's)
+    and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
     ``on_frame(env)`` is called every ``frame_every`` steps (for video).
     """
     env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, **overrides)

@@ -66,7 +66,8 @@ add(
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="pitch"),
         checks=(
             Check("displacement", ">", 0.0, paper="pushed along like wheels (the paper states no direction)"),
-            Check("efficiency", ">", 0.02, paper="no figure in the paper; the no-slip reference: envs/reference_wheel.py"),
+            Check("efficiency", ">", 0.02,
+                  paper="no figure in the paper; the no-slip reference: envs/reference_wheel.py"),
         ),
         paper_result="moves like wheels; the Poisson ratio no longer affects speed or direction",
         notes=_MATERIAL

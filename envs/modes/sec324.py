@@ -89,7 +89,8 @@ add(
         # ground beside the thickened region hands the load back to the rest (scripts/modes32_square.py)
         checks=(
             Check("displacement", ">", 0.0, paper="nu = -0.3: moves in the direction of the travelling wave"),
-            Check("efficiency", ">", 0.01, paper="no figure in the paper; the quasi-static reference: envs/reference_square.py"),
+            Check("efficiency", ">", 0.01,
+                  paper="no figure in the paper; the quasi-static reference: envs/reference_square.py"),
         ),
         paper_result="nu = -0.3 squirms with the wave; nu > 0 against it",
         notes=_MATERIAL
