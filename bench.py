@@ -700,6 +700,28 @@ def write_report(path: Path | str, text: str, data: Any = None, echo: bool = Tru
     return path
 
 
+def parts_report(argv: list[str] | None, doc: str, parts: dict[str, Callable[[float], tuple[list[str], Any]]],
+                 header: Callable[[float], list[str]], out: Path, cycles: float, script: str) -> str:
+    """The shared command line of the analysis scripts made of parts: ``--part`` (repeatable; default all),
+    ``--cycles`` (periods per run), ``--out``; runs each chosen ``parts[name](cycles) -> (lines, data)`` below
+    ``header(cycles)``, appends the wall time and writes the report (:func:`write_report`)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--part", action="append", choices=list(parts), help="which part (repeatable; default all)")
+    ap.add_argument("--cycles", type=float, default=cycles, help="periods per MuJoCo run (first one discarded)")
+    ap.add_argument("--out", type=Path, default=out)
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    lines = header(args.cycles)
+    data: dict[str, Any] = {}
+    for name in args.part or list(parts):
+        part_lines, data[name] = parts[name](args.cycles)
+        lines += part_lines + [""]
+    lines.append(f"Wall time {time.perf_counter() - t0:.0f} s (`python {script}`).")
+    text = "\n".join(lines)
+    write_report(args.out, text, data)
+    return text
+
+
 def write_speed_error(results: dict[str, Any], out_dir: Path | str = "results", plot: bool = True) -> dict[str, Path]:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

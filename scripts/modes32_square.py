@@ -26,22 +26,19 @@ Writes ``results/modes32_square.md`` (+ ``.json``) and prints it.  Usage::
 
 from __future__ import annotations
 
-import argparse
 import math
 import pathlib
-import time
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from beamloco.bench import write_report
+from beamloco.bench import parts_report
 from beamloco.envs.beam_env import BeamEnv, _joint_to_segment
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "modes32_square.md"
-PARTS = ("activation", "squirm", "turnover", "creep")
 CYCLES = 4.0
 """Periods per MuJoCo run (the first is discarded)."""
 
@@ -174,29 +171,16 @@ def part_creep(cycles: float) -> tuple[list[str], list[dict]]:
 
 
 def main(argv: list[str] | None = None) -> str:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", action="append", choices=PARTS, help="which part (repeatable; default all)")
-    ap.add_argument("--cycles", type=float, default=CYCLES, help="periods per MuJoCo run (first one discarded)")
-    ap.add_argument("--out", type=pathlib.Path, default=OUT)
-    args = ap.parse_args(argv)
-    parts = args.part or list(PARTS)
-    t0 = time.perf_counter()
-    lines = [
-        "# Square waves (Fig 9): MuJoCo against the quasi-static references",
-        "",
-        f"Paper gaits at the registered numerics, {args.cycles:g} periods per run, the first discarded.",
-        "",
-    ]
-    data: dict[str, Any] = {}
-    fns = {"activation": part_activation, "squirm": part_squirm, "turnover": part_turnover, "creep": part_creep}
-    for part in parts:
-        part_lines, part_data = fns[part](args.cycles)
-        lines += part_lines + [""]
-        data[part] = part_data
-    lines.append(f"Wall time {time.perf_counter() - t0:.0f} s (`python scripts/modes32_square.py`).")
-    text = "\n".join(lines)
-    write_report(args.out, text, data)
-    return text
+    def header(cycles: float) -> list[str]:
+        return [
+            "# Square waves (Fig 9): MuJoCo against the quasi-static references",
+            "",
+            f"Paper gaits at the registered numerics, {cycles:g} periods per run, the first discarded.",
+            "",
+        ]
+
+    parts = {"activation": part_activation, "squirm": part_squirm, "turnover": part_turnover, "creep": part_creep}
+    return parts_report(argv, __doc__, parts, header, OUT, CYCLES, "scripts/modes32_square.py")
 
 
 if __name__ == "__main__":

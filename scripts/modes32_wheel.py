@@ -24,13 +24,11 @@ Writes ``results/modes32_wheel.md`` (+ ``.json``) and prints it.  Usage::
 
 from __future__ import annotations
 
-import argparse
 import math
 import pathlib
-import time
 from typing import Any
 
-from beamloco.bench import write_report
+from beamloco.bench import parts_report
 from beamloco.envs.modes import make_spec
 from beamloco.envs.reference_wheel import (
     ring_contact_analytic,
@@ -41,7 +39,6 @@ from beamloco.envs.reference_wheel import (
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "modes32_wheel.md"
-PARTS = ("wheel", "ring", "walls")
 CYCLES = 4.0
 """Periods per MuJoCo run (the first, with the amplitude ramp, is discarded)."""
 
@@ -160,29 +157,17 @@ def part_walls(cycles: float) -> tuple[list[str], list[dict]]:
 
 
 def main(argv: list[str] | None = None) -> str:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", action="append", choices=PARTS, help="which part (repeatable; default all)")
-    ap.add_argument("--cycles", type=float, default=CYCLES, help="periods per MuJoCo run (first one discarded)")
-    ap.add_argument("--out", type=pathlib.Path, default=OUT)
-    args = ap.parse_args(argv)
-    parts = args.part or list(PARTS)
-    t0 = time.perf_counter()
-    lines = [
-        "# Wheeling (Fig 7): MuJoCo against the no-slip reference",
-        "",
-        f"Paper gaits at the registered numerics, {args.cycles:g} periods per run, the first discarded; reference: "
-        "`beamloco.envs.reference_wheel`.",
-        "",
-    ]
-    data: dict[str, Any] = {}
-    for part in parts:
-        part_lines, part_data = {"wheel": part_wheel, "ring": part_ring, "walls": part_walls}[part](args.cycles)
-        lines += part_lines + [""]
-        data[part] = part_data
-    lines.append(f"Wall time {time.perf_counter() - t0:.0f} s (`python scripts/modes32_wheel.py`).")
-    text = "\n".join(lines)
-    write_report(args.out, text, data)
-    return text
+    def header(cycles: float) -> list[str]:
+        return [
+            "# Wheeling (Fig 7): MuJoCo against the no-slip reference",
+            "",
+            f"Paper gaits at the registered numerics, {cycles:g} periods per run, the first discarded; reference: "
+            "`beamloco.envs.reference_wheel`.",
+            "",
+        ]
+
+    parts = {"wheel": part_wheel, "ring": part_ring, "walls": part_walls}
+    return parts_report(argv, __doc__, parts, header, OUT, CYCLES, "scripts/modes32_wheel.py")
 
 
 if __name__ == "__main__":
