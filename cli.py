@@ -9,8 +9,11 @@
 Everything iterates over :data:`beamloco.envs.modes.MODES`: a mode added to the registry is listed, run, checked
 against its spec's expectation, filmed and tabulated with no code here.
 
-Exit codes: 0 every check passed, 1 a mode failed a check, hit a physics warning or crashed (the others still run
-and are reported), 2 bad input (unknown mode, unknown ``--set`` key, bad value), 3 no off-screen OpenGL for video.
+Each check is either the paper's qualitative outcome (pass / fail) or a paper figure (measured beside the paper's
+value, confirmed / not confirmed, never a failure; see :class:`~beamloco.envs.modes.spec.Check`).
+
+Exit codes: 0 every qualitative check passed, 1 a mode failed one, hit a physics warning or crashed (the others still
+run and are reported), 2 bad input (unknown mode, unknown ``--set`` key, bad value), 3 no off-screen OpenGL for video.
 """
 
 from __future__ import annotations
@@ -392,10 +395,11 @@ def _note_short_run(spec: ModeSpec, cycles: float) -> None:
 
 # -------------------------------------------------------------------------------------------------- commands
 def _progress_bar(total: float, disable: bool) -> tqdm:
-    """A bar over simulated seconds, on stderr (refreshed every 10 s when stderr is not a terminal)."""
+    """A bar over simulated seconds, on stderr; off when stderr is not a terminal (a log gets the summary lines, not
+    thousands of carriage-return updates) or with ``--no-progress``."""
     return tqdm(
         total=total,
-        disable=disable,
+        disable=True if disable else None,  # None: tqdm turns itself off on a non-terminal
         file=sys.stderr,
         mininterval=0.2 if sys.stderr.isatty() else 10.0,
         bar_format="{desc} {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} simulated s [{elapsed}<{remaining}]{postfix}",
@@ -448,8 +452,14 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
         print(f"  {label:<34} {format_metric(name, value)}")
     print(f"  {'simulation speed':<34} {res.real_time_factor:.2f}x real time ({res.sim_seconds:.2f} s simulated)")
     for check, value, ok in res.checks():
-        print(f"  check {check.describe():<28} measured {format_metric(check.metric, value):<20} "
-              f"{'pass' if ok else 'FAIL'}   paper: {check.paper}")
+        kind = "paper figure" if check.figure else "check"
+        line = (f"  {kind} {check.describe():<28} measured {format_metric(check.metric, value):<20} "
+                f"{check.verdict(value)}")
+        if check.figure and math.isfinite(check.ratio(value)):
+            line += f" ({check.ratio(value):.2f}x the paper's)"
+        print(line + f"   paper: {check.paper}")
+        if check.figure and not ok and check.reason:
+            print(f"    why not: {check.reason} ({check.evidence})")
     for warning in res.warnings:
         print(f"  physics warning: {warning}")
     if run.video is not None:
@@ -518,12 +528,21 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
     }
     doc = results_document(runs, settings, wall, list(argv))
     (out / "results.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
-    (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None))
+    (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None, readme_link(out)))
     n_pass = sum(r.passed for r in runs)
-    print(f"{n_pass}/{len(runs)} modes pass; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
+    print(f"{verdict_summary(doc)}; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
           + (f", {sum(r.video is not None for r in runs)} videos and {sheet}" if sheet else "")
           + f" in {wall:.1f} s")
     return EXIT_OK if n_pass == len(runs) else EXIT_FAIL
+
+
+def readme_link(folder: pathlib.Path) -> str:
+    """The link to this package's README.md from ``folder`` (relative where both are on one file system)."""
+    readme = pathlib.Path(beamloco.__file__).resolve().parent / "README.md"
+    try:
+        return pathlib.Path(os.path.relpath(readme, folder.resolve())).as_posix()
+    except ValueError:  # another drive (Windows)
+        return readme.as_uri()
 
 
 def summary_line(run: ModeRun) -> str:
@@ -531,7 +550,9 @@ def summary_line(run: ModeRun) -> str:
     if run.result is None:
         return f"{run.spec.name:<10} FAIL  error: {run.error}"
     res = run.result
-    checks = "; ".join(f"{c.metric} = {format_metric(c.metric, v)} ({'ok' if ok else 'expected ' + c.describe()})"
+    checks = "; ".join(f"{c.metric} = {format_metric(c.metric, v)} "
+                       f"({c.verdict(v) if c.figure else 'ok' if ok else 'expected ' + c.describe()}"
+                       f"{', paper figure ' + c.describe() if c.figure else ''})"
                        for c, v, ok in res.checks())
     warn = f"; physics warnings: {', '.join(res.warnings)}" if res.warnings else ""
     return (f"{run.spec.name:<10} {'pass' if run.passed else 'FAIL'}  {checks}{warn}  "
@@ -563,12 +584,12 @@ def spec_settings(spec: ModeSpec) -> dict[str, Any]:
     return {f.name: _jsonable(getattr(spec, f.name)) for f in dataclasses.fields(spec) if f.name != "checks"}
 
 
-def mode_entry(run: ModeRun) -> dict[str, Any]:
-    spec, res = run.spec, run.result
-    checks = []
+def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict[str, Any]]:
+    """The spec's checks judged on ``metrics`` (None: the run crashed), as results.json stores them."""
+    out = []
     for check in spec.checks:
-        value = res.metrics.get(check.metric, math.nan) if res else math.nan
-        checks.append({
+        value = metrics.get(check.metric, math.nan) if metrics is not None else math.nan
+        out.append({
             "metric": check.metric,
             "op": check.op,
             "value": check.value,
@@ -576,8 +597,36 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
             "expected": check.describe(),
             "paper": check.paper,
             "measured": value,
-            "pass": bool(res is not None and check.passed(value)),
+            "pass": bool(metrics is not None and check.passed(value)),
+            "figure": check.figure,
+            "verdict": check.verdict(value),
+            "ratio": check.ratio(value),
+            "reason": check.reason,
+            "evidence": check.evidence,
         })
+    return out
+
+
+def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
+    """``doc`` (results.json) with every mode's checks, pass/fail and the counts judged again by the registered
+    specs' current checks on the stored metrics: for a change of the checks alone, without re-running."""
+    doc = json.loads(json.dumps(doc))
+    for entry in doc["modes"]:
+        spec = MODES[entry["name"]]
+        ran = not entry["error"]
+        metrics = {k: (math.nan if v is None else v) for k, v in entry["metrics"].items()} if ran else None
+        entry["checks"] = _jsonable(check_entries(spec, metrics))
+        entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
+    doc["passed"] = all(e["passed"] for e in doc["modes"])
+    doc["n_passed"] = sum(e["passed"] for e in doc["modes"])
+    doc["n_figures"] = sum(c["figure"] for e in doc["modes"] for c in e["checks"])
+    doc["n_confirmed"] = sum(c["figure"] and c["pass"] for e in doc["modes"] for c in e["checks"])
+    return doc
+
+
+def mode_entry(run: ModeRun) -> dict[str, Any]:
+    spec, res = run.spec, run.result
+    checks = check_entries(spec, res.metrics if res else None)
     return _jsonable({
         "id": spec.env_id,
         "name": spec.name,
@@ -618,6 +667,11 @@ def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: fl
         "passed": all(r.passed for r in runs),
         "n_modes": len(runs),
         "n_passed": sum(r.passed for r in runs),
+        "n_figures": sum(c.figure for r in runs for c in r.spec.checks),
+        "n_confirmed": sum(
+            c.figure and r.result is not None and c.passed(r.result.metrics.get(c.metric, math.nan))
+            for r in runs for c in r.spec.checks
+        ),
         "wall_seconds": wall,
         "modes": [mode_entry(r) for r in runs],
     })
@@ -631,11 +685,13 @@ def _expected(check: dict[str, Any]) -> str:
 
 
 def measured_cell(entry: dict[str, Any]) -> str:
-    """Each check as ``metric = measured (expected) ✓/✗``, separated by ``<br>``."""
+    """Each qualitative check as ``metric = measured (expected) ✓/✗``, separated by ``<br>``."""
     if entry["error"]:
         return f"error: {_md(entry['error'])}"
     parts = []
     for c in entry["checks"]:
+        if c.get("figure"):
+            continue
         value = c["measured"]
         shown = format_metric(c["metric"], value) if value is not None else "n/a"
         parts.append(f"{c['metric']} = {shown} (expected {_md(_expected(c))}) {'✓' if c['pass'] else '✗'}")
@@ -643,36 +699,86 @@ def measured_cell(entry: dict[str, Any]) -> str:
     return "<br>".join(parts) or "-"
 
 
-def results_table(doc: dict[str, Any], link_prefix: str = "") -> str:
-    """The Markdown table of ``doc`` (results.json): mode, paper figure, paper's result, measured, pass/fail,
-    real-time factor, video.  ``link_prefix`` is put before video file names (e.g. ``"results/"``)."""
+def _evidence_link(evidence: str, readme: str) -> str:
+    """``[measurement](<readme>#anchor); `command` `` from ``"README.md#anchor; command"``."""
+    where, _, command = (part.strip() for part in evidence.partition(";"))
+    out = []
+    if where:
+        target = readme + where[len("README.md"):] if where.startswith("README.md") else where
+        out.append(f"[measurement]({target})")
+    if command:
+        out.append(f"`{_md(command)}`")
+    return "; ".join(out)
+
+
+def figures_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
+    """Each paper figure as ``metric = measured, paper value (ratio): confirmed`` or ``**not confirmed**: reason
+    (link)``, separated by ``<br>``; ``-`` where the paper gives no figure.  ``readme`` is the link to README.md."""
+    parts = []
+    for c in entry["checks"]:
+        if not c.get("figure"):
+            continue
+        value = c["measured"]
+        shown = format_metric(c["metric"], value) if value is not None else "n/a"
+        ratio = f", {c['ratio']:.2f}x" if c.get("ratio") is not None else ""
+        cell = f"{c['metric']} = {shown}, paper {_md(_expected(c))}{ratio}: "
+        if c["pass"]:
+            cell += "confirmed"
+        else:
+            cell += "**not confirmed**"
+            if c.get("reason"):
+                cell += f": {_md(c['reason'])}"
+            if c.get("evidence"):
+                cell += f" ({_evidence_link(c['evidence'], readme)})"
+        parts.append(cell)
+    return "<br>".join(parts) or "-"
+
+
+def results_table(doc: dict[str, Any], link_prefix: str = "", readme: str = "README.md") -> str:
+    """The Markdown table of ``doc`` (results.json): mode, paper figure, paper's result, the qualitative checks
+    measured, pass/fail on them, the paper's figures measured beside the paper's (confirmed or not, never a
+    failure), real-time factor, video.  ``link_prefix`` is put before video file names (e.g. ``"results/"``),
+    ``readme`` is the link to README.md from where the table is written (``""`` inside README itself)."""
     lines = [
-        "| Mode | Paper figure | Paper's result | Measured | Pass/fail | Real-time factor | Video |",
-        "|---|---|---|---|---|---|---|",
+        "| Mode | Figure | Paper's result | Qualitative checks, measured | Pass/fail | Paper's figures, measured "
+        "| Real-time factor | Video |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for e in doc["modes"]:
         rtf = f"{e['real_time_factor']:.3g}x" if e["real_time_factor"] is not None else "-"
         video = f"[{e['video']}]({link_prefix}{e['video']})" if e["video"] else "-"
         lines.append(
             f"| {_md(e['name'])} | {_md(e['figure'])} | {_md(e['paper_result'] or e['description'])} | "
-            f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {rtf} | {video} |"
+            f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {figures_cell(e, readme)} | {rtf} | "
+            f"{video} |"
         )
     return "\n".join(lines) + "\n"
 
 
-def report_markdown(doc: dict[str, Any], sheet: str | None) -> str:
-    """REPORT.md: the table, the contact sheet, the settings used and every metric."""
+def verdict_summary(doc: dict[str, Any]) -> str:
+    """``22 of 23 modes pass; 4 of 7 paper figures confirmed``."""
+    text = f"{doc['n_passed']} of {doc['n_modes']} modes pass"
+    if doc.get("n_figures"):
+        text += f"; {doc['n_confirmed']} of {doc['n_figures']} paper figures confirmed"
+    return text
+
+
+def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "README.md") -> str:
+    """REPORT.md: the table, the contact sheet, the settings used and every metric; ``readme``: link to README.md
+    from the report's folder."""
     s = doc["settings"]
     lines = [
         "# beamloco: the paper's modes, reproduced",
         "",
         f"Generated by `{' '.join(doc['command'])}` on {doc['generated']} (beamloco {doc['beamloco']}, "
         f"MuJoCo {doc['mujoco']}, Python {doc['python']}, {doc['platform']}). "
-        f"**{doc['n_passed']} of {doc['n_modes']} modes pass**; wall time {doc['wall_seconds']:.1f} s.",
+        f"**{verdict_summary(doc)}**; wall time {doc['wall_seconds']:.1f} s.",
         "",
+        "A mode passes on the paper's qualitative outcome; the paper's figures are measured beside the paper's value "
+        "and marked confirmed or not confirmed (with the reason and the measurement behind it), never a failure. "
         "Real-time factor = simulated time / wall time of the simulation steps (rendering excluded).",
         "",
-        results_table(doc),
+        results_table(doc, readme=readme),
     ]
     if sheet:
         lines += [f"![Contact sheet: frames of every mode]({sheet})", ""]

@@ -439,6 +439,12 @@ class BeamEnv(gymnasium.Env):
         return {"time": self.data.time, "x_com": x_com, "displacement": x_com - self._x0}
 
     # -------------------------------------------------------------------------------------------- measurements
+    @property
+    def dt(self) -> float:
+        """Control period (s): simulated time per :meth:`step`, ``timestep * frame_skip`` (as Gymnasium's MuJoCo
+        environments name it)."""
+        return self.mode.control_dt
+
     def com(self) -> np.ndarray:
         """Centre of mass of the beam (m, world)."""
         return self.data.subtree_com[self._root_body]

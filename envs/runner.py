@@ -32,7 +32,7 @@ class RunResult:
         return self.sim_seconds / self.wall_seconds if self.wall_seconds > 0 else math.inf
 
     def checks(self) -> list[tuple[Any, float, bool]]:
-        """Each of the spec's expected outcomes with the measured value and pass/fail."""
+        """Each of the spec's checks with the measured value and whether it is met (a figure: confirmed)."""
         out = []
         for check in self.spec.checks:
             value = self.metrics.get(check.metric, math.nan)
@@ -41,7 +41,8 @@ class RunResult:
 
     @property
     def passed(self) -> bool:
-        return not self.warnings and all(ok for _, _, ok in self.checks())
+        """No physics warning and every qualitative outcome met; paper figures (``Check.figure``) do not count."""
+        return not self.warnings and all(ok for check, _, ok in self.checks() if not check.figure)
 
 
 def run_paper_gait(

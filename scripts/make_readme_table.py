@@ -2,6 +2,8 @@
 
     python scripts/make_readme_table.py [--results results] [--files README.md] [--frames N]
 
+    python scripts/make_readme_table.py --rejudge    # the stored metrics judged by the current checks
+
 Replaces the text between ``<!-- beamloco:results:start -->`` and ``<!-- beamloco:results:end -->`` in each file that
 has these markers with the table of ``results/results.json`` (same table as ``results/REPORT.md``, video links
 pointing into ``results/``), and copies the middle frame of the first ``--frames`` modes (half size) to
@@ -43,9 +45,11 @@ def table_block(doc: dict, results_dir: str, frames: list[pathlib.Path]) -> str:
         f"{START}\n"
         f"_Generated from `{prefix}results.json` by `scripts/make_readme_table.py` (run `make reproduce`, then "
         f"`make readme`): `{' '.join(doc['command'])}` on {doc['generated']}, MuJoCo {doc['mujoco']}, "
-        f"{doc['n_passed']} of {doc['n_modes']} modes pass, {doc['wall_seconds']:.0f} s wall time. "
+        f"{cli.verdict_summary(doc)}, {doc['wall_seconds']:.0f} s wall time. A mode passes on the paper's "
+        "qualitative outcome; the paper's figures are measured beside the paper's value, confirmed or not (with the "
+        "reason and the measurement behind it), never a failure. "
         "Real-time factor = simulated time / wall time of the simulation steps._\n\n"
-        f"{cli.results_table(doc, link_prefix=prefix)}"
+        f"{cli.results_table(doc, link_prefix=prefix, readme='')}"
         f"{frames_table(doc, frames)}"
         f"{END}"
     )
@@ -67,11 +71,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--files", nargs="+", default=["README.md"],
                         help="files whose marked block is replaced (those without the markers are left alone)")
     parser.add_argument("--frames", type=int, default=2, help="frames copied to assets/ (first N modes)")
+    parser.add_argument("--rejudge", action="store_true",
+                        help="judge the stored metrics by the registered specs' current checks (after a change of "
+                        "the checks alone, without re-running); the table's header says so")
     args = parser.parse_args(argv)
     results = pathlib.Path(args.results)
     if not results.is_absolute():
         results = ROOT / results
     doc = json.loads((results / "results.json").read_text())
+    if args.rejudge:
+        doc = cli.rejudge(doc)
+        doc["command"] = [*doc["command"], "(verdicts judged again on its stored metrics by the current checks: "
+                          "scripts/make_readme_table.py --rejudge)"]
     doc["results_dir"] = args.results.rstrip("/")
     frames = copy_frames(doc, results, args.frames)
     block = table_block(doc, args.results, frames)

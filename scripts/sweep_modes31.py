@@ -68,7 +68,7 @@ def measure(name: str, **over) -> dict:
     cycles, settle, _, _ = RUNS[name]
     r = run_paper_gait(name, cycles=cycles, settle_cycles=settle, **over)
     m = r.metrics
-    failed = [c.describe() for c, _, ok in r.checks() if not ok]
+    failed = [c.describe() for c, _, ok in r.checks() if not ok and not c.figure]
     return dict(
         mode=name,
         over={k: v for k, v in over.items()},

@@ -2,6 +2,7 @@
 ``script`` fixture loads a benchmark script of ``scripts/`` as a module (to run it on a tiny setting)."""
 
 import importlib.util
+import os
 import pathlib
 
 import beamloco  # noqa: F401  first: picks the off-screen GL backend before anything imports mujoco
@@ -21,6 +22,16 @@ def script():
         return module
 
     return load
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _working_directory_outside_the_repository(tmp_path_factory):
+    """Run every test in a temporary folder: what lands in the working directory (MuJoCo's MUJOCO_LOG.TXT from
+    the injected-divergence tests, files a script writes by a relative path) never lands in the repository."""
+    before = os.getcwd()
+    os.chdir(tmp_path_factory.mktemp("cwd"))
+    yield
+    os.chdir(before)
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -18,8 +19,10 @@ import pytest
 
 import beamloco
 from beamloco import cli
-from beamloco.envs.modes import MODES
+from beamloco.envs.modes import MODES, Check
 from beamloco.envs.runner import RunResult
+
+ROOT = pathlib.Path(beamloco.__file__).resolve().parent
 
 REPO = pathlib.Path(beamloco.__file__).resolve().parent
 
@@ -165,7 +168,8 @@ def test_reproduce_crawl_without_video_is_fast_and_complete(tmp_path):
     assert entry["settings"]["episode_cycles"] == MODES["Crawl"].episode_cycles
     assert code == (0 if doc["passed"] else 1) and doc["passed"] == entry["passed"]
     report = (out / "REPORT.md").read_text()
-    header = "| Mode | Paper figure | Paper's result | Measured | Pass/fail | Real-time factor | Video |"
+    header = ("| Mode | Figure | Paper's result | Qualitative checks, measured | Pass/fail | Paper's figures, measured "
+              "| Real-time factor | Video |")
     assert header in report
     row = next(line for line in report.splitlines() if line.startswith("| Crawl |"))
     assert ("pass" if entry["passed"] else "FAIL") in row and "Fig 1" in row
@@ -184,6 +188,54 @@ def _fake_runner(failing: str):
         return RunResult(spec, metrics, 0.5, cycles * spec.period, [], np.zeros((2, 3)))
 
     return fake
+
+
+def test_a_paper_figure_not_confirmed_is_shown_with_its_reason_and_never_fails_the_mode(tmp_path, monkeypatch):
+    """JumpForward's eta ~ 2 missed, its qualitative outcome met: the mode passes, exit 0, the table shows the
+    figure as not confirmed, with the ratio, the reason and a link that resolves to a README section."""
+    spec = MODES["JumpForward"]
+    figure = next(c for c in spec.checks if c.figure)
+
+    def fake(mode, *, cycles=None, seed=0, on_frame=None, frame_every=1, **overrides):
+        metrics = {c.metric: c.value + (1.0 if c.op == ">" else -1.0 if c.op == "<" else 0.0) for c in spec.checks}
+        metrics[figure.metric] = 0.2 * figure.value  # far outside the paper's band
+        return RunResult(spec, metrics, 0.5, cycles * spec.period, [], np.zeros((2, 3)))
+
+    monkeypatch.setattr(cli, "run_paper_gait", fake)
+    out = tmp_path / "results"
+    assert cli.main(["reproduce", "--modes", "JumpForward", "--no-video", "--out", str(out), "--cycles", "1"]) == 0
+    doc = json.loads((out / "results.json").read_text())
+    (entry,) = doc["modes"]
+    (c,) = [c for c in entry["checks"] if c["figure"]]
+    assert entry["passed"] and c["verdict"] == "not confirmed" and c["ratio"] == pytest.approx(0.2)
+    assert doc["n_figures"] == 1 and doc["n_confirmed"] == 0
+    row = next(line for line in (out / "REPORT.md").read_text().splitlines() if line.startswith("| JumpForward |"))
+    assert "**not confirmed**" in row and figure.reason in row and "0.20x" in row and "| pass |" in row
+    link = re.search(r"\[measurement\]\(([^)]*)\)", row).group(1)
+    path, _, anchor = link.partition("#")
+    assert (out / path).resolve() == (ROOT / "README.md").resolve() and anchor in readme_anchors()
+
+
+def readme_anchors() -> set[str]:
+    """GitHub's anchors of README.md's headings: lower case, punctuation but '-' and '_' dropped, spaces -> '-'."""
+    heads = [line.lstrip("#").strip() for line in (ROOT / "README.md").read_text().splitlines() if line.startswith("#")]
+    return {re.sub(r"[^\w\- ]", "", h.lower()).replace(" ", "-") for h in heads}
+
+
+def test_every_paper_figure_says_why_where_it_may_not_be_confirmed():
+    """A figure check carries the paper's words, a one-line reason and evidence whose README anchor exists; a
+    qualitative check carries none (the kinds are not mixed)."""
+    anchors = readme_anchors()
+    figures = [(spec.name, c) for spec in MODES.values() for c in spec.checks if c.figure]
+    assert {n for n, _ in figures} >= {"JumpForward", "Slither", "Crawl"}
+    for name, c in figures:
+        assert c.paper and c.reason and "\n" not in c.reason, name
+        where = c.evidence.partition(";")[0].strip()
+        assert where.startswith("README.md#") and where.partition("#")[2] in anchors, (name, where)
+    with pytest.raises(ValueError, match="only for a paper figure"):
+        Check("efficiency", ">", 0.0, reason="x")
+    with pytest.raises(ValueError, match="unknown check operator"):
+        Check("efficiency", ">=", 0.0)
 
 
 def test_a_failing_mode_is_reported_and_never_hides_the_others(tmp_path, monkeypatch, capsys):

@@ -1,6 +1,8 @@
 """Registry-wide environment checks: every mode in MODES is tested the moment it is added."""
 
 import math
+import subprocess
+import sys
 import warnings
 
 import gymnasium
@@ -104,6 +106,30 @@ def test_observations_are_fresh_arrays():
     o1_copy = o1.copy()
     env.step(env.action_space.sample())
     np.testing.assert_array_equal(o1, o1_copy)
+
+
+def test_make_without_importing_beamloco_first():
+    """``gymnasium.make("beamloco:beamloco/Crawl-v0")`` imports the package itself (Gymnasium's module:id form), in a
+    fresh interpreter that never imported beamloco; the bare id there fails with Gymnasium's own error."""
+    code = (
+        "import gymnasium, sys\n"
+        "env = gymnasium.make('beamloco:beamloco/Crawl-v0')\n"
+        "env.reset(seed=0)\n"
+        "print(env.spec.id, env.spec.max_episode_steps, env.unwrapped.dt)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    spec = MODES["Crawl"]
+    assert out.stdout.split() == ["beamloco/Crawl-v0", str(math.ceil(spec.episode_seconds / spec.control_dt)),
+                                  repr(spec.control_dt)]
+
+
+def test_dt_is_the_control_period():
+    """``env.unwrapped.dt`` is the simulated time per step (as in Gymnasium's MuJoCo envs): timestep * frame_skip."""
+    env = gymnasium.make("beamloco/Slither-v0", n_segments=10, timestep=0.0005, frame_skip=8)
+    env.reset(seed=0)
+    t0 = env.unwrapped.data.time
+    env.step(env.action_space.sample())
+    assert env.unwrapped.dt == pytest.approx(0.004) == env.unwrapped.data.time - t0
 
 
 def test_vector_env():

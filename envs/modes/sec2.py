@@ -18,7 +18,11 @@ wheeling and square-wave modes (envs/modes/sec322.py, sec324.py; the paper: "L =
 def slither_checks() -> tuple[Check, ...]:
     return (
         Check("displacement", ">", 0.0, paper="nu < 0 slithers in the wave's direction (toward the head)"),
-        Check("efficiency", ">", 0.05, paper="movement efficiency ~0.3 (Sec 3.2.1; Eq 1 gives more, see README)"),
+        Check("efficiency", "~", 0.3, tol=0.1, figure=True, paper="movement efficiency ~ 0.3 (Sec 3.2.1)",
+              reason="the independent quasi-static Coulomb reference moves about as fast as MuJoCo, a third of the "
+              "paper's figure; Eq 1, which assumes anchored crests, overshoots both",
+              evidence="README.md#slithering-mujoco-against-the-independent-reference-python-scriptsslither_validatepy"
+              "; python scripts/slither_validate.py"),
     )
 
 
@@ -62,7 +66,11 @@ add(
         settle_cycles=1.0,
         checks=(
             Check("displacement", ">", 0.0, paper="moves toward the high-friction (right) end"),
-            Check("efficiency", "~", 0.2, tol=0.1, paper="eta ~ 0.2 (Sec 3.1.1)"),
+            Check("efficiency", "~", 0.2, tol=0.1, figure=True, paper="eta ~ 0.2 (Sec 3.1.1)",
+                  reason="a dynamic effect: quasi-statically the unbending undoes the bending, and eta depends on "
+                  "the period the paper does not give",
+                  evidence="README.md#crawl-efficiency-against-the-period-python-scriptssweep_crawl_periodpy---cycles-5"
+                  "-resultscrawl_periodmd; python scripts/sweep_crawl_period.py --cycles 5"),
         ),
         paper_result="crawls toward the high-friction end, eta ~ 0.2",
     )

@@ -31,6 +31,11 @@ class Check:
     """One expected outcome: ``measurements[metric] <op> value`` (``op`` in ``>``, ``<``, ``~``).
 
     ``~`` means ``|measured - value| <= tol``.  ``paper`` is the paper's own statement of the result.
+
+    Two kinds.  A qualitative outcome (``figure=False``: direction of motion, leaves the ground, turns over, climbs)
+    passes or fails the mode.  A paper figure (``figure=True``: a number the paper states, e.g. eta ~ 2) is
+    measured and shown beside the paper's value, marked *confirmed* or *not confirmed*; it never fails the mode, and
+    where it is not confirmed ``reason`` says why in one line and ``evidence`` points to the measurement behind it.
     """
 
     metric: str
@@ -38,17 +43,42 @@ class Check:
     value: float
     tol: float = 0.0
     paper: str = ""
+    figure: bool = False
+    """True: a paper figure (confirmed / not confirmed, never a failure); False: a qualitative outcome (pass/fail)."""
+    reason: str = ""
+    """For a figure the model does not confirm: why, in one line (shown only when it is not confirmed)."""
+    evidence: str = ""
+    """Where the measurement behind ``reason`` is: a README section as ``README.md#anchor``, then optionally
+    ``; <command that measures it>``."""
+
+    def __post_init__(self) -> None:
+        if self.op not in (">", "<", "~"):
+            raise ValueError(f"unknown check operator {self.op!r}: use '>', '<' or '~'")
+        if self.reason and not self.figure:
+            raise ValueError(f"check {self.metric!r}: a reason is only for a paper figure (figure=True)")
 
     def passed(self, measured: float) -> bool:
+        """Whether ``measured`` meets the check (for a figure: whether it confirms the paper's value)."""
         if not math.isfinite(measured):
             return False
         if self.op == ">":
             return measured > self.value
         if self.op == "<":
             return measured < self.value
-        if self.op == "~":
-            return abs(measured - self.value) <= self.tol
-        raise ValueError(f"unknown check operator {self.op!r}")
+        return abs(measured - self.value) <= self.tol
+
+    def verdict(self, measured: float) -> str:
+        """``pass`` / ``FAIL`` for an outcome, ``confirmed`` / ``not confirmed`` for a paper figure."""
+        ok = self.passed(measured)
+        if self.figure:
+            return "confirmed" if ok else "not confirmed"
+        return "pass" if ok else "FAIL"
+
+    def ratio(self, measured: float) -> float:
+        """Measured over the paper's value (NaN where the value is 0 or the measurement is not finite)."""
+        if self.value == 0.0 or not math.isfinite(measured):
+            return math.nan
+        return measured / self.value
 
     def describe(self) -> str:
         if self.op == "~":
@@ -292,7 +322,8 @@ class ModeSpec:
     ctrl_cost_weight: float = 1e-3
     """Weight of the control cost (per squared normalised action)."""
     checks: tuple[Check, ...] = ()
-    """The paper's expected outcome, checked by ``beamloco reproduce``."""
+    """The paper's expected outcome, checked by ``beamloco reproduce``: qualitative outcomes pass or fail the mode,
+    paper figures (``Check.figure``) are measured beside the paper's value and never fail it."""
     paper_result: str = ""
     """The paper's result in words, for the report table."""
     notes: str = ""
