@@ -194,6 +194,40 @@ def _creep_reference(spec: ModeSpec) -> float:
     return creep_bump(p.amplitude, p.region, length=spec.length, height=spec.height)["excess"] / spec.length
 
 
+def _helix_roll_reference(spec: ModeSpec) -> float:
+    """HelixRoll: no-slip forward speed (m/s) of the helix rolling on its lowest line, h/2 below the centre line
+    (envs/reference_helix.py)."""
+    from beamloco.envs.reference_helix import helix_roll_no_slip
+
+    p = spec.pattern
+    r = helix_roll_no_slip(p.amplitude, p.n_waves, direction=p.direction, length=spec.length, height=spec.height)
+    return r.forward / spec.period
+
+
+def _climb_reference(spec: ModeSpec) -> float:
+    """PillarClimb / PipeClimb: no-slip climb per cycle (m) of the helix coaxial with the cylinder, touching it h/2
+    from the centre line (envs/reference_helix.py), counted up the cylinder."""
+    from beamloco.envs.reference_helix import climb_no_slip
+
+    p = spec.pattern
+    where = "pillar" if spec.pillar_radius is not None else "pipe"
+    r = climb_no_slip(where, amplitude=p.amplitude, n_waves=p.n_waves, direction=p.direction, length=spec.length,
+                      height=spec.height)
+    return -r.speed if spec.head_down else r.speed
+
+
+def _climbing(note: str) -> BenchMode:
+    return BenchMode(
+        metric="climb",
+        unit="m/cycle",
+        cycles=3.0,
+        formula=_climb_reference,
+        formula_label="no formula in the paper; column: the no-slip climb of the helix coaxial with the cylinder "
+        "(envs/reference_helix.py)",
+        note=note,
+    )
+
+
 def _turning(note: str) -> BenchMode:
     return BenchMode(
         variants=SLITHER_VARIANTS,
@@ -288,6 +322,17 @@ BENCH_MODES: dict[str, BenchMode] = {
         "(envs/reference_square.py)",
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded)",
     ),
+    "HelixRoll": BenchMode(
+        metric="speed_heading",
+        unit="m/s",
+        cycles=3.0,
+        formula=_helix_roll_reference,
+        formula_label="no formula in the paper; column: the no-slip rolling helix's forward speed "
+        "(envs/reference_helix.py)",
+        note="steady speed along the mean heading over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    "PillarClimb": _climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded; the episode)"),
+    "PipeClimb": _climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)"),
     "Swim": BenchMode(
         metric="speed",
         unit="m/s",

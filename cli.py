@@ -58,6 +58,9 @@ METRIC_LABELS: dict[str, tuple[str, str]] = {
     "max_clearance": ("max clearance (lowest point)", "m"),
     "lateral": ("lateral drift (+y)", "m"),
     "climb": ("climb per cycle (centre of mass)", "m"),
+    "rise": ("rise over the run (centre of mass)", "m"),
+    "lateral_speed": ("lateral speed (steady state, +y)", "m/s"),
+    "lateral_to_forward": ("|lateral| / |forward| (steady state)", ""),
     "cycles": ("cycles run", ""),
 }
 
@@ -322,8 +325,8 @@ def run_mode(
     duration = cycles * spec.period
     recorder = None
     if video is not None or keyframes > 0:
-        key_times = render.keyframe_times(spec, duration, keyframes) if keyframes > 0 else ()
-        recorder = render.VideoRecorder(video, spec, fps=fps, playback=playback, keyframe_times=key_times)
+        # keyframes are picked after the run from what happened in it (take-off, apex, turn, gait phases)
+        recorder = render.VideoRecorder(video, spec, fps=fps, playback=playback, keyframes=keyframes)
     hook = _StepHook(recorder, bar) if (recorder is not None or bar is not None) else None
     # the recorder decides itself when a frame is due (see VideoRecorder); the bar alone moves every ~0.1 s simulated
     every = 1 if recorder is not None else max(1, int(round(0.1 / spec.control_dt)))

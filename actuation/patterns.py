@@ -280,6 +280,75 @@ class SquareWave:
         return abs(self.amplitude) if self.surfaces == "same" else 0.0
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class HelixWave:
+    """The helical wave of Fig 8: the slithering wave on the lateral faces plus the same wave on the top / bottom
+    faces a quarter period later (``lag = 1/4``), so the beam bends in both planes at once.
+
+    Left face ``T sin phi``, right face ``-T sin phi``, top face ``T sin(phi - 2 pi lag)``, bottom its negative, with
+    ``phi = 2 pi (t_bar - direction n s_bar)``.  At ``lag = 1/4`` the curvature vector has the constant magnitude
+    ``kappa = 2 T / h`` (h = d) and turns about the centre line at ``2 pi n / L`` per metre: a centre line with
+    bending-only joints then takes the shape of a helix of curvature ``kappa`` and torsion ``2 pi n / L`` (radius
+    ``kappa / (kappa^2 + k^2)``), which the wave screws along the body.
+
+    ``head_amplitude`` (Fig 8c, climbing round a pillar, "for better twine"): ``T`` on the head's last half
+    wavelength, ``s_bar > 1 - 1 / (2 n)``, instead of ``amplitude``.
+    """
+
+    amplitude: float
+    """T_max, peak surface strain of each face (dimensionless)."""
+    n_waves: float = 2.0
+    """Number of wavelengths along the body, n (wavelength L / n)."""
+    lag: float = 0.25
+    """Delay of the top / bottom wave behind the lateral one, in periods (the paper's P / 4)."""
+    direction: int = 1
+    """+1: wave travels tail -> head (cyan -> orange); -1: head -> tail."""
+    head_amplitude: float | None = None
+    """T_max on the head's last half wavelength (None: ``amplitude`` everywhere)."""
+
+    def __post_init__(self) -> None:
+        check_range("amplitude", self.amplitude, -1.0, 1.0)
+        check_range("n_waves", self.n_waves, 0.0, 50.0, lo_open=True)
+        check_range("lag", self.lag, -1.0, 1.0)
+        if self.direction not in (1, -1):
+            raise ValueError(f"direction={self.direction!r} must be +1 or -1")
+        if self.head_amplitude is not None:
+            check_range("head_amplitude", self.head_amplitude, -1.0, 1.0)
+
+    def amplitudes(self, s_bar: np.ndarray) -> np.ndarray:
+        """T_max at each ``s_bar``: ``head_amplitude`` on the head's last half wavelength, else ``amplitude``."""
+        s_bar = np.asarray(s_bar, dtype=float).ravel()
+        if self.head_amplitude is None:
+            return np.full(s_bar.shape, float(self.amplitude))
+        return np.where(s_bar > 1.0 - 0.5 / self.n_waves, self.head_amplitude, self.amplitude)
+
+    def _phase(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        return 2.0 * np.pi * (t_bar - self.direction * self.n_waves * np.asarray(s_bar, dtype=float).ravel())
+
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        phase, amp = self._phase(s_bar, t_bar), self.amplitudes(s_bar)
+        strains = np.empty((4, phase.size))
+        strains[LEFT] = amp * np.sin(phase)
+        strains[RIGHT] = -strains[LEFT]
+        strains[TOP] = amp * np.sin(phase - 2.0 * np.pi * self.lag)
+        strains[BOTTOM] = -strains[TOP]
+        return strains
+
+    def rate(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        """Time derivative of the face strains, ``d strains / d t_bar`` (per period), shape ``(4, n)``: exact."""
+        phase, amp = self._phase(s_bar, t_bar), 2.0 * np.pi * self.amplitudes(s_bar)
+        strains = np.empty((4, phase.size))
+        strains[LEFT] = amp * np.cos(phase)
+        strains[RIGHT] = -strains[LEFT]
+        strains[TOP] = amp * np.cos(phase - 2.0 * np.pi * self.lag)
+        strains[BOTTOM] = -strains[TOP]
+        return strains
+
+    def axial_amplitude(self) -> float:
+        """0: each pair of opposite faces carries equal and opposite strains (pure bending)."""
+        return 0.0
+
+
 def excitation_mask(s_bar: np.ndarray, disabled: tuple[tuple[float, float], ...]) -> np.ndarray:
     """True where a point ``s_bar`` keeps its excitation: outside every damaged range ``(s0, s1)`` (closed, as
     fractions of L) of ``disabled``."""

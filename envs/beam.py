@@ -360,9 +360,19 @@ def _add_beam_joints(
     Q(turn) J_1 ... J_n, a pre-curved beam bent out of plane turned at half the converged rate at N = 40).  A
     tail-ward child (side = -1) carries the inverse, Q(-turn) prod_k R(-Q(turn / 2) a_k, q_k): the same joints in
     reverse order, axes negated, so q keeps its meaning (curvature * ds) whichever segment is the parent.
+
+    A joint that bends in both planes (pitch and yaw hinges in sequence) turns its child by R_y(a) R_z(b), which is
+    the material rotation exp(a y + b z) up to a twist ab / 2 about the axis.  Along a helix (Fig 8) that twist has
+    the same sign over half a wavelength and builds into a travelling wobble of the frames (the radius of an N = 40
+    helix then spans 62-96 mm instead of 77, envs/reference_helix.py), so every other joint takes the two hinges in the
+    opposite order, R_z(b) R_y(a), whose twist is -ab / 2: neighbours cancel to third order.
     """
     ds = lay.ds
-    dofs = spec.dofs if side > 0 else spec.dofs[::-1]
+    dofs = list(spec.dofs)
+    if index % 2 and "pitch" in dofs and "yaw" in dofs:  # every other joint: yaw before pitch (see below)
+        i, j = dofs.index("pitch"), dofs.index("yaw")
+        dofs[i], dofs[j] = dofs[j], dofs[i]
+    dofs = dofs if side > 0 else dofs[::-1]
     half = _rotation(bend_axis, -side * turn / 2)
     for dof in dofs:
         k = lay.stiffness(dof, spec.young)
@@ -519,7 +529,7 @@ def add_second_beam(mj: mujoco.MjSpec, spec: ModeSpec) -> BeamLayout:
     host = mj.body(f"seg{k1}")
     rgba = body_colours(spec2.n_segments)
     rgba[:, :3] *= 0.7  # darker, to tell the beams apart
-    return add_beam(
+    lay2 = add_beam(
         mj,
         spec2,
         rgba=rgba,
@@ -529,6 +539,23 @@ def add_second_beam(mj: mujoco.MjSpec, spec: ModeSpec) -> BeamLayout:
         root_pos=[x1 - x2, -spec.beam2_spacing, 0.0],
         root_hinge=dict(pos=[x2, 0.0, 0.0], axis=[0.0, 1.0, 0.0]),
     )
+    # The cross-link drawn: geom "<SECOND_BEAM_PREFIX>crosslink", a bar along the hinge axis from the first beam's
+    # station to the second's (both on that axis in the host frame, so it stays on them whatever the hinge angle).
+    # Visual only: no collision (contype = conaffinity = 0), no mass (density 0; the segment bodies' inertia is
+    # explicit anyway), group 2 (drawn by default, as the boxes in group 0): the dynamics are bit-identical without it.
+    host.add_geom(
+        name=f"{SECOND_BEAM_PREFIX}crosslink",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[x1, 0.0, 0.0, x1, -spec.beam2_spacing, 0.0],
+        size=[0.3 * min(spec.height, spec.width), 0.0, 0.0],
+        rgba=[0.15, 0.15, 0.18, 1.0],
+        contype=0,
+        conaffinity=0,
+        density=0.0,
+        mass=0.0,
+        group=2,
+    )
+    return lay2
 
 
 def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout]:

@@ -13,6 +13,7 @@ from gymnasium import spaces
 from beamloco.actuation import excitation_mask
 from beamloco.envs.beam import SECOND_BEAM_PREFIX, build_model, edge_offsets, layout, second_beam
 from beamloco.envs.gait import gait_targets
+from beamloco.envs.helix import coil_on_vertical_axis, coiled_start
 from beamloco.envs.media import medium_hook
 from beamloco.envs.modes import ModeSpec, make_spec
 
@@ -183,6 +184,10 @@ class BeamEnv(gymnasium.Env):
         self._v2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
         self._substeps = 1
         self._medium = medium_hook(self)  # between-step model of the medium (surface buoyancy, sand), or None
+        self.start_scale = 1.0
+        """Amplitude scale of the coiled start shape (PillarClimb, PipeClimb: :func:`~beamloco.envs.helix.coiled_start`)."""
+        # start coiled round the pillar / in the pipe (not through qpos0: MuJoCo measures hinge angles from it)
+        self._start_qpos = coiled_start(self) if spec.coiled else None
 
     # ------------------------------------------------------------------------------------------------ model ids
     def _resolve_ids(self) -> None:
@@ -246,13 +251,21 @@ class BeamEnv(gymnasium.Env):
         super().reset(seed=seed)
         m, d, spec = self.model, self.data, self.mode
         mujoco.mj_resetData(m, d)
+        if self._start_qpos is not None:
+            d.qpos[:] = self._start_qpos
         noise = spec.reset_noise_scale
         if noise > 0:
             if spec.ring:  # random joint angles would open a ring (its closure is a weld); only the position is noisy
                 self.np_random.uniform(-noise, noise, self._joint_qpos.size)  # same random stream as an open beam
             else:
                 d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
-            d.qpos[self._root_qpos : self._root_qpos + 2] += self.np_random.uniform(-noise, noise, 2)
+            xy = self.np_random.uniform(-noise, noise, 2)
+            if spec.coiled:  # round a pillar / in a pipe: the noisy coil placed on the axis again, lifted by the noise
+                d.qpos[:] = coil_on_vertical_axis(m, d, self._seg_body, self._root_qpos, self._joint_qpos,
+                                                  d.qpos[self._joint_qpos].copy(), spec.init_height + abs(xy[0]),
+                                                  spec.head_down)
+            else:
+                d.qpos[self._root_qpos : self._root_qpos + 2] += xy
         self._phase = 0.0
         self._substeps = 1
         m.opt.timestep = self._dt

@@ -62,8 +62,10 @@ def run_paper_gait(
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
-    wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall); a damaged
-    beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over the intact beam's)
+    wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall or a pillar),
+    ``rise`` (m: the centre of mass's over the whole run, end minus start), ``lateral_speed`` (m/s, steady centre-of-mass speed across the mean heading, + = to its left) and
+    ``lateral_to_forward`` (its magnitude over that along the mean heading, ``speed_heading``: > 1 where the beam
+    moves sideways faster than along its own axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over the intact beam's)
     and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
     ``on_frame(env)`` is called every ``frame_every`` steps (for video).
     """
@@ -116,6 +118,7 @@ def run_paper_gait(
     steady = float(env.com()[0] - x_settle)
     along = mean_dir / max(float(np.linalg.norm(mean_dir)), 1e-300)
     steady_heading = float((env.com() - com_settle)[:2] @ along)
+    steady_left = float((env.com() - com_settle)[:2] @ np.array([-along[1], along[0]]))
     metrics = {
         "displacement": steady,
         "efficiency": abs(steady) / steady_cycles / spec.length,
@@ -126,6 +129,9 @@ def run_paper_gait(
         "steady_turn_rate": (turned - turned_settle) / steady_cycles,
         "drift": float(np.linalg.norm((env.com() - com_settle)[:2])) / steady_cycles / spec.length,
         "climb": float(env.com()[2] - com_settle[2]) / steady_cycles,
+        "rise": float(env.com()[2] - traj[0][2]),
+        "lateral_speed": steady_left / (steady_cycles * spec.period),
+        "lateral_to_forward": _ratio(abs(steady_left), abs(steady_heading)),
         "max_height": float(max_height),
         "max_clearance": float(max_clearance),
         "lateral": m["lateral"],
@@ -188,6 +194,11 @@ class MotionTracker:
     * ``yaw`` (rad): rotation about the vertical, + counter-clockwise.
     * ``max_roll`` (rad): the largest ``|roll|`` reached during the run (how far a body that did not roll over
       tilted).
+    * ``axial_roll`` (rad): rotation of the middle segment's top face about the heading axis, unwrapped step by step
+      (+ lifts the left side over the right, as ``roll``).  The mean over segments drifts where the segments turn
+      about different axes all the time (a helix, whose every section circles its axis: the per-step rotations do not
+      commute); one section's face, sampled at whole cycles, returns to the same place in a periodic shape, so its
+      change over whole cycles is the body's rigid roll.
 
     The mean over segments removes the shape change once the beam has returned to its shape (bending and unbending
     cancel), so at the end of whole cycles these are rigid-body rotations, unwrapped (two turns over read 2 pi).
@@ -209,6 +220,9 @@ class MotionTracker:
         self._quat = env.segment_quaternions()
         self._yaw0 = env.heading()
         self.flip = self.roll = self.yaw = self.max_roll = 0.0
+        self._mid = len(self._quat) // 2
+        self.axial_roll = 0.0
+        self._face_angle = self._top_face_angle(env)
         self.airborne_time = self.max_flight = self._flight = 0.0
         self.takeoff = (math.nan, math.nan)
         self.max_head_height = float(env.head()[2])
@@ -228,6 +242,9 @@ class MotionTracker:
         self.roll += float(step @ np.array([math.cos(psi), math.sin(psi), 0.0]))
         self.yaw += float(step[2])
         self.max_roll = max(self.max_roll, abs(self.roll))
+        angle = self._top_face_angle(env)
+        self.axial_roll += (angle - self._face_angle + math.pi) % (2.0 * math.pi) - math.pi
+        self._face_angle = angle
         if env.ground_contacts() == 0 and env.lowest_point() > AIRBORNE_CLEARANCE:
             if math.isnan(self.takeoff[0]):
                 v = env.com_velocity()
@@ -248,6 +265,15 @@ class MotionTracker:
             self._last_xy = xy
             self._next_cycle += 1
 
+    def _top_face_angle(self, env: BeamEnv) -> float:
+        """Angle (rad) of the middle segment's top-face normal about the heading axis: 0 up, + toward the right of
+        the heading (the left side going over)."""
+        w, x, y, z = self._quat[self._mid]
+        normal = np.array([2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)])
+        psi = env.heading()
+        right = np.array([math.sin(psi), -math.cos(psi), 0.0])
+        return math.atan2(float(normal @ right), float(normal[2]))
+
     def metrics(self, heading_change: float, cycles: float) -> dict[str, float]:
         """The tracked metrics; ``heading_change`` (rad, unwrapped) and ``cycles`` come from the run."""
         return {
@@ -255,6 +281,7 @@ class MotionTracker:
             "roll": self.roll,
             "yaw": self.yaw,
             "max_roll": self.max_roll,
+            "axial_roll": self.axial_roll,
             "airborne_time": self.airborne_time,
             "max_flight": self.max_flight,
             "takeoff_vx": self.takeoff[0],

@@ -1,12 +1,14 @@
 """Scenes: what the beam moves on or in.  Built into the same MjSpec as the beam; only what a mode needs.
 
 One function per medium (:data:`~beamloco.envs.modes.spec.MEDIA`), chosen by ``spec.medium`` in :func:`add_scene`:
-a floor (with two walls for climbing, ``walls_gap``), open water (no floor: the fluid acts through MuJoCo's
+a floor (with two walls for climbing, ``walls_gap``, a pillar, ``pillar_radius``, or a pipe, ``pipe_radius``), open water (no floor: the fluid acts through MuJoCo's
 ellipsoid model on the beam's slices), a sand bed of free grains in a box (:mod:`beamloco.envs.sand`), or sand as
 resistive forces (nothing to build but a view).
 """
 
 from __future__ import annotations
+
+import math
 
 import mujoco
 
@@ -100,12 +102,58 @@ def add_walls(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
         )
 
 
+CLIMB_HEIGHT = 3.0
+"""Height (m) of the pillar and the pipe: 1.5 beam lengths at the default L = 2 m (the coil stands ~1.7 m tall)."""
+
+
+def _climb_geom(**fields) -> dict:
+    """What a pillar and the pipe's pieces share: static, colliding with the beam, their friction the one that acts."""
+    return dict(priority=1, contype=GROUND_BITS, conaffinity=GROUND_BITS | BOX_BITS, condim=3, **fields)
+
+
+def add_pillar(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
+    """A vertical cylinder of radius ``pillar_radius`` on the floor at x = y = 0, ``CLIMB_HEIGHT`` tall (a
+    cylinder is convex: MuJoCo collides it with the boxes directly)."""
+    mj.worldbody.add_geom(
+        name="pillar",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[spec.pillar_radius, CLIMB_HEIGHT / 2, 0.0],
+        pos=[0.0, 0.0, CLIMB_HEIGHT / 2],
+        rgba=[0.55, 0.42, 0.30, 1.0],
+        **_climb_geom(friction=[spec.wall_friction, 0.0, 0.0]),
+    )
+
+
+def add_pipe(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
+    """A vertical pipe round x = y = 0 on the floor, ``CLIMB_HEIGHT`` tall, of ``pipe_pieces`` flat boxes whose
+    inner faces are tangent to the circle of radius ``pipe_radius`` (a regular polygon; a pipe is concave, which
+    MuJoCo's convex collision cannot take as one geom).  Each piece is a little wider than its side of the polygon
+    so neighbours overlap and no gap opens at the corners; drawn translucent, so a camera sees the beam inside."""
+    n, r, wall = spec.pipe_pieces, spec.pipe_radius, 0.01
+    half_side = r * math.tan(math.pi / n) + wall
+    for i in range(n):
+        phi = 2.0 * math.pi * i / n
+        mj.worldbody.add_geom(
+            name=f"pipe{i}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[wall / 2, half_side, CLIMB_HEIGHT / 2],
+            pos=[(r + wall / 2) * math.cos(phi), (r + wall / 2) * math.sin(phi), CLIMB_HEIGHT / 2],
+            quat=[math.cos(phi / 2), 0.0, 0.0, math.sin(phi / 2)],
+            rgba=[0.55, 0.62, 0.72, 0.22],
+            **_climb_geom(friction=[spec.wall_friction, 0.0, 0.0]),
+        )
+
+
 def add_scene(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
     add_lights(mj)
     if spec.medium == "ground":
         add_floor(mj)
         if spec.walls_gap is not None:
             add_walls(mj, spec)
+        if spec.pillar_radius is not None:
+            add_pillar(mj, spec)
+        if spec.pipe_radius is not None:
+            add_pipe(mj, spec)
     elif spec.medium == "water":
         add_water(mj, spec)
     else:

@@ -195,6 +195,12 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
             reason="a steel-stiff (1e10 Pa) beam squeezed into walls 17 mm narrower than its wave: the soft contact is "
             "the only compliance left and gives 10.3 mm (1.2 / 1.7 / 4.0 mm at 1e7 / 1e8 / 1e9 Pa)",
         ))
+    if "stiffest" in case and MODES[name].pillar_radius is not None:
+        request.applymarker(pytest.mark.xfail(
+            strict=True,
+            reason="a steel-stiff (1e10 Pa) coil closing onto the 10 mm pillar it grips by 2.4 mm: the soft contact is "
+            "the only compliance left, and the 20 mm pillar ends up inside a 50 mm box (the pipe holds it)",
+        ))
     env = BeamEnv(name, **over)
     play(env, MODES[name].period).assert_clean()
 
@@ -218,6 +224,9 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
     spec = MODES[name]
     if spec.medium in ("sand", "rft"):
         pytest.skip("buried in sand: tests/test_sand.py checks the bed at rest instead")
+    if spec.coiled:
+        pytest.skip("starts coiled round a pillar / in a pipe: the zero action uncoils it, so it has no resting pose "
+                    "to land in (tests/test_helix.py checks the start; the random-action cases its stability)")
     env = BeamEnv(name, init_height=0.2, reset_noise_scale=0.0)
     out = play(env, 1.5 if spec.medium == "ground" else 4.0, policy="zero")
     out.assert_clean()

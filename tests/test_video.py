@@ -5,14 +5,18 @@ from __future__ import annotations
 
 import json
 
+import imageio.v2 as imageio
 import imageio.v3 as iio
+import mujoco
 import numpy as np
 import pytest
 
 from beamloco import cli
 from beamloco.envs import render
+from beamloco.envs.beam import build_model
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.modes import MODES
+from beamloco.envs.runner import AIRBORNE_CLEARANCE, run_paper_gait
 
 
 @pytest.fixture(scope="module")
@@ -103,6 +107,8 @@ def test_every_mode_gets_a_camera_and_title(name):
     assert render.overlay_title(spec, 0.0).startswith(f"{spec.name} ({spec.figure})")
     times = render.keyframe_times(spec, spec.episode_seconds, 4)
     assert times[0] == 0 and times[-1] < spec.episode_seconds and np.all(np.diff(times) > 0)
+    phases = np.round(np.mod(times, spec.period) / spec.period * 4).astype(int) % 4
+    assert sorted(phases) == [0, 1, 2, 3], "four distinct gait phases"
 
 
 def test_contact_sheet_layout(tmp_path):
@@ -159,3 +165,202 @@ def test_renderer_failure_names_the_packages(monkeypatch):
     with pytest.raises(render.RenderBackendError, match="libegl1.*libosmesa6"):
         env.render()
     env.close()
+
+
+# ----------------------------------------------------------------------------------------- framing the whole beam
+def saturated_border_pixels(frame: np.ndarray, border: int = 2) -> int:
+    """Pixels of a coloured (beam) surface on the frame's outer ``border`` rows and columns (floor, sky and overlay
+    are grey)."""
+    f = frame.astype(int)
+    sat = f.max(axis=-1) - f.min(axis=-1) > 60
+    edge = np.zeros(sat.shape, dtype=bool)
+    edge[:border], edge[-border:], edge[:, :border], edge[:, -border:] = True, True, True, True
+    return int((sat & edge).sum())
+
+
+def outside_frustum(model, track, i: int, aspect: float) -> float:
+    """How far (m, > 0: outside) the worst segment sphere of frame ``i`` of a :class:`~render.CameraTrack` is outside
+    the field of view of MuJoCo's own camera there (``mjv_updateScene``'s GL camera and frustum)."""
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    cam.lookat[:], cam.distance = track.lookat[i], track.distance[i]
+    cam.azimuth, cam.elevation = track.azimuth, track.elevation
+    scene = mujoco.MjvScene(model, maxgeom=1000)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    mujoco.mjv_updateScene(model, data, mujoco.MjvOption(), None, cam, mujoco.mjtCatBit.mjCAT_ALL, scene)
+    gl = scene.camera[0]
+    forward, up = np.array(gl.forward), np.array(gl.up)
+    right = np.cross(forward, up)
+    rel = track.points[i] - np.array(gl.pos)
+    ty = (gl.frustum_top - gl.frustum_bottom) / 2 / gl.frustum_near
+    tx = ty * aspect
+    assert abs(gl.frustum_top + gl.frustum_bottom) < 1e-9 and gl.frustum_center == 0
+    z = rel @ forward
+    worst = -np.inf
+    for lateral, t in ((rel @ right, tx), (rel @ up, ty)):
+        # signed distance of each sphere beyond the frustum's side planes |lateral| = t z
+        worst = max(worst, float(np.max((np.abs(lateral) - t * z) / np.hypot(1, t) + track.radii)))
+    return worst
+
+
+def test_camera_keeps_every_segment_in_frame_through_a_jump(gl, tmp_path):
+    """JumpBackward's beam stands up and flips end over end (its tail left the top of the frame at 2.1-2.5 s): the
+    camera widens ahead of it, smoothly, and every segment stays inside every frame."""
+    spec = MODES["JumpBackward"]
+    path = tmp_path / "jump.mp4"
+    rec = render.VideoRecorder(path, spec, fps=15)
+    run_paper_gait(spec.name, on_frame=rec, frame_every=1, render_width=160, render_height=120)
+    rec.close()
+    frames = iio.imread(path)
+    assert len(frames) == rec.n_frames == int(spec.episode_seconds * 15) + 1
+    touching = [i for i, f in enumerate(frames) if saturated_border_pixels(f) > 0]
+    assert not touching, f"the beam touches the frame's edge at t = {[i / 15 for i in touching]} s"
+    track = rec.track
+    model = BeamEnv(spec.name).model
+    worst = max(outside_frustum(model, track, i, 160 / 120) for i in range(len(track.times)))
+    assert worst < 0, f"a segment is {worst:.3f} m outside the field of view"
+    base = render.TrackingCamera(spec).base_distance
+    assert track.distance.min() == pytest.approx(base) and track.distance.max() > 1.1 * base, "widens for the jump"
+    step = np.abs(np.diff(np.log(track.distance)))
+    assert np.all(step <= np.diff(track.times) / 1.0 + 1e-9), "never faster than a factor e per zoom_time (1 s)"
+
+
+def test_camera_plan_keeps_the_fixed_distance_when_the_beam_fits_and_widens_ahead_of_need():
+    spec = MODES["Crawl"]
+    cam = render.TrackingCamera(spec)
+    times = np.arange(0.0, 3.0, 0.05)
+    flat = np.stack([np.linspace(-0.5, 0.5, 20), np.zeros(20), np.full(20, 0.025)], axis=1)
+    up = np.stack([np.zeros(20), np.zeros(20), np.linspace(0.0, 1.2, 20)], axis=1)  # the beam standing up at 2 s
+    points = [up if abs(t - 2.0) < 0.03 else flat for t in times]
+    lookats, dist = cam.plan(times, [p.mean(axis=0) for p in points], points, 0.03)
+    i_up = int(np.argmin(np.abs(times - 2.0)))
+    assert dist[0] == cam.base_distance and dist[-1] == pytest.approx(cam.base_distance, rel=0.2)
+    assert dist[i_up] == pytest.approx(cam.fit_distance(up, 0.03, lookats[i_up])) and dist[i_up] > cam.base_distance
+    assert cam.base_distance < dist[i_up - 5] < dist[i_up], "widening starts before the beam stands up"
+    live = render.TrackingCamera(spec)
+    live.update(flat.mean(axis=0), 0.0, flat, 0.03)
+    assert live.camera.distance == live.base_distance, "a beam that fits keeps the existing look"
+
+
+# ---------------------------------------------------------------------------------------------- keyframes
+def test_keyframes_are_picked_from_the_runs_events():
+    spec = MODES["Crawl"]
+    t = np.arange(0.0, 16.0 + 1e-9, 1 / 30)
+    flat = {"time": t, "com_z": np.full(t.size, 0.025), "airborne": np.zeros(t.size, bool), "turn": np.zeros(t.size)}
+    picked = render.pick_keyframes(spec, flat, 4)
+    assert [label for _, label in picked] == ["start", "phase", "phase", "end"]
+    phases = {round((t[i] % spec.period) / spec.period * 4) % 4 for i, _ in picked[1:3]}
+    assert len(phases) == 2 and 0 not in phases, "steady gait: frames at distinct gait phases"
+    jump = dict(flat, com_z=0.025 + 0.5 * np.exp(-((t - 5.5) / 0.3) ** 2), airborne=(t > 5.0) & (t < 6.0))
+    labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, jump, 4))
+    assert set(labels) == {"start", "take-off", "apex", "end"}
+    assert labels["take-off"] == pytest.approx(5.0, abs=0.05) and labels["apex"] == pytest.approx(5.5, abs=0.05)
+    flip = dict(flat, turn=np.pi * np.clip((t - 2.0) / 2.0, 0, 1))
+    labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, flip, 4))
+    assert labels["turn"] == pytest.approx(3.0, abs=0.05), "mid-turn"
+    assert [label for _, label in render.pick_keyframes(spec, jump, 1)] == ["take-off"]
+
+
+def test_hop_keyframes_show_it_in_the_air(gl):
+    """Keyframes only (no video file): one of them is inside the run's measured airborne interval."""
+    spec = MODES["Hop"]
+    rec = render.VideoRecorder(None, spec, keyframes=4)
+    airborne: list[float] = []
+
+    def hook(env):
+        rec(env)
+        if env.ground_contacts() == 0 and env.lowest_point() > AIRBORNE_CLEARANCE:
+            airborne.append(float(env.data.time))
+
+    res = run_paper_gait(spec.name, on_frame=hook, frame_every=1, render_width=160, render_height=120)
+    rec.close()
+    assert res.metrics["airborne_time"] > 0 and airborne
+    times = [t for t, _ in rec.keyframes]
+    assert len(times) == 4 and times[0] == 0 and times[-1] == pytest.approx(spec.episode_seconds)
+    assert all(f.shape == (120, 160, 3) for _, f in rec.keyframes) and rec.n_frames == 0
+    in_air = [t for t in times if min(abs(t - a) for a in airborne) < 0.5 * spec.control_dt]
+    assert in_air, f"no keyframe in the air: keyframes at {times}, airborne {airborne[0]:.2f}-{airborne[-1]:.2f} s"
+    assert "take-off" in rec.keyframe_labels
+
+
+# ------------------------------------------------------------------------------------------- frame count
+@pytest.mark.parametrize("fps, playback", [(24.0, 1.5), (7.0, 0.5)])
+def test_frame_count_printed_is_the_mp4s(gl, tmp_path, capsys, fps, playback):
+    """A control step (0.02 s) that does not divide the frame time, playback != 1."""
+    path = tmp_path / "crawl.mp4"
+    code = cli.main(["run", "Crawl", "--seconds", "2.5", "--video", str(path), "--width", "64", "--height", "48",
+                     "--fps", str(fps), "--playback", str(playback), "--no-progress"])
+    assert code in (0, 1)
+    n = len(iio.imread(path))
+    assert n == int(2.5 / (playback / fps) + 1e-6) + 1
+    assert f"({n} frames" in capsys.readouterr().out
+
+
+def test_frame_count_when_drawing_fails_part_way(gl, tmp_path, monkeypatch):
+    """The count is what the file holds, not what the run asked for, and an older file at the path is replaced."""
+    path = tmp_path / "crawl.mp4"
+    with imageio.get_writer(path, fps=10, macro_block_size=2) as old:  # a stale video from an earlier run
+        for _ in range(3):
+            old.append_data(np.zeros((48, 64, 3), np.uint8))
+    render_frame = render.FrameRenderer.render
+    drawn = []
+
+    def failing(self, *args, **kwargs):
+        if len(drawn) == 5:
+            raise RuntimeError("simulated: GL lost")
+        drawn.append(1)
+        return render_frame(self, *args, **kwargs)
+
+    monkeypatch.setattr(render.FrameRenderer, "render", failing)
+    run = cli.run_mode(MODES["Crawl"], {}, cycles=1.0, video=path, width=64, height=48, fps=10)
+    assert run.error and "GL lost" in run.error
+    assert run.video == path and run.video_frames == len(iio.imread(path)) == 5
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+# ---------------------------------------------------------------------------------------------- the sled
+def test_sled_cross_link_is_visual_only():
+    spec = MODES["SledRollOver"]
+    env = BeamEnv(spec.name)
+    m = env.model
+    g = m.geom("beam2_crosslink").id
+    assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 and m.geom_group[g] <= 2
+    assert m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+    # the documented masses: two beams of density rho, section h x d, lengths L and L2
+    beams = spec.density * spec.height * spec.width * (spec.length + spec.beam2_length)
+    assert m.body_mass.sum() == pytest.approx(beams, rel=1e-12)
+    # the same model without the bar: identical masses and inertias, a bit-identical trajectory under load
+    mj, _ = build_model(spec)
+    mj.delete(mj.geom("beam2_crosslink"))
+    bare = mj.compile()
+    assert bare.ngeom == m.ngeom - 1
+    assert np.array_equal(bare.body_mass, m.body_mass) and np.array_equal(bare.body_inertia, m.body_inertia)
+    rng = np.random.default_rng(0)
+    ctrl = rng.uniform(m.actuator_ctrlrange[:, 0], m.actuator_ctrlrange[:, 1])
+    runs = []
+    for model in (m, bare):
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        start = data.qpos.copy()
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data, nstep=300)
+        runs.append(data.qpos.copy())
+    assert np.abs(runs[0] - start).max() > 1e-3, "the load moved the sled"
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_sled_cross_link_is_drawn(gl):
+    env = BeamEnv("SledRollOver", render_mode="rgb_array", render_width=160, render_height=120)
+    env.reset(seed=0)
+    try:
+        view = render.BeamView(env, 120, 160)
+        shown = view.render(env)
+        view.renderer.option.geomgroup[2] = 0  # hide the bar's group
+        hidden = view.draw(env.data)
+        view.close()
+    finally:
+        env.close()
+    changed = np.abs(shown.astype(int) - hidden).sum(axis=2) > 60
+    assert changed.sum() > 20, "the bar between the beams is in the picture"
+    assert shown[changed].max(axis=1).mean() < 100, "drawn dark against the light floor"

@@ -139,7 +139,20 @@ class ModeSpec:
     to the world x axis (the plane of a pitch-plane wave of an upright beam, so its crests press on them); None =
     no walls.  Must exceed ``height``, the beam's thickness across the gap."""
     wall_friction: float = 0.8
-    """Coulomb friction of the beam on the walls (the walls' geom priority makes theirs the one that acts)."""
+    """Coulomb friction of the beam on the walls, the pillar or the pipe (their geom priority makes theirs the one
+    that acts)."""
+    pillar_radius: float | None = None
+    """Radius (m) of a vertical pillar standing on the floor at x = y = 0 (Fig 8c); the beam starts coiled round it
+    (see :func:`beamloco.envs.helix.coiled_start`).  None = no pillar."""
+    pipe_radius: float | None = None
+    """Inner radius (m) of a vertical pipe standing on the floor round x = y = 0 (Fig 8c), built of ``pipe_pieces``
+    flat boxes (a pipe is concave, which a single convex geom cannot be): the radius of the circle inscribed in
+    their inner faces.  The beam starts coiled inside it.  None = no pipe."""
+    head_down: bool = False
+    """A coiled start (pillar or pipe) with the head at the bottom and the tail at the top (False: tail at the
+    bottom)."""
+    pipe_pieces: int = 32
+    """Number of flat boxes round the pipe's circumference (>= 6)."""
 
     # --- second, parallel beam (the "sled" of Figs 5c-h) --------------------------------------------------------
     beam2_length: float | None = None
@@ -343,6 +356,10 @@ class ModeSpec:
             raise ValueError(f"bed_seed={self.bed_seed!r} must be an integer")
         if not isinstance(self.frame_skip, int) or isinstance(self.frame_skip, bool):
             raise ValueError(f"frame_skip={self.frame_skip!r} must be an integer")
+        if not isinstance(self.head_down, (bool, np.bool_)):
+            raise ValueError(f"head_down={self.head_down!r} must be True or False")
+        if not isinstance(self.pipe_pieces, int) or isinstance(self.pipe_pieces, bool):
+            raise ValueError(f"pipe_pieces={self.pipe_pieces!r} must be an integer")
         if self.contact not in ("body", "edges"):
             raise ValueError(f"contact={self.contact!r} must be 'body' or 'edges'")
         if self.medium not in MEDIA:
@@ -414,6 +431,8 @@ class ModeSpec:
                 )
         if self.ring:
             self._check_ring()
+        if self.coiled:
+            self._check_coil()
         if self.init_tilt != 0.0 and (self.rest_curvature_yaw != 0.0 or self.beam2_length is not None):
             raise ValueError("init_tilt needs a single straight beam (no rest_curvature_yaw, no beam2_length)")
         if self.walls_gap is not None:
@@ -455,6 +474,36 @@ class ModeSpec:
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
                 f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
             )
+
+    @property
+    def coiled(self) -> bool:
+        """True where the beam climbs a pillar or a pipe: it starts coiled round the vertical axis."""
+        return self.pillar_radius is not None or self.pipe_radius is not None
+
+    def _check_coil(self) -> None:
+        from beamloco.actuation import HelixWave
+
+        if self.pillar_radius is not None and self.pipe_radius is not None:
+            raise ValueError("pillar_radius and pipe_radius exclude each other: a pillar or a pipe, not both")
+        if self.medium != "ground" or self.contact != "body" or self.beam2_length is not None or self.ring:
+            raise ValueError("a pillar or a pipe needs medium='ground', contact='body' and a single open beam")
+        if self.walls_gap is not None or self.init_tilt != 0.0 or self.rest_curvature_yaw != 0.0:
+            raise ValueError("a pillar or a pipe sets the start pose itself: walls_gap, init_tilt and "
+                             "rest_curvature_yaw must be unset")
+        if not isinstance(self.pattern, HelixWave) or not {"pitch", "yaw"} <= set(self.dofs):
+            raise ValueError("a pillar or a pipe needs the helical wave (pattern HelixWave, dofs pitch and yaw): "
+                             "the beam starts coiled in its helix")
+        if self.ramp_cycles != 0.0:
+            raise ValueError(f"ramp_cycles={self.ramp_cycles:g}: a beam that starts coiled round a pillar or in a "
+                             "pipe must start in its helix, not straighten into a ramp (use ramp_cycles=0)")
+        half_diagonal = 0.5 * math.hypot(self.height, self.width)
+        if self.pipe_radius is not None and self.pipe_radius <= half_diagonal:
+            raise ValueError(
+                f"pipe_radius={self.pipe_radius:g} m is narrower than the beam: its {self.height:g} x {self.width:g} m "
+                f"section needs more than its half diagonal, {half_diagonal:.4g} m"
+            )
+        if self.pipe_pieces < 6:
+            raise ValueError(f"pipe_pieces={self.pipe_pieces} must be >= 6 (a polygon close to the circle)")
 
     def _check_ring(self) -> None:
         """A ring must be buildable: one beam on a floor, body contact, a periodic pattern, no overlapping boxes."""
@@ -524,6 +573,8 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "init_tilt": (-math.pi, math.pi, False, False),
     "walls_gap": (0.0, 10.0, True, False),
     "wall_friction": (0.0, 10.0, False, False),
+    "pillar_radius": (0.0, 10.0, True, False),
+    "pipe_radius": (0.0, 10.0, True, False),
     "beam2_length": (0.0, 100.0, True, False),
     "beam2_spacing": (0.0, 10.0, True, False),
     "beam2_load": (-10.0, 10.0, False, False),
@@ -616,7 +667,7 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
         raise ValueError(
             f"unknown parameter(s) {unknown} for mode {base.name!r}; allowed: {', '.join(override_keys(base.name))}"
         )
-    for key in ("n_segments", "frame_skip", "solver_iterations", "bed_seed"):
+    for key in ("n_segments", "frame_skip", "solver_iterations", "bed_seed", "pipe_pieces"):
         if key in spec_over and isinstance(spec_over[key], float) and float(spec_over[key]).is_integer():
             spec_over[key] = int(spec_over[key])
     if "fluid_coef" in spec_over and isinstance(spec_over["fluid_coef"], (list, tuple)):
