@@ -28,7 +28,8 @@ _MATERIAL = (
 _CLIMB_YOUNG = 1.0e7
 """E (Pa) of PillarClimb's beam: the Crawl beam's.  The climb hangs on the squeeze of the coil on the pillar, an
 elastic force (proportional to E) against the weight: on the 1e6 Pa Slither beam, and at 3e6 Pa, the coil slides down
-the pillar within the first cycle (scripts/modes323_helix.py --part climb).  Inside a pipe the coil presses outward
+the pillar within the first cycles; at 3e7 Pa its lower end peels off as from a wider pillar
+(scripts/modes323_helix.py --part climb).  Inside a pipe the coil presses outward
 on the wall and grips at 1e6 Pa: PipeClimb keeps the Slither beam."""
 
 
@@ -49,6 +50,9 @@ def _helix_beam(**fields: Any) -> ModeSpec:
         period=_SLITHER.period,
         dofs=("pitch", "yaw"),
         contact="body",
+        # N = 40, dt = 1 ms: within 5 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric; at N = 20 the
+        # pillar coil does not climb and the pipe's a quarter as fast, and HelixRoll's speed (1.7 % off at N = 20) is
+        # kept at 40 for the helix's shape (results/speed_error_helix/speed_error.md)
         n_segments=40,
         timestep=0.001,
         frame_skip=20,
@@ -78,7 +82,7 @@ add(
             Check("lateral_speed", ">", 0.0, paper="moves laterally (direction not given; here to its left)"),
             Check("lateral_to_forward", ">", 1.0, figure=True, paper="the lateral motion faster than the forward one",
                   reason="the no-slip rolling helix (numpy reference) moves sideways at k / kappa = pi n h / (T L) = "
-                  "0.79 of its forward speed; MuJoCo's ratio grows with N (0.75 / 0.84 / 1.06 at N = 20 / 40 / 80)",
+                  "0.79 of its forward speed; MuJoCo's ratio grows with N (0.78 / 0.80 / 1.01 at N = 20 / 40 / 80)",
                   evidence="README.md#helix-rolling-fig-8-python-scriptsmodes323_helixpy; "
                   "python scripts/modes323_helix.py --part roll"),
         ),
@@ -93,18 +97,19 @@ add(
         figure="Fig 8c",
         description="climbing a vertical pillar: the beam coiled round it, the helical wave travelling down",
         young=_CLIMB_YOUNG,
-        # 10 mm: the widest pillar round which the climb is steady.  The coil, closed by its actuators to the T = 0.12
-        # helix (corners 7.6 mm from the axis), grips it by 2.4 mm; round 11 mm a whirl of the coil about the pillar
-        # grows cycle by cycle and from 12 mm on (up to 14 mm, the widest the coil can start round: opened to its
-        # widest helix, radius 1 / (2 k) = 53 mm, its corners reach 17 mm from the axis) the lower end peels off and
-        # the beam falls within 3-4 cycles, although the numpy squeeze budget (envs/reference_helix.py) grows with
-        # the radius; 9 mm climbs steadily too, 8 % slower (scripts/modes323_helix.py --part climb)
+        # 10 mm: the middle of the radii round which the climb is steady (9-11 mm: 0.095-0.100 m per cycle).  The
+        # coil, closed by its actuators to the T = 0.12 helix (corners 7.6 mm from the axis), grips it by 2.4 mm; from
+        # 12 mm on (up to 14 mm, the widest the coil can start round: opened to its widest helix, radius 1 / (2 k) =
+        # 53 mm, its corners reach 17 mm from the axis) its lower end peels off and the beam falls within 3-4 cycles,
+        # although the numpy squeeze budget (envs/reference_helix.py) grows with the radius
+        # (scripts/modes323_helix.py --part climb)
         pillar_radius=0.010,
         wall_friction=_SLITHER.friction,  # the paper's one friction coefficient of section 3.2
         ramp_cycles=0.0,
         # tail at the bottom, the wave running head -> tail, i.e. down: the paper's prescription for climbing up; the
-        # larger head amplitude twines at the top.  Head at the bottom with the wave tail -> head (also down) slides
-        # off at once: the T = 0.24 helix is the wider one (R = 53 against 43 mm) and does not grip
+        # larger head amplitude at the top (without it the coil slides off within two cycles, although the head's
+        # wider helix does not touch the pillar: README Known gaps).  Head at the bottom with the wave tail -> head (also down) slides
+        # off within two cycles: the T = 0.24 helix is the wider one (R = 53 against 43 mm) and does not grip
         pattern=HelixWave(amplitude=0.12, n_waves=3.0, head_amplitude=0.24, direction=-1),
         checks=(
             Check("rise", ">", 0.0, paper="climbs up round a vertical pillar (the wave travelling downward)"),
