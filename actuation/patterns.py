@@ -325,24 +325,23 @@ class HelixWave:
     def _phase(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
         return 2.0 * np.pi * (t_bar - self.direction * self.n_waves * np.asarray(s_bar, dtype=float).ravel())
 
-    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
-        phase, amp = self._phase(s_bar, t_bar), self.amplitudes(s_bar)
+    def _faces(self, s_bar: np.ndarray, t_bar: float, wave, scale: float) -> np.ndarray:
+        """``scale * T * wave(phase)`` on the left face, ``wave(phase - 2 pi lag)`` on the top, minus on the
+        opposite faces."""
+        phase, amp = self._phase(s_bar, t_bar), scale * self.amplitudes(s_bar)
         strains = np.empty((4, phase.size))
-        strains[LEFT] = amp * np.sin(phase)
+        strains[LEFT] = amp * wave(phase)
         strains[RIGHT] = -strains[LEFT]
-        strains[TOP] = amp * np.sin(phase - 2.0 * np.pi * self.lag)
+        strains[TOP] = amp * wave(phase - 2.0 * np.pi * self.lag)
         strains[BOTTOM] = -strains[TOP]
         return strains
 
+    def __call__(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
+        return self._faces(s_bar, t_bar, np.sin, 1.0)
+
     def rate(self, s_bar: np.ndarray, t_bar: float) -> np.ndarray:
         """Time derivative of the face strains, ``d strains / d t_bar`` (per period), shape ``(4, n)``: exact."""
-        phase, amp = self._phase(s_bar, t_bar), 2.0 * np.pi * self.amplitudes(s_bar)
-        strains = np.empty((4, phase.size))
-        strains[LEFT] = amp * np.cos(phase)
-        strains[RIGHT] = -strains[LEFT]
-        strains[TOP] = amp * np.cos(phase - 2.0 * np.pi * self.lag)
-        strains[BOTTOM] = -strains[TOP]
-        return strains
+        return self._faces(s_bar, t_bar, np.cos, 2.0 * np.pi)
 
     def axial_amplitude(self) -> float:
         """0: each pair of opposite faces carries equal and opposite strains (pure bending)."""

@@ -185,7 +185,8 @@ class BeamEnv(gymnasium.Env):
         self._substeps = 1
         self._medium = medium_hook(self)  # between-step model of the medium (surface buoyancy, sand), or None
         self.start_scale = 1.0
-        """Amplitude scale of the coiled start shape (PillarClimb, PipeClimb: :func:`~beamloco.envs.helix.coiled_start`)."""
+        """Amplitude scale of the coiled start shape (PillarClimb, PipeClimb: see
+        :func:`~beamloco.envs.helix.coiled_start`)."""
         # start coiled round the pillar / in the pipe (not through qpos0: MuJoCo measures hinge angles from it)
         self._start_qpos = coiled_start(self) if spec.coiled else None
 

@@ -123,12 +123,12 @@ START_CLEARANCE = 0.002
 def coiled_start(env) -> np.ndarray:
     """``qpos`` of a beam that starts coiled round the pillar or inside the pipe of its spec, near the floor.
 
-    The beam takes the helix of its pattern at t = 0 (of its main amplitude everywhere) scaled by the factor closest to 1 that
-    leaves it :data:`START_CLEARANCE` clear of the pillar or the pipe (a coil whose own helix would cut into the pillar
-    or the pipe wall starts opened or closed just enough not to; its actuators then press it on), with its axis on
-    the pillar's or pipe's (world z, tail at the bottom, or the head for ``head_down``) and its lowest corner
-    ``init_height`` above the floor.
-    Scales tried: 0.05 .. 3 in steps of 0.01; none fits -> ``ValueError`` naming the radius."""
+    The beam takes the helix of its pattern at t = 0 (of its main amplitude everywhere) scaled by the factor closest
+    to 1 that leaves it :data:`START_CLEARANCE` clear of the pillar or the pipe (a coil whose own helix would cut into
+    the pillar or the pipe wall starts opened or closed just enough not to; its actuators then press it on), with its
+    axis on the pillar's or pipe's (world z, tail at the bottom, or the head for ``head_down``) and its lowest corner
+    ``init_height`` above the floor.  Scales tried: 0.05 .. 3 in steps of 0.01; none fits -> ``ValueError`` naming
+    the radius.  Sets ``env.start_scale``."""
     from beamloco.envs.gait import gait_targets
 
     spec, model, data = env.mode, env.model, env.data

@@ -63,10 +63,12 @@ def run_paper_gait(
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
     wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall or a pillar),
-    ``rise`` (m: the centre of mass's over the whole run, end minus start), ``lateral_speed`` (m/s, steady centre-of-mass speed across the mean heading, + = to its left) and
-    ``lateral_to_forward`` (its magnitude over that along the mean heading, ``speed_heading``: > 1 where the beam
-    moves sideways faster than along its own axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over the intact beam's)
-    and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker` (flip, roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
+    ``rise`` (m: the centre of mass's over the whole run, end minus start), ``lateral_speed`` (m/s, steady
+    centre-of-mass speed across the mean heading, + = to its left) and ``lateral_to_forward`` (its magnitude over
+    that along the mean heading, ``speed_heading``: > 1 where the beam moves sideways faster than along its own
+    axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
+    the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
+    (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
     ``on_frame(env)`` is called every ``frame_every`` steps (for video).
     """
     env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, **overrides)

@@ -1,9 +1,9 @@
 """Scenes: what the beam moves on or in.  Built into the same MjSpec as the beam; only what a mode needs.
 
 One function per medium (:data:`~beamloco.envs.modes.spec.MEDIA`), chosen by ``spec.medium`` in :func:`add_scene`:
-a floor (with two walls for climbing, ``walls_gap``, a pillar, ``pillar_radius``, or a pipe, ``pipe_radius``), open water (no floor: the fluid acts through MuJoCo's
-ellipsoid model on the beam's slices), a sand bed of free grains in a box (:mod:`beamloco.envs.sand`), or sand as
-resistive forces (nothing to build but a view).
+a floor (with two walls for climbing, ``walls_gap``, a pillar, ``pillar_radius``, or a pipe, ``pipe_radius``),
+open water (no floor: the fluid acts through MuJoCo's ellipsoid model on the beam's slices), a sand bed of free
+grains in a box (:mod:`beamloco.envs.sand`), or sand as resistive forces (nothing to build but a view).
 """
 
 from __future__ import annotations
