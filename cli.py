@@ -59,8 +59,8 @@ METRIC_LABELS: dict[str, tuple[str, str]] = {
     "lateral": ("lateral drift (+y)", "m"),
     "climb": ("climb per cycle (centre of mass)", "m"),
     "rise": ("rise over the run (centre of mass)", "m"),
-    "lateral_speed": ("lateral speed (steady state, +y)", "m/s"),
-    "lateral_to_forward": ("|lateral| / |forward| (steady state)", ""),
+    "lateral_speed": ("lateral speed (steady, left of the heading)", "m/s"),
+    "lateral_to_forward": ("|lateral| / |along the heading| (steady)", ""),
     "cycles": ("cycles run", ""),
 }
 
@@ -80,6 +80,8 @@ HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
     ("contact", "contact", ""),
     ("disabled", "damaged", "s/L"),
     ("walls_gap", "walls", "m apart"),
+    ("pillar_radius", "pillar radius", "m"),
+    ("pipe_radius", "pipe radius", "m"),
 )
 
 

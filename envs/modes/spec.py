@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from beamloco.actuation import check_range, disabled_ranges
+from beamloco.actuation import HelixWave, check_range, disabled_ranges
 
 MEDIA = ("ground", "water", "sand", "rft")
 """Values of :attr:`ModeSpec.medium`."""
@@ -481,8 +481,6 @@ class ModeSpec:
         return self.pillar_radius is not None or self.pipe_radius is not None
 
     def _check_coil(self) -> None:
-        from beamloco.actuation import HelixWave
-
         if self.pillar_radius is not None and self.pipe_radius is not None:
             raise ValueError("pillar_radius and pipe_radius exclude each other: a pillar or a pipe, not both")
         if self.medium != "ground" or self.contact != "body" or self.beam2_length is not None or self.ring:
