@@ -184,6 +184,8 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
                 "MuJoCo silently raises the contact time constant to 2 dt; the spec refuses it (README, Stability)",
             ))
     if "stiffest" in case and MODES[name].medium == "sand":
+        if not request.config.getoption("--long"):  # 30-45 s each to confirm a known limit: a heavy case
+            pytest.skip("heavy case: run with --long (a steel-stiff beam in the DEM bed, a strict xfail there)")
         request.applymarker(pytest.mark.xfail(
             strict=True,
             reason="a steel-stiff (1e10 Pa) beam pushes the grains 31-32 mm into each other (3 cm grains): MuJoCo's "
@@ -263,13 +265,16 @@ a contact time constant of at most 2 ms (test_random_max_actions_30s_resolved), 
 within 0.1 s already (RANDOM_3S_TRUNCATES)."""
 
 
-def _random_params(seconds: float, known: dict) -> list:
-    """(mode, seed, seconds) for every mode and seeds 0 and 3; ``known[(mode, seed)]`` is a strict xfail reason."""
+def _random_params(seconds: float, known: dict, second_seed_long: bool = False) -> list:
+    """(mode, seed, seconds) for every mode and seeds 0 and 3; ``known[(mode, seed)]`` is a strict xfail reason.
+    ``second_seed_long``: seed 3 only with ``--long`` (keeps the fast suite within its time budget)."""
     out = []
     for name in MODE_NAMES:
         for seed in (0, 3):
             reason = known.get((name, seed))
             marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+            if second_seed_long and seed == 3:
+                marks.append(pytest.mark.long)
             out.append(pytest.param(name, seed, seconds, marks=marks, id=f"{name}-seed{seed}-{seconds:g}s"))
     return out
 
@@ -282,7 +287,7 @@ grains it hurls then penetrate each other up to 50 mm (soft 10 ms contacts) and 
 these episodes with the named warning, energy within the bound: asserted."""
 
 
-@pytest.mark.parametrize("name, seed, seconds", _random_params(3.0, RANDOM_XFAIL))
+@pytest.mark.parametrize("name, seed, seconds", _random_params(3.0, RANDOM_XFAIL, second_seed_long=True))
 def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
     """Every target +-1 at random, new each control step: the most energy an action sequence can inject.  The beam
     jumps and lands hard, so the penetration limit is half its thickness (its centre line stays above the ground);
