@@ -179,3 +179,48 @@ def test_runaway_velocity_truncates_with_named_warning():
     assert truncated and not terminated
     assert any("velocity above" in w for w in info["physics_warning"])
     assert np.all(np.isfinite(obs)) and reward == info["reward_forward"] + info["reward_ctrl"]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_render_rgb_array_returns_frames(env_id):
+    """``render_mode="rgb_array"``: ``env.render()`` returns an RGB frame of the requested size showing the beam."""
+    from beamloco.envs import render
+
+    try:
+        render.probe_backend()
+    except render.RenderBackendError as err:  # pragma: no cover - machines without any off-screen OpenGL
+        pytest.skip(str(err))
+    env = gymnasium.make(env_id, render_mode="rgb_array", render_width=96, render_height=64)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    frame = env.render()
+    env.close()
+    assert frame.shape == (64, 96, 3) and frame.dtype == np.uint8
+    assert frame.std() > 5.0  # not a blank image
+
+
+def test_episode_ends_at_max_episode_steps():
+    """Every id carries ``max_episode_steps`` = the paper run's length; the time limit truncates there."""
+    for spec in MODES.values():
+        assert gymnasium.spec(spec.env_id).max_episode_steps == math.ceil(spec.episode_seconds / spec.control_dt)
+    env = gymnasium.make("beamloco/Hop-v0", max_episode_steps=3)
+    env.reset(seed=0)
+    flags = [env.step(env.action_space.sample())[3] for _ in range(3)]
+    assert flags == [False, False, True]
+
+
+def test_async_vector_env():
+    """``gymnasium.make_vec(..., vectorization_mode="async")``: subprocess workers, seeded like the sync one."""
+    sync = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2, vectorization_mode="sync")
+    asy = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2, vectorization_mode="async")
+    try:
+        o1, _ = sync.reset(seed=[0, 1])
+        o2, _ = asy.reset(seed=[0, 1])
+        np.testing.assert_array_equal(o1, o2)
+        action = np.zeros(sync.action_space.shape, dtype=sync.action_space.dtype)
+        for _ in range(3):
+            s1, s2 = sync.step(action), asy.step(action)
+        np.testing.assert_array_equal(s1[0], s2[0])
+    finally:
+        sync.close()
+        asy.close()
