@@ -45,6 +45,10 @@ class RunResult:
         return not self.warnings and all(ok for check, _, ok in self.checks() if not check.figure)
 
 
+Policy = Callable[[np.ndarray], np.ndarray]
+"""``policy(observation) -> action`` of a :class:`BeamEnv`."""
+
+
 def run_paper_gait(
     mode: str | ModeSpec,
     *,
@@ -54,7 +58,27 @@ def run_paper_gait(
     frame_every: int = 1,
     **overrides: Any,
 ) -> RunResult:
-    """Play the paper gait of ``mode`` for ``cycles`` periods (default: the spec's ``episode_cycles``).
+    """Play the paper gait of ``mode`` for ``cycles`` periods (default: the spec's ``episode_cycles``) and measure it:
+    :func:`run_policy` with :func:`~beamloco.envs.gait.paper_gait`."""
+    return run_policy(mode, cycles=cycles, seed=seed, on_frame=on_frame, frame_every=frame_every, **overrides)
+
+
+def run_policy(
+    mode: str | ModeSpec,
+    policy: Callable[[BeamEnv], Policy] | None = None,
+    *,
+    action_mode: str = "curvature",
+    cycles: float | None = None,
+    seed: int = 0,
+    on_frame: Callable[[BeamEnv], None] | None = None,
+    frame_every: int = 1,
+    **overrides: Any,
+) -> RunResult:
+    """Play ``policy(env)`` (a factory: given the env, it returns ``policy(observation) -> action``; default the
+    paper gait, :func:`~beamloco.envs.gait.paper_gait`) on ``mode`` in ``action_mode`` for ``cycles`` periods
+    (default: the spec's ``episode_cycles``) and measure it.  Every gait -- the paper's, an optimised one, a trained
+    policy -- is measured by this one loop, so their numbers compare; "per cycle" is per the mode's ``period`` for
+    all of them.
 
     Steady-state metrics discard the first ``settle_cycles``: ``displacement`` (m, centre of mass along +x after the
     settling time), ``efficiency`` (|displacement| per cycle / L), ``speed`` (m/s); whole-run metrics:
@@ -68,15 +92,15 @@ def run_paper_gait(
     that along the mean heading, ``speed_heading``: > 1 where the beam moves sideways faster than along its own
     axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
     the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
-    (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius).
-    ``on_frame(env)`` is called every ``frame_every`` steps (for video).
+    (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius);
+    ``reward`` is the episode's return (the env rewards summed).  ``on_frame(env)`` is called every ``frame_every`` steps (for video).
     """
-    env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, **overrides)
+    env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, action_mode=action_mode, **overrides)
     spec = env.mode
     cycles = spec.episode_cycles if cycles is None else cycles
     n_steps = int(round(cycles * spec.period / spec.control_dt))
     settle_step = min(int(round(spec.settle_cycles * spec.period / spec.control_dt)), n_steps)
-    policy = paper_gait(env)
+    act = (policy or paper_gait)(env)
     obs, _ = env.reset(seed=seed)
     traj = [env.com().copy()]
     heading = env.heading()
@@ -90,11 +114,13 @@ def run_paper_gait(
     warnings: list[str] = []
     wall = 0.0
     tracker = MotionTracker(env)
+    reward_sum = 0.0
     if on_frame:
         on_frame(env)
     for k in range(n_steps):
         t0 = time.perf_counter()
-        obs, _, _, truncated, info = env.step(policy(obs))
+        obs, reward, _, truncated, info = env.step(act(obs))
+        reward_sum += reward
         wall += time.perf_counter() - t0
         com = env.com()
         traj.append(com.copy())
@@ -138,11 +164,13 @@ def run_paper_gait(
         "max_clearance": float(max_clearance),
         "lateral": m["lateral"],
         "cycles": m["cycles"],
+        "reward": reward_sum,
     }
     metrics.update(tracker.metrics(turned, m["cycles"]))
     env.close()
     if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
-        intact = run_paper_gait(dataclasses.replace(spec, disabled=()), cycles=cycles, seed=seed)
+        intact = run_policy(dataclasses.replace(spec, disabled=()), policy, action_mode=action_mode, cycles=cycles,
+                            seed=seed)
         metrics["speed_kept"] = _ratio(metrics["speed_heading"], intact.metrics["speed_heading"])
         metrics["intact_speed_heading"] = intact.metrics["speed_heading"]
     return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(traj))

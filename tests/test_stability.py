@@ -24,6 +24,7 @@ from beamloco.envs.beam import GRAVITY
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
+from beamloco.rl import BANG_BANG_TRUNCATES, NO_CLEAN_SETTINGS, training_settings
 
 MODE_NAMES = list(MODES)
 PENETRATION_LIMIT = 0.010
@@ -326,12 +327,24 @@ def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
 @pytest.mark.long
 @pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_TRUNCATES - {("SandSwim", 0), ("SandSwim", 3)}))
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
-    """What the truncation's warning asks for: a lower timestep (half the mode's, so that / 16 resolves the
-    whipping) and a contact time constant of at most 2 ms (Crawl's 4 ms lets the violent landings sink 20-41 mm)."""
-    dt = 0.5 * MODES[name].timestep
-    tc = min(MODES[name].contact_timeconst, 0.002)
-    env = BeamEnv(name, timestep=dt, frame_skip=_frame_skip(name, dt), contact_timeconst=tc)
+    """What the truncation's warning asks for, and what training runs under (``beamloco.rl.training_settings``): a
+    lower timestep (half the mode's, so that / 16 resolves the whipping) and a contact time constant of at most 2 ms
+    (Crawl's 4 ms lets the violent landings sink 20-41 mm)."""
+    settings = training_settings(name)
+    assert settings["timestep"] == 0.5 * MODES[name].timestep and settings["contact_timeconst"] <= 0.002
+    env = BeamEnv(name, **settings)
+    assert env.mode.control_dt == pytest.approx(MODES[name].control_dt)
     play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
+
+
+def test_training_settings_name_every_truncating_mode() -> None:
+    """``beamloco.rl`` knows the same modes as this suite: those that truncate get settings, SandSwim none."""
+    truncating = {name for name, _ in RANDOM_30S_TRUNCATES}
+    assert truncating - set(NO_CLEAN_SETTINGS) == set(BANG_BANG_TRUNCATES)
+    assert set(NO_CLEAN_SETTINGS) <= truncating
+    for name in MODE_NAMES:
+        if name not in truncating:
+            assert training_settings(name) == {}, name
 
 
 def test_fast_motion_refines_the_step_and_calms_back() -> None:

@@ -1,0 +1,180 @@
+"""Learning on beamloco: the settings training runs under, constant-gait policies, and one measurement for every gait.
+
+The learners themselves (Stable-Baselines3's PPO / SAC in ``scripts/train.py``, CMA-ES in ``scripts/optimize_gait.py``)
+are an optional extra (``pip install -e .[rl]``); this module needs neither, so the settings and the measurement are
+tested with the core install.
+
+**Training settings.**  Exploration starts with bang-bang actions (Gaussian noise of unit width, clipped to +-1).  At
+the defaults, 30 s of them end some modes' episodes with the "motion too fast for the timestep" truncation
+(:data:`BANG_BANG_TRUNCATES`; ``python scripts/stress_random.py`` measures every mode, ``pytest --long -k
+random_max_actions_30s`` asserts it).  A learner fed those episodes learns from cut-off, zero-reward tails, so
+:func:`training_settings` gives, per mode, overrides under which 30 s of bang-bang run clean: half the mode's timestep
+(the same control period) and a contact time constant of at most 2 ms (``test_random_max_actions_30s_resolved``
+runs exactly these).  SandSwim has none (:data:`NO_CLEAN_SETTINGS`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+import numpy as np
+
+from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.modes import MODES, make_spec
+from beamloco.envs.runner import Policy, RunResult, run_policy
+
+BANG_BANG_TRUNCATES: dict[str, str] = {
+    "Crawl": "2 ms / 16 cannot follow |qvel| ~ 215 rad/s (both seeds, after 5-22 s)",
+    "Hop": "|qvel| > 400 rad/s after 24 s (seed 0; E = 5e7 Pa)",
+    "TurnOverLeft": "|qvel| > 400 rad/s after 11 s (seed 0; E = 5e7 Pa)",
+    "TurnOverRight": "|qvel| > 400 rad/s after 11 s (seed 0; the same actions as TurnOverLeft)",
+}
+"""Modes whose 30 s of bang-bang at the defaults end with the "motion too fast" truncation, and how."""
+
+NO_CLEAN_SETTINGS: dict[str, str] = {
+    "SandSwim": "bang-bang outruns timestep / 16 within 0.1 s at the default 4 ms; at 2 ms the hurled grains "
+    "penetrate each other up to 50 mm and 3 s take ~7 min (tests/test_stability.py RANDOM_3S_TRUNCATES)",
+}
+"""Modes for which no setting is known under which bang-bang runs clean, with the measurement that says so."""
+
+MAX_CONTACT_TIMECONST = 0.002
+"""s: the stiffest contact the halved steps resolve (2 dt at 1 ms); Crawl's 4 ms let violent landings sink 20-41 mm."""
+
+
+def training_settings(mode: str) -> dict[str, Any]:
+    """Overrides of ``mode`` under which 30 s of bang-bang actions run clean (empty where the defaults do).
+
+    Raises ``ValueError`` for an unknown mode and for one in :data:`NO_CLEAN_SETTINGS`."""
+    if mode not in MODES:
+        raise ValueError(f"mode={mode!r} is not a beamloco mode; known: {', '.join(MODES)}")
+    if mode in NO_CLEAN_SETTINGS:
+        raise ValueError(f"mode={mode!r}: no settings known under which bang-bang actions run clean: "
+                         f"{NO_CLEAN_SETTINGS[mode]}")
+    if mode not in BANG_BANG_TRUNCATES:
+        return {}
+    spec = MODES[mode]
+    dt = 0.5 * spec.timestep
+    return {
+        "timestep": dt,
+        "frame_skip": max(1, int(round(spec.control_dt / dt))),  # the same control period
+        "contact_timeconst": min(spec.contact_timeconst, MAX_CONTACT_TIMECONST),
+    }
+
+
+def constant_action(action: Any) -> Callable[[BeamEnv], Policy]:
+    """Policy factory for :func:`~beamloco.envs.runner.run_policy`: the same action every step (in
+    ``action_mode="gait"``: one gait, amplitude / rate / bias; the zero action is the paper gait)."""
+    a = np.asarray(action, dtype=np.float32)
+
+    def factory(env: BeamEnv) -> Policy:
+        if a.shape != env.action_space.shape:
+            raise ValueError(f"action has shape {a.shape}, expected {env.action_space.shape}")
+        return lambda observation: a
+
+    return factory
+
+
+GAIT_FIELDS = ("amplitude", "rate", "bias")
+"""The gait action's entries (``BeamEnv`` ``action_mode="gait"``)."""
+
+
+def describe_gait(action: Any, period: float) -> dict[str, float]:
+    """What a constant gait action means physically: amplitude scale (x the paper's), period (s), steering bias
+    (fraction of the strain limit on the first DOF)."""
+    amp, rate, bias = (float(v) for v in np.clip(np.asarray(action, dtype=float), -1.0, 1.0))
+    return {"amplitude_scale": 1.0 + amp, "gait_period": period / 2.0**rate, "bias": 0.5 * bias}
+
+
+def gait_peak_strain(mode: str, action: Any, **overrides: Any) -> float:
+    """Peak actuator command of the constant gait ``action`` over one of its cycles, as a fraction of the material's
+    limit (``ctrl_limit``, where the env clips): 1 means the gait bends some joint to the strain limit."""
+    from beamloco.envs.gait import gait_targets
+
+    env = BeamEnv(mode, action_mode="gait", **overrides)
+    spec, amp = env.mode, float(np.clip(np.asarray(action, dtype=float)[0], -1.0, 1.0))
+    peak = 0.0
+    for t_bar in np.linspace(spec.ramp_cycles, spec.ramp_cycles + 1.0, 65):  # after the ramp
+        ctrl = gait_targets(spec, env.layout.joint_s_bar, float(t_bar), scale=1.0 + amp)
+        peak = max(peak, float(np.max(np.abs(ctrl[: env.ctrl_limit.size]) / env.ctrl_limit)))
+    env.close()
+    return peak
+
+
+SCORE_METRICS = ("efficiency", "speed", "speed_heading", "heading_change", "steady_turn_rate", "max_height", "climb")
+"""Metrics of :func:`evaluate` kept in the learning scripts' records."""
+
+
+def evaluate(
+    mode: str,
+    policy: Callable[[BeamEnv], Policy] | None = None,
+    *,
+    action_mode: str = "curvature",
+    seed: int = 0,
+    cycles: float | None = None,
+    **overrides: Any,
+) -> dict[str, Any]:
+    """Measure ``policy`` (default: the paper gait) on ``mode`` over the paper run's length (``episode_cycles``) by
+    :func:`~beamloco.envs.runner.run_policy`: the same metrics, the same settling, the same episode for every gait.
+    Also ``eta_forward``: the efficiency signed, + in the rewarded direction (``efficiency`` counts |displacement|, so
+    a beam going backwards scores too); the episode's return (``reward``: the summed env reward, what a learner
+    maximises), the real-time factor and any physics warning."""
+    return _record(run_policy(mode, policy, action_mode=action_mode, seed=seed, cycles=cycles, **overrides))
+
+
+def _record(result: RunResult) -> dict[str, Any]:
+    m, spec = result.metrics, result.spec
+    out: dict[str, Any] = {k: float(m[k]) for k in SCORE_METRICS if k in m}
+    out.update(
+        eta_forward=math.copysign(1.0, spec.forward_reward_weight) * float(m["speed"]) * spec.period / spec.length,
+        reward=float(m["reward"]),
+        cycles=float(m["cycles"]),
+        sim_seconds=float(result.sim_seconds),
+        real_time_factor=float(result.real_time_factor),
+        warnings=list(result.warnings),
+    )
+    return out
+
+
+def episode_steps(mode: str) -> int:
+    """Control steps of the paper run's length (``max_episode_steps`` of the registered id)."""
+    spec = MODES[mode]
+    return int(math.ceil(spec.episode_seconds / spec.control_dt))
+
+
+def make_env(mode: str, action_mode: str = "curvature", **overrides: Any) -> Callable[[], Any]:
+    """A picklable thunk that makes the registered ``beamloco/<mode>-v0`` (its time limit: the paper run's length)
+    with ``overrides``: the env factory of a vector env (Stable-Baselines3's ``SubprocVecEnv`` workers import
+    beamloco, which registers the ids)."""
+    env_id = MODES[mode].env_id
+
+    def thunk() -> Any:
+        import gymnasium
+
+        import beamloco  # noqa: F401  (registers the ids in a fresh worker)
+
+        return gymnasium.make(env_id, action_mode=action_mode, **overrides)
+
+    return thunk
+
+
+def film(
+    mode: str,
+    policy: Callable[[BeamEnv], Policy] | None,
+    path: Any,
+    *,
+    action_mode: str = "curvature",
+    seed: int = 0,
+    cycles: float | None = None,
+    **overrides: Any,
+) -> dict[str, Any]:
+    """Film ``policy`` on ``mode`` to the MP4 ``path`` through the reproduce run's video code
+    (:class:`~beamloco.envs.render.VideoRecorder`); returns :func:`evaluate`'s record of the filmed run plus the
+    video's frame count."""
+    from beamloco.envs.render import VideoRecorder
+
+    recorder = VideoRecorder(path, make_spec(mode, **overrides))
+    result = run_policy(mode, policy, action_mode=action_mode, seed=seed, cycles=cycles, on_frame=recorder,
+                        **overrides)
+    recorder.close()
+    return {**_record(result), "video": str(path), "video_frames": recorder.n_frames}

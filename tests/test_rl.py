@@ -1,0 +1,142 @@
+"""Learning on beamloco: training settings, the shared measurement of every gait, and the learning scripts on a tiny
+setting (scripts/train.py with PPO and SAC, scripts/optimize_gait.py with CMA-ES) so that they cannot rot."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+from beamloco import rl
+from beamloco.envs.modes import MODES
+from beamloco.envs.runner import run_paper_gait
+
+SCRIPTS = pathlib.Path(__file__).resolve().parents[1] / "scripts"
+
+
+def _script(name: str):
+    """Import scripts/<name>.py as a module (they are not part of the package)."""
+    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # worker processes unpickle its functions by this name
+    spec.loader.exec_module(module)
+    return module
+
+
+# ------------------------------------------------------------------------------------------------ settings
+def test_training_settings_halve_the_step_and_keep_the_control_period() -> None:
+    s = rl.training_settings("Crawl")
+    assert s["timestep"] == pytest.approx(0.5 * MODES["Crawl"].timestep)
+    assert s["frame_skip"] * s["timestep"] == pytest.approx(MODES["Crawl"].control_dt)
+    assert s["contact_timeconst"] <= rl.MAX_CONTACT_TIMECONST
+    assert rl.training_settings("Slither") == {}  # 30 s of bang-bang run clean at its defaults
+
+
+@pytest.mark.parametrize("mode, word", [("SandSwim", "'SandSwim': no settings known"), ("Nope", "'Nope'")])
+def test_training_settings_refuse_named(mode: str, word: str) -> None:
+    with pytest.raises(ValueError, match=word):
+        rl.training_settings(mode)
+
+
+# ----------------------------------------------------------------------------------------------- measurement
+def test_evaluate_is_the_paper_gait_measurement() -> None:
+    """The same loop as the reproduce run: the paper gait's record equals run_paper_gait's metrics."""
+    rec = rl.evaluate("Crawl", cycles=2)
+    ref = run_paper_gait("Crawl", cycles=2).metrics
+    assert rec["efficiency"] == ref["efficiency"] and rec["speed"] == ref["speed"]
+    assert rec["efficiency"] > 0.1 and not rec["warnings"]
+    # the return is the env reward summed: forward speed (m/s) per step, less the small control cost
+    assert rec["reward"] == pytest.approx(ref["total_displacement"] / MODES["Crawl"].control_dt, rel=0.05)
+    assert rl.episode_steps("Crawl") == round(MODES["Crawl"].episode_seconds / MODES["Crawl"].control_dt)
+
+
+def test_zero_gait_action_is_the_paper_gait() -> None:
+    """In action_mode="gait" the zero action plays the paper pattern (evaluated at the step's start instead of its
+    middle: within 2 %)."""
+    paper = rl.evaluate("Crawl", cycles=3)
+    zero = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=3)
+    assert zero["efficiency"] == pytest.approx(paper["efficiency"], rel=0.02)
+    bigger = rl.evaluate("Crawl", rl.constant_action([0.5, 0.0, 0.0]), action_mode="gait", cycles=3)
+    assert bigger["efficiency"] > 1.3 * zero["efficiency"]  # 1.5 x the strain: it crawls farther per cycle
+
+
+def test_constant_action_shape_is_checked() -> None:
+    with pytest.raises(ValueError, match=r"shape \(2,\), expected \(3,\)"):
+        rl.evaluate("Crawl", rl.constant_action([0.0, 0.0]), action_mode="gait", cycles=1)
+
+
+def test_gait_peak_strain_and_description() -> None:
+    paper = rl.gait_peak_strain("Crawl", [0.0, 0.0, 0.0])
+    assert 0.0 < paper < 0.5
+    assert rl.gait_peak_strain("Crawl", [1.0, 0.0, 0.0]) == pytest.approx(2.0 * paper, rel=1e-9)
+    assert rl.gait_peak_strain("Slither", [1.0, 0.0, 0.0]) <= 1.0 + 1e-12  # clipped at the material's limit
+    d = rl.describe_gait([0.5, 1.0, -0.4], period=2.0)
+    assert d == {"amplitude_scale": 1.5, "gait_period": 1.0, "bias": -0.2}
+
+
+# --------------------------------------------------------------------------------------- scripts, tiny runs
+def test_train_ppo_tiny(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("stable_baselines3")
+    train = _script("train")
+    out = tmp_path / "ppo"
+    assert train.main(["Crawl", "--steps", "256", "--envs", "2", "--eval-every", "128", "--eval-cycles", "2",
+                       "--video-cycles", "0.25", "--out", str(out)]) == 0
+    rec = json.loads((out / "record.json").read_text())
+    assert rec["env_steps"] >= 256 and rec["settings"] == rl.training_settings("Crawl")
+    assert [r["env_steps"] for r in rec["history"]] == [128, 256]
+    assert rec["paper_gait"]["efficiency"] > 0.1  # measured, not a placeholder
+    assert np.isfinite(rec["final"]["efficiency"]) and rec["train_real_time_factor"] > 0
+    assert rec["video"]["video_frames"] > 0 and (out / "policy.mp4").stat().st_size > 0
+    assert (out / "learning_curve.png").stat().st_size > 0
+    assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["step_128.zip", "step_256.zip"]
+    # the saved policy reloads and acts on the env's observation
+    from stable_baselines3 import PPO
+
+    model = PPO.load(out / "policy.zip", device="cpu")
+    assert model.predict(np.zeros(model.observation_space.shape), deterministic=True)[0].shape == (19,)
+
+
+def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("stable_baselines3")
+    train = _script("train")
+    out = tmp_path / "sac"
+    assert train.main(["Slither", "--algo", "sac", "--action-mode", "gait", "--steps", "120", "--envs", "1",
+                       "--eval-every", "120", "--eval-cycles", "1", "--no-video", "--out", str(out)]) == 0
+    rec = json.loads((out / "record.json").read_text())
+    assert rec["algo"] == "sac" and rec["action_mode"] == "gait" and rec["env_steps"] >= 120
+
+
+def test_train_refuses_a_mode_without_clean_settings(capsys: pytest.CaptureFixture) -> None:
+    pytest.importorskip("stable_baselines3")
+    train = _script("train")
+    with pytest.raises(SystemExit, match="'SandSwim': no settings known"):
+        train.main(["SandSwim", "--steps", "10"])
+
+
+def test_optimize_gait_tiny(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("cma")
+    opt = _script("optimize_gait")
+    out = tmp_path / "cma"
+    assert opt.main(["Crawl", "--generations", "2", "--popsize", "4", "--cycles", "2", "--workers", "2",
+                     "--objective", "eta_forward", "--no-video", "--out", str(out)]) == 0
+    rec = json.loads((out / "record.json").read_text())
+    assert rec["evaluations"] == 8 and len(rec["history"]) == 2
+    best = rec["best"]
+    assert best["objective"] == max(g["best_objective"] for g in rec["history"])
+    # the record is what the gait does: measured again, the same number (deterministic physics)
+    again = rl.evaluate("Crawl", rl.constant_action(best["action"]), action_mode="gait", cycles=2,
+                        **rl.training_settings("Crawl"))
+    assert again["eta_forward"] == best["eta_forward"] == best["objective"]
+
+
+def test_optimize_gait_fix_is_validated() -> None:
+    pytest.importorskip("cma")
+    opt = _script("optimize_gait")
+    with pytest.raises(SystemExit, match="'speed' is not one of amplitude, rate, bias"):
+        opt.main(["Crawl", "--fix", "speed=0"])
+    with pytest.raises(SystemExit, match="outside"):
+        opt.main(["Crawl", "--fix", "amplitude=2"])
