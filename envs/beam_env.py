@@ -74,9 +74,11 @@ class BeamEnv(gymnasium.Env):
 
     **Observation** (float64): joint curvatures / strains normalised by the action limit, every actuated joint (a
     sled's second beam included; n_dofs * (N-1) for one beam); their rates times the period over the same limit;
-    centre-of-mass velocity in the heading frame
-    (forward, lateral, vertical; m/s); yaw rate (rad/s); centre-of-mass height (m); the gravity direction in the
-    tail segment's frame (3); the gait phase as (sin, cos) of 2 pi t / P (2).
+    centre-of-mass velocity in the heading frame (forward, lateral, vertical; m/s); yaw rate (rad/s);
+    centre-of-mass height (m); the world's up axis (+z, against gravity) in the tail segment's frame (3); the gait
+    phase as (sin, cos) of 2 pi t / P (2).  (``beamloco.dm`` names these blocks.)  The positions, orientations and
+    the centre-of-mass velocity are MuJoCo's kinematics of the last physics step's start (``mj_step`` integrates
+    after computing them), one timestep behind the joint angles and rates; the reward's positions lag alike.
 
     **Reward** = ``reward_forward + reward_ctrl`` (both in ``info``):
     ``reward_forward = forward_reward_weight * (x_com(t+dt) - x_com(t)) / dt`` (m/s along the beam's initial axis,
@@ -282,29 +284,43 @@ class BeamEnv(gymnasium.Env):
 
     def step(self, action):
         # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each,
-        # MjData is read through views cached at construction, and the action is clipped into a buffer.
+        # MjData is read through views cached at construction, and the action is clipped into a buffer.  Three
+        # phases, which beamloco.dm's task and physics call one by one (the same dynamics under dm_control).
+        reward_ctrl, x_before = self._begin_step(action)
+        r = self._advance(self.mode.frame_skip)
+        return self._end_step(reward_ctrl, x_before, r)
+
+    def _begin_step(self, action: Any) -> tuple[float, float]:
+        """Before the physics: the action checked and written to ``ctrl``, the Poisson edge heights, the medium's
+        between-step forces.  Returns the control reward and the centre of mass's x (m) before the step."""
         a = self._checked_action(action)
         self._write_ctrl(a)
-        m, d, spec = self.model, self.data, self.mode
-        com = self._v_com
-        x_before = float(com[0])
+        x_before = float(self._v_com[0])
         if self._edges:
             self._update_contact_geometry()
         if self._medium is not None:
             self._medium.before_step(self)
-        r = self._substeps
+        return -self.mode.ctrl_cost_weight * float(a @ a), x_before
+
+    def _advance(self, nstep: int) -> int:
+        """``nstep`` physics steps of the mode's timestep, each as ``r`` steps of ``timestep / r`` under fast motion
+        (``r`` chosen after the previous env step); returns ``r``."""
+        m, d, r = self.model, self.data, self._substeps
         if r == 1:
-            mujoco.mj_step(m, d, nstep=spec.frame_skip)
+            mujoco.mj_step(m, d, nstep=nstep)
         else:  # fast motion: the same control period in r times finer physics steps
             m.opt.timestep = self._dt / r
             try:
-                mujoco.mj_step(m, d, nstep=spec.frame_skip * r)
+                mujoco.mj_step(m, d, nstep=nstep * r)
             finally:
                 m.opt.timestep = self._dt
-        x_com = float(com[0])
+        return r
 
+    def _end_step(self, reward_ctrl: float, x_before: float, r: int):
+        """After the physics (refined ``r`` times): reward, physics checks (and the next step's refinement),
+        observation and info -- the Gymnasium step's return value."""
+        x_com = float(self._v_com[0])
         reward_forward = self._forward_weight * (x_com - x_before)
-        reward_ctrl = -spec.ctrl_cost_weight * float(a @ a)
         qvel = self._v_qvel_beam
         warnings = self._physics_check(float(qvel @ qvel), r)
         info = self._info(x_com)

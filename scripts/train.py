@@ -46,6 +46,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--eval-cycles", type=float, default=None, help="periods per evaluation (default: the episode)")
     ap.add_argument("--set", nargs="*", metavar="FIELD=VALUE", help="ModeSpec / pattern overrides (after the "
                     "training settings)")
+    ap.add_argument("--log-std-init", type=float, default=-1.0,
+                    help="PPO: log of the initial action noise (-1: std 0.37 of the +-1 range; SB3's 0 is bang-bang)")
+    ap.add_argument("--no-normalize", dest="normalize", action="store_false",
+                    help="no running normalisation of observations and rewards (VecNormalize)")
     ap.add_argument("--allow-unclean", action="store_true", help="train a mode with no clean bang-bang settings")
     ap.add_argument("--no-video", action="store_true")
     ap.add_argument("--video-cycles", type=float, default=None, help="periods filmed (default: as evaluated)")
@@ -78,7 +82,8 @@ def build_model(args: argparse.Namespace, vec_env: Any) -> Any:
         n_steps = max(8, min(1024, args.steps // args.envs))  # rollout per worker (2048 samples on two workers)
         batch = min(64, n_steps * args.envs)
         return PPO("MlpPolicy", vec_env, n_steps=n_steps, batch_size=batch, gae_lambda=0.95, gamma=0.99,
-                   learning_rate=3e-4, ent_coef=0.0, seed=args.seed, verbose=0, device="cpu")
+                   learning_rate=3e-4, ent_coef=0.0, seed=args.seed, verbose=0, device="cpu",
+                   policy_kwargs={"log_std_init": args.log_std_init})
     return SAC("MlpPolicy", vec_env, learning_starts=min(5000, args.steps // 4), batch_size=256, seed=args.seed,
                verbose=0, device="cpu", train_freq=1, gradient_steps=1)
 
@@ -86,7 +91,7 @@ def build_model(args: argparse.Namespace, vec_env: Any) -> Any:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
     from tqdm import tqdm
 
     from beamloco import rl
@@ -109,12 +114,17 @@ def main(argv: list[str] | None = None) -> int:
 
     fns = [rl.make_env(mode, args.action_mode, **settings) for _ in range(args.envs)]
     vec = VecMonitor(SubprocVecEnv(fns) if args.envs > 1 else DummyVecEnv(fns))
-    model = build_model(args, vec)
+    # running mean / std of observations and returns (the usual for MuJoCo locomotion): the joint rates and the
+    # velocities differ by orders of magnitude; the policy sees normalised observations, so evaluation does too
+    norm = VecNormalize(vec, norm_obs=True, norm_reward=True, gamma=0.99) if args.normalize else None
+    model = build_model(args, norm or vec)
+
+    def factory(env: Any):
+        if norm is None:
+            return lambda obs: model.predict(obs, deterministic=True)[0]
+        return lambda obs: model.predict(norm.normalize_obs(obs), deterministic=True)[0]
 
     def evaluate() -> dict[str, Any]:
-        def factory(env: Any):
-            return lambda obs: model.predict(obs, deterministic=True)[0]
-
         return rl.evaluate(mode, factory, action_mode=args.action_mode, cycles=args.eval_cycles, **settings)
 
     paper = rl.evaluate(mode, cycles=args.eval_cycles, **settings)
@@ -162,20 +172,19 @@ def main(argv: list[str] | None = None) -> int:
     vec.close()
     wall = time.perf_counter() - t_start
     model.save(out / "policy.zip")
+    if norm is not None:
+        norm.save(str(out / "vecnormalize.pkl"))  # the observation statistics the policy was trained with
     steps = int(model.num_timesteps)
     final = history[-1]
     best = max(history, key=lambda r: r["reward"])
     record: dict[str, Any] = {
         "mode": mode, "algo": args.algo, "action_mode": args.action_mode, "seed": args.seed, "envs": args.envs,
-        "settings": settings, "env_steps": steps, "wall_s": wall, "train_wall_s": cb.train_wall,
+        "settings": settings, "normalize": args.normalize, "log_std_init": args.log_std_init, "env_steps": steps, "wall_s": wall, "train_wall_s": cb.train_wall,
         "train_real_time_factor": steps * spec.control_dt / cb.train_wall if cb.train_wall > 0 else None,
         "eval_cycles": args.eval_cycles, "paper_gait": paper, "final": final, "best": best, "history": history,
         "argv": [str(a) for a in (argv if argv is not None else sys.argv[1:])],
     }
     if not args.no_video:
-        def factory(env: Any):
-            return lambda obs: model.predict(obs, deterministic=True)[0]
-
         record["video"] = rl.film(mode, factory, out / "policy.mp4", action_mode=args.action_mode,
                                   cycles=args.video_cycles or args.eval_cycles, **settings)
     (out / "record.json").write_text(json.dumps(record, indent=1, default=str))

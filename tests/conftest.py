@@ -4,6 +4,7 @@
 import importlib.util
 import os
 import pathlib
+import sys
 
 import beamloco  # noqa: F401  first: picks the off-screen GL backend before anything imports mujoco
 import pytest
@@ -18,6 +19,7 @@ def script():
     def load(name: str):
         spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
         module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module  # worker processes unpickle the script's functions by this name
         spec.loader.exec_module(module)
         return module
 

@@ -3,10 +3,8 @@ setting (scripts/train.py with PPO and SAC, scripts/optimize_gait.py with CMA-ES
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import pathlib
-import sys
 
 import numpy as np
 import pytest
@@ -14,17 +12,6 @@ import pytest
 from beamloco import rl
 from beamloco.envs.modes import MODES
 from beamloco.envs.runner import run_paper_gait
-
-SCRIPTS = pathlib.Path(__file__).resolve().parents[1] / "scripts"
-
-
-def _script(name: str):
-    """Import scripts/<name>.py as a module (they are not part of the package)."""
-    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module  # worker processes unpickle its functions by this name
-    spec.loader.exec_module(module)
-    return module
 
 
 # ------------------------------------------------------------------------------------------------ settings
@@ -79,9 +66,9 @@ def test_gait_peak_strain_and_description() -> None:
 
 
 # --------------------------------------------------------------------------------------- scripts, tiny runs
-def test_train_ppo_tiny(tmp_path: pathlib.Path) -> None:
+def test_train_ppo_tiny(tmp_path: pathlib.Path, script) -> None:
     pytest.importorskip("stable_baselines3")
-    train = _script("train")
+    train = script("train")
     out = tmp_path / "ppo"
     assert train.main(["Crawl", "--steps", "256", "--envs", "2", "--eval-every", "128", "--eval-cycles", "2",
                        "--video-cycles", "0.25", "--out", str(out)]) == 0
@@ -100,9 +87,9 @@ def test_train_ppo_tiny(tmp_path: pathlib.Path) -> None:
     assert model.predict(np.zeros(model.observation_space.shape), deterministic=True)[0].shape == (19,)
 
 
-def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path) -> None:
+def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path, script) -> None:
     pytest.importorskip("stable_baselines3")
-    train = _script("train")
+    train = script("train")
     out = tmp_path / "sac"
     assert train.main(["Slither", "--algo", "sac", "--action-mode", "gait", "--steps", "120", "--envs", "1",
                        "--eval-every", "120", "--eval-cycles", "1", "--no-video", "--out", str(out)]) == 0
@@ -110,16 +97,16 @@ def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path) -> None:
     assert rec["algo"] == "sac" and rec["action_mode"] == "gait" and rec["env_steps"] >= 120
 
 
-def test_train_refuses_a_mode_without_clean_settings(capsys: pytest.CaptureFixture) -> None:
+def test_train_refuses_a_mode_without_clean_settings(script) -> None:
     pytest.importorskip("stable_baselines3")
-    train = _script("train")
+    train = script("train")
     with pytest.raises(SystemExit, match="'SandSwim': no settings known"):
         train.main(["SandSwim", "--steps", "10"])
 
 
-def test_optimize_gait_tiny(tmp_path: pathlib.Path) -> None:
+def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     pytest.importorskip("cma")
-    opt = _script("optimize_gait")
+    opt = script("optimize_gait")
     out = tmp_path / "cma"
     assert opt.main(["Crawl", "--generations", "2", "--popsize", "4", "--cycles", "2", "--workers", "2",
                      "--objective", "eta_forward", "--no-video", "--out", str(out)]) == 0
@@ -133,9 +120,9 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path) -> None:
     assert again["eta_forward"] == best["eta_forward"] == best["objective"]
 
 
-def test_optimize_gait_fix_is_validated() -> None:
+def test_optimize_gait_fix_is_validated(script) -> None:
     pytest.importorskip("cma")
-    opt = _script("optimize_gait")
+    opt = script("optimize_gait")
     with pytest.raises(SystemExit, match="'speed' is not one of amplitude, rate, bias"):
         opt.main(["Crawl", "--fix", "speed=0"])
     with pytest.raises(SystemExit, match="outside"):
