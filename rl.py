@@ -21,6 +21,7 @@ from typing import Any, Callable
 import numpy as np
 
 from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import Policy, RunResult, run_policy
 
@@ -116,10 +117,34 @@ def evaluate(
 ) -> dict[str, Any]:
     """Measure ``policy`` (default: the paper gait) on ``mode`` over the paper run's length (``episode_cycles``) by
     :func:`~beamloco.envs.runner.run_policy`: the same metrics, the same settling, the same episode for every gait.
-    Also ``eta_forward``: the efficiency signed, + in the rewarded direction (``efficiency`` counts |displacement|, so
-    a beam going backwards scores too); the episode's return (``reward``: the summed env reward, what a learner
-    maximises), the real-time factor and any physics warning."""
-    return _record(run_policy(mode, policy, action_mode=action_mode, seed=seed, cycles=cycles, **overrides))
+    Also ``eta_forward``: the efficiency signed, + in the rewarded direction (``efficiency`` counts |displacement|,
+    so a beam going backwards scores too); the episode's return (``reward``: the summed env reward, what a learner
+    maximises); the actions' root mean square and the fraction of their entries at the bounds (``action_rms``,
+    ``action_saturated``: |a| >= 0.99, bang-bang; in ``action_mode="gait"`` of the three gait numbers); in gait
+    actions the cycles of the pattern played (``gait_cycles``, at its own rate) and ``eta_per_gait_cycle`` (eta
+    forward per cycle played: a gait played faster moves farther per period, not always per cycle); the real-time
+    factor and any physics warning."""
+    actions: list[np.ndarray] = []
+    envs: list[BeamEnv] = []
+
+    def recorded(env: BeamEnv) -> Policy:
+        act = (policy or paper_gait)(env)
+        envs.append(env)
+
+        def play(observation: np.ndarray) -> np.ndarray:
+            a = act(observation)
+            actions.append(np.clip(np.asarray(a, dtype=float), -1.0, 1.0))
+            return a
+
+        return play
+
+    rec = _record(run_policy(mode, recorded, action_mode=action_mode, seed=seed, cycles=cycles, **overrides))
+    a = np.abs(np.concatenate(actions)) if actions else np.zeros(1)
+    rec.update(action_rms=float(np.sqrt(np.mean(a * a))), action_saturated=float(np.mean(a >= 0.99)))
+    env = envs[0]  # (a damaged beam's intact twin is envs[1])
+    rec["gait_cycles"] = float(env.gait_cycles())
+    rec["eta_per_gait_cycle"] = rec["eta_forward"] * rec["cycles"] / rec["gait_cycles"] if rec["gait_cycles"] else 0.0
+    return rec
 
 
 def _record(result: RunResult) -> dict[str, Any]:
@@ -178,3 +203,29 @@ def film(
                         **overrides)
     recorder.close()
     return {**_record(result), "video": str(path), "video_frames": recorder.n_frames}
+
+
+def trained_policy(folder: Any) -> tuple[Callable[[BeamEnv], Policy], dict[str, Any]]:
+    """The policy ``scripts/train.py`` saved in ``folder`` (``policy.zip``, ``vecnormalize.pkl`` if it normalised,
+    ``record.json``) as a factory for :func:`evaluate` / :func:`film`, deterministic, and its record (mode, action
+    mode, settings).  Needs Stable-Baselines3 (extra ``rl``)."""
+    import json
+    import pathlib
+    import pickle
+
+    from stable_baselines3 import PPO, SAC
+
+    folder = pathlib.Path(folder)
+    record = json.loads((folder / "record.json").read_text())
+    model = {"ppo": PPO, "sac": SAC}[record["algo"]].load(folder / "policy.zip", device="cpu")
+    norm = None
+    if (folder / "vecnormalize.pkl").exists():
+        with open(folder / "vecnormalize.pkl", "rb") as f:
+            norm = pickle.load(f)  # a VecNormalize without its venv: only its observation statistics are used
+
+    def factory(env: BeamEnv) -> Policy:
+        if norm is None:
+            return lambda obs: model.predict(obs, deterministic=True)[0]
+        return lambda obs: model.predict(norm.normalize_obs(obs), deterministic=True)[0]
+
+    return factory, record

@@ -538,6 +538,11 @@ class BeamEnv(gymnasium.Env):
         """Elapsed gait periods."""
         return self.data.time / self.mode.period
 
+    def gait_cycles(self) -> float:
+        """Gait cycles played: in ``action_mode="gait"`` the pattern's phase (periods of the pattern as played, at
+        ``2**rate`` times its frequency), else :meth:`cycles`."""
+        return self._phase if self.action_mode == "gait" else self.cycles()
+
     def measurements(self) -> dict[str, Any]:
         """Named measurements (SI): time (s), com / head / tail (m, xyz), heading (rad), heading_change (rad,
         unwrapped is up to the caller), displacement (m, +x), lateral (m, +y), cycles, efficiency (eta = |displacement|

@@ -93,7 +93,8 @@ def run_policy(
     axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
     the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
     (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius);
-    ``reward`` is the episode's return (the env rewards summed).  ``on_frame(env)`` is called every ``frame_every`` steps (for video).
+    ``reward`` is the episode's return (the env rewards summed).  ``on_frame(env)`` is called every ``frame_every``
+    steps (for video).  The wall time (real-time factor) includes the policy's own time.
     """
     env = BeamEnv(mode, render_mode="rgb_array" if on_frame else None, action_mode=action_mode, **overrides)
     spec = env.mode

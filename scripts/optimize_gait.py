@@ -154,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         "mode": mode, "objective": args.objective, "settings": settings, "fixed": {rl.GAIT_FIELDS[i]: v for i, v in
                                                                                    fixed.items()},
         "popsize": args.popsize, "generations": len(generations), "evaluations": n_eval, "workers": args.workers,
-        "env_steps": int(round(sim / spec.control_dt)), "wall_s": wall,
+        "env_steps": int(round(sim / spec.control_dt)), "wall_s": wall, "period": spec.period,
         "real_time_factor": sim / wall / args.workers if wall > 0 else None,
         "best_gait": {**dict(zip(rl.GAIT_FIELDS, best["action"])), **rl.describe_gait(best["action"], spec.period),
                       "peak_strain": rl.gait_peak_strain(mode, best["action"], **settings)},

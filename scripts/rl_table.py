@@ -12,19 +12,24 @@ import json
 import pathlib
 from typing import Any
 
+from beamloco.envs.modes import MODES
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def _row(mode: str, gait: str, rec: dict[str, Any], cost: str) -> str:
+def _row(mode: str, gait: str, rec: dict[str, Any], cost: str, own: float | None = None) -> str:
     warn = "; ".join(w.split(":")[0] for w in rec.get("warnings", [])) or ""
-    return (f"| {mode} | {gait} | {rec['eta_forward']:+.3f} | {rec['speed']:+.4f} | {rec['reward']:.1f} | {cost} |"
-            f" {warn} |")
+    own = rec.get("eta_per_gait_cycle", rec["eta_forward"]) if own is None else own
+    actions = (f"{rec['action_rms']:.2f}, {100 * rec['action_saturated']:.0f} %" if "action_rms" in rec else "")
+    return (f"| {mode} | {gait} | {rec['eta_forward']:+.3f} | {own:+.3f} | {rec['speed']:+.4f} | {rec['reward']:.1f}"
+            f" | {rec['max_height']:.2f} | {actions} | {cost} | {warn} |")
 
 
 def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
     lines = [
-        "| mode | gait | eta forward (distance per period / L) | speed (m/s) | episode return | cost | warnings |",
-        "|---|---|---:|---:|---:|---|---|",
+        "| mode | gait | eta forward (distance per period / L) | eta per cycle played | speed (m/s) | episode return "
+        "| highest centre of mass (m) | actions: rms, at the bounds | cost | warnings |",
+        "|---|---|---:|---:|---:|---:|---:|---|---|---|",
     ]
     seen_paper: set[tuple[str, str]] = set()
     for name, rec in sorted(records, key=lambda r: (r[1]["mode"], r[0])):
@@ -36,14 +41,18 @@ def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
         if "best_gait" in rec:  # optimize_gait.py
             g = rec["best_gait"]
             fixed = f", fixed {rec['fixed']}" if rec["fixed"] else ""
+            own = rec["best"]["eta_forward"] * g["gait_period"] / rec.get("period", MODES[mode].period)
             gait = (f"CMA-ES ({rec['objective']}{fixed}): amplitude x{g['amplitude_scale']:.2f} (peak strain "
                     f"{g['peak_strain']:.2f} of the limit; paper {rec['paper_peak_strain']:.2f}), period "
                     f"{g['gait_period']:.3g} s, bias {g['bias']:+.3f}")
             cost = (f"{rec['evaluations']} episodes, {rec['env_steps']} env steps, {rec['wall_s']:.0f} s on "
                     f"{rec['workers']} workers")
-            lines.append(_row(mode, gait, rec["best"], cost))
+            lines.append(_row(mode, gait, rec["best"], cost, own))
         else:  # train.py
             algo = f"{rec['algo'].upper()} ({rec['action_mode']} actions), final policy"
+            others = [r["eta_forward"] for r in rec.get("final_other_seeds", [])]
+            if others:
+                algo += f" (other starts: eta forward {min(others):+.3f} to {max(others):+.3f})"
             cost = (f"{rec['env_steps']} env steps, {rec['wall_s']:.0f} s on {rec['envs']} workers, real-time factor "
                     f"{rec['train_real_time_factor']:.1f} while training")
             lines.append(_row(mode, algo, rec["final"], cost))

@@ -51,6 +51,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-normalize", dest="normalize", action="store_false",
                     help="no running normalisation of observations and rewards (VecNormalize)")
     ap.add_argument("--allow-unclean", action="store_true", help="train a mode with no clean bang-bang settings")
+    ap.add_argument("--final-seeds", type=int, default=3, help="evaluate the final policy on seeds 1..n too")
     ap.add_argument("--no-video", action="store_true")
     ap.add_argument("--video-cycles", type=float, default=None, help="periods filmed (default: as evaluated)")
     ap.add_argument("--out", default=None, help="output folder (default results/rl/<Mode>-<algo>)")
@@ -161,10 +162,10 @@ def main(argv: list[str] | None = None) -> int:
             self.t0 = time.perf_counter()
 
         def _on_training_end(self) -> None:
-            if not history or history[-1]["env_steps"] != self.num_timesteps:
-                self.record(self.num_timesteps)  # the final policy, evaluated
-            else:
-                self.train_wall += time.perf_counter() - self.t0
+            # the final policy, evaluated: an evaluation at this step count ran before the rollout's last update
+            if history and history[-1]["env_steps"] == self.num_timesteps:
+                history.pop()
+            self.record(self.num_timesteps)
             self.bar.close()
 
     cb = Progress()
@@ -184,6 +185,11 @@ def main(argv: list[str] | None = None) -> int:
         "eval_cycles": args.eval_cycles, "paper_gait": paper, "final": final, "best": best, "history": history,
         "argv": [str(a) for a in (argv if argv is not None else sys.argv[1:])],
     }
+    # the final policy from other starts (the reset noise of seeds 1..n): one evaluation can be a lucky one
+    record["final_other_seeds"] = [
+        rl.evaluate(mode, factory, action_mode=args.action_mode, cycles=args.eval_cycles, seed=s, **settings)
+        for s in range(1, args.final_seeds + 1)
+    ]
     if not args.no_video:
         record["video"] = rl.film(mode, factory, out / "policy.mp4", action_mode=args.action_mode,
                                   cycles=args.video_cycles or args.eval_cycles, **settings)
@@ -203,15 +209,19 @@ def plot_curve(history: list[dict[str, Any]], paper: dict[str, Any], path: pathl
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    x = [r["env_steps"] for r in history]
+    x = [r["env_steps"] / 1e3 for r in history]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
     for ax, key, label in ((axes[0], "eta_forward", "eta forward (distance per period / L)"),
-                           (axes[1], "reward", "evaluation return")):
-        ax.plot(x, [r[key] for r in history], "o-", label="policy (deterministic)")
+                           (axes[1], "reward", "episode return")):
+        ax.plot(x, [r[key] for r in history], "o-", label="policy (deterministic evaluation)")
         ax.axhline(paper[key], color="k", ls="--", label="paper gait")
-        ax.set_xlabel("environment steps")
+        ax.set_xlabel("environment steps (thousands)")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+    train = [(xi, r["train_episode_return"]) for xi, r in zip(x, history) if r["train_episode_return"] is not None]
+    if train:
+        axes[1].plot(*zip(*train), "s:", color="tab:orange", label="training episodes (stochastic, last 100)")
+        axes[1].legend(fontsize=8)
     axes[0].legend(fontsize=8)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()

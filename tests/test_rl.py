@@ -51,6 +51,17 @@ def test_zero_gait_action_is_the_paper_gait() -> None:
     assert bigger["efficiency"] > 1.3 * zero["efficiency"]  # 1.5 x the strain: it crawls farther per cycle
 
 
+def test_crawl_per_cycle_does_not_depend_on_the_rate() -> None:
+    """Friction-driven crawling is quasi-static: played at twice the frequency it goes twice as far per period and as
+    far per cycle played (``eta_per_gait_cycle``), within 5 % (the beam's inertia)."""
+    paper = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=4)
+    fast = rl.evaluate("Crawl", rl.constant_action([0.0, 1.0, 0.0]), action_mode="gait", cycles=4)
+    assert fast["gait_cycles"] == pytest.approx(2 * paper["gait_cycles"]) == pytest.approx(8.0)
+    assert fast["eta_forward"] == pytest.approx(2 * paper["eta_forward"], rel=0.05)
+    assert fast["eta_per_gait_cycle"] == pytest.approx(paper["eta_per_gait_cycle"], rel=0.05)
+    assert paper["eta_per_gait_cycle"] == pytest.approx(paper["eta_forward"], rel=1e-9)
+
+
 def test_constant_action_shape_is_checked() -> None:
     with pytest.raises(ValueError, match=r"shape \(2,\), expected \(3,\)"):
         rl.evaluate("Crawl", rl.constant_action([0.0, 0.0]), action_mode="gait", cycles=1)
@@ -71,7 +82,7 @@ def test_train_ppo_tiny(tmp_path: pathlib.Path, script) -> None:
     train = script("train")
     out = tmp_path / "ppo"
     assert train.main(["Crawl", "--steps", "256", "--envs", "2", "--eval-every", "128", "--eval-cycles", "2",
-                       "--video-cycles", "0.25", "--out", str(out)]) == 0
+                       "--video-cycles", "0.25", "--final-seeds", "1", "--out", str(out)]) == 0
     rec = json.loads((out / "record.json").read_text())
     assert rec["env_steps"] >= 256 and rec["settings"] == rl.training_settings("Crawl")
     assert [r["env_steps"] for r in rec["history"]] == [128, 256]
@@ -85,6 +96,11 @@ def test_train_ppo_tiny(tmp_path: pathlib.Path, script) -> None:
 
     model = PPO.load(out / "policy.zip", device="cpu")
     assert model.predict(np.zeros(model.observation_space.shape), deterministic=True)[0].shape == (19,)
+    # measured again from the saved policy and its observation statistics: the record's own numbers
+    assert script("evaluate_policy").main([str(out), "--seeds", "0", "1", "--update"]) == 0
+    again = json.loads((out / "record.json").read_text())
+    assert again["final"]["eta_forward"] == rec["final"]["eta_forward"]
+    assert again["final_other_seeds"][0]["eta_forward"] == rec["final_other_seeds"][0]["eta_forward"]
 
 
 def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path, script) -> None:
@@ -92,7 +108,8 @@ def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path, script) -> None:
     train = script("train")
     out = tmp_path / "sac"
     assert train.main(["Slither", "--algo", "sac", "--action-mode", "gait", "--steps", "120", "--envs", "1",
-                       "--eval-every", "120", "--eval-cycles", "1", "--no-video", "--out", str(out)]) == 0
+                       "--eval-every", "120", "--eval-cycles", "1", "--final-seeds", "0", "--no-video",
+                       "--out", str(out)]) == 0
     rec = json.loads((out / "record.json").read_text())
     assert rec["algo"] == "sac" and rec["action_mode"] == "gait" and rec["env_steps"] >= 120
 
@@ -118,6 +135,12 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     again = rl.evaluate("Crawl", rl.constant_action(best["action"]), action_mode="gait", cycles=2,
                         **rl.training_settings("Crawl"))
     assert again["eta_forward"] == best["eta_forward"] == best["objective"]
+    # the comparison table: the paper gait's row and the CMA-ES gait's, from the record
+    assert script("rl_table").main(["--dir", str(tmp_path)]) == 0
+    rows = (tmp_path / "REPORT.md").read_text().splitlines()
+    paper_row = next(r for r in rows if "| paper gait" in r)
+    cma_row = next(r for r in rows if "| CMA-ES (eta_forward)" in r)
+    assert f"{rec['paper_gait']['eta_forward']:+.3f}" in paper_row and f"{best['eta_forward']:+.3f}" in cma_row
 
 
 def test_optimize_gait_fix_is_validated(script) -> None:
