@@ -20,7 +20,7 @@ reproduce: $(STAMP)
 	$(BIN)/beamloco reproduce
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto   # pytest-xdist: one worker per core
 
 # after `make reproduce`: rewrite the README's generated results table and frames (assets/frame_*.png)
 readme: $(STAMP)

@@ -1,10 +1,11 @@
 """Learning on beamloco: the settings training runs under, constant-gait policies, and one measurement for every gait.
 
 The learners themselves (Stable-Baselines3's PPO / SAC in ``scripts/train.py``, CMA-ES in ``scripts/optimize_gait.py``)
-are an optional extra (``pip install -e .[rl]``); this module needs neither, so the settings and the measurement are
-tested with the core install.
+are an optional extra (``pip install -e .[rl]``); this module needs neither (but :func:`trained_policy`, which loads
+a saved Stable-Baselines3 policy), so the settings and the measurement are tested with the core install.
 
-**Training settings.**  Exploration starts with bang-bang actions (Gaussian noise of unit width, clipped to +-1).  At
+**Training settings.**  Exploration starts near bang-bang (Stable-Baselines3's default Gaussian action noise has unit
+width, clipped to +-1; scripts/train.py starts at 0.37).  At
 the defaults, 30 s of them end some modes' episodes with the "motion too fast for the timestep" truncation
 (:data:`BANG_BANG_TRUNCATES`; ``python scripts/stress_random.py`` measures every mode, ``pytest --long -k
 random_max_actions_30s`` asserts it).  A learner fed those episodes learns from cut-off, zero-reward tails, so

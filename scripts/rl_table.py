@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import pathlib
 from typing import Any
 
@@ -19,9 +20,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def _row(mode: str, gait: str, rec: dict[str, Any], cost: str, own: float | None = None) -> str:
     warn = "; ".join(w.split(":")[0] for w in rec.get("warnings", [])) or ""
-    own = rec.get("eta_per_gait_cycle", rec["eta_forward"]) if own is None else own
+    if own is None:  # per cycle played (the records of runs before it was measured: "-" for gait actions)
+        own = rec.get("eta_per_gait_cycle", math.nan if rec.get("gait_actions") else rec["eta_forward"])
     actions = (f"{rec['action_rms']:.2f}, {100 * rec['action_saturated']:.0f} %" if "action_rms" in rec else "")
-    return (f"| {mode} | {gait} | {rec['eta_forward']:+.3f} | {own:+.3f} | {rec['speed']:+.4f} | {rec['reward']:.1f}"
+    own_text = "-" if math.isnan(own) else f"{own:+.3f}"
+    return (f"| {mode} | {gait} | {rec['eta_forward']:+.3f} | {own_text} | {rec['speed']:+.4f} | {rec['reward']:.1f}"
             f" | {rec['max_height']:.2f} | {actions} | {cost} | {warn} |")
 
 
@@ -56,9 +59,10 @@ def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
             cost = (f"{rec['env_steps']} env steps, {rec['wall_s']:.0f} s on {rec['envs']} workers, real-time factor "
                     f"{rec['train_real_time_factor']:.1f} while training")
             lines.append(_row(mode, algo, rec["final"], cost))
-            best = rec["best"]
+            best = {**rec["best"], "gait_actions": rec["action_mode"] == "gait"}
             if best["env_steps"] != rec["final"]["env_steps"]:
-                lines.append(_row(mode, f"{rec['algo'].upper()}, best checkpoint ({best['env_steps']} steps)", best,
+                lines.append(_row(mode, f"{rec['algo'].upper()} ({rec['action_mode']} actions), best checkpoint "
+                                        f"({best['env_steps']} steps)", best,
                                   "(same run)"))
     return lines
 

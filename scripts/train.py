@@ -75,6 +75,11 @@ def settings_for(args: argparse.Namespace) -> dict[str, Any]:
     return settings
 
 
+HYPERPARAMETERS = ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "learning_rate", "ent_coef",
+                   "learning_starts", "buffer_size", "tau", "train_freq", "gradient_steps")
+"""The learner's settings kept in record.json (those the algorithm has)."""
+
+
 def build_model(args: argparse.Namespace, vec_env: Any) -> Any:
     """PPO / SAC with settings for these short-period, continuous-action tasks (SB3 defaults otherwise)."""
     from stable_baselines3 import PPO, SAC
@@ -182,6 +187,7 @@ def main(argv: list[str] | None = None) -> int:
         "mode": mode, "algo": args.algo, "action_mode": args.action_mode, "seed": args.seed, "envs": args.envs,
         "settings": settings, "normalize": args.normalize, "log_std_init": args.log_std_init, "env_steps": steps, "wall_s": wall, "train_wall_s": cb.train_wall,
         "train_real_time_factor": steps * spec.control_dt / cb.train_wall if cb.train_wall > 0 else None,
+        "hyperparameters": {k: getattr(model, k) for k in HYPERPARAMETERS if hasattr(model, k)},
         "eval_cycles": args.eval_cycles, "paper_gait": paper, "final": final, "best": best, "history": history,
         "argv": [str(a) for a in (argv if argv is not None else sys.argv[1:])],
     }
