@@ -121,7 +121,8 @@ def evaluate(
     Also ``eta_forward``: the efficiency signed, + in the rewarded direction (``efficiency`` counts |displacement|,
     so a beam going backwards scores too); the episode's return (``reward``: the summed env reward, what a learner
     maximises); the actions' root mean square and the fraction of their entries at the bounds (``action_rms``,
-    ``action_saturated``: |a| >= 0.99, bang-bang; in ``action_mode="gait"`` of the three gait numbers); in gait
+    ``action_saturated``: |a| >= 0.99, bang-bang; in ``action_mode="gait"`` of the three gait numbers), each
+    entry's mean and standard deviation over the run (``action_mean``, ``action_std``: lists); in gait
     actions the cycles of the pattern played (``gait_cycles``, at its own rate) and ``eta_per_gait_cycle`` (eta
     forward per cycle played: a gait played faster moves farther per period, not always per cycle); the real-time
     factor and any physics warning."""
@@ -142,6 +143,8 @@ def evaluate(
     rec = _record(run_policy(mode, recorded, action_mode=action_mode, seed=seed, cycles=cycles, **overrides))
     a = np.abs(np.concatenate(actions)) if actions else np.zeros(1)
     rec.update(action_rms=float(np.sqrt(np.mean(a * a))), action_saturated=float(np.mean(a >= 0.99)))
+    played = np.asarray(actions) if actions else np.zeros((1, 1))  # per entry (gait: amplitude, rate, bias)
+    rec.update(action_mean=played.mean(axis=0).tolist(), action_std=played.std(axis=0).tolist())
     env = envs[0]  # (a damaged beam's intact twin is envs[1])
     rec["gait_cycles"] = float(env.gait_cycles())
     rec["eta_per_gait_cycle"] = rec["eta_forward"] * rec["cycles"] / rec["gait_cycles"] if rec["gait_cycles"] else 0.0

@@ -41,6 +41,10 @@ def main(argv: list[str] | None = None) -> int:
               f"{rec['reward']:.1f}, max height {rec['max_height']:.3f} m, actions rms {rec['action_rms']:.2f} "
               f"({100 * rec['action_saturated']:.0f} % at the bounds)" + (f", {rec['warnings']}" if rec["warnings"]
                                                                           else ""))
+        if action_mode == "gait":  # what the policy does with the pattern: mean and spread of each gait number
+            print("  gait actions over the run (mean +- std): " + ", ".join(
+                f"{name} {m:+.2f} +- {sd:.2f}" for name, m, sd in zip(rl.GAIT_FIELDS, rec["action_mean"],
+                                                                       rec["action_std"])))
     if args.video:
         film = rl.film(mode, factory, args.video, action_mode=action_mode, seed=args.seeds[0], cycles=cycles,
                        **settings)

@@ -119,7 +119,11 @@ def main(argv: list[str] | None = None) -> int:
         return [float(v) for v in a]
 
     t0 = time.perf_counter()
-    paper = score(mode, [0.0, 0.0, 0.0], args.objective, args.cycles, settings, args.seed)  # the zero action
+    # the paper gait as the reproduce run plays it (joint targets at each step's middle), the row every gait is
+    # compared with; CMA-ES starts from the zero gait action, the same pattern at each step's start (within 2 %)
+    paper = rl.evaluate(mode, cycles=args.cycles, seed=args.seed, **settings)
+    paper["objective"] = paper.get(args.objective, math.nan)
+    zero = score(mode, [0.0, 0.0, 0.0], args.objective, args.cycles, settings, args.seed)
     # one dimension needs no covariance: CMA-ES wants >= 2, so a lone free field gets a dummy second coordinate
     dim = max(2, len(free))
     es = cma.CMAEvolutionStrategy(np.zeros(dim), args.sigma0, {
@@ -147,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
             if best is None or recs[i]["objective"] > best["objective"]:
                 best = {**recs[i], "action": actions[i]}
             print(f"  generation {gen['generation']:>3d}: best {args.objective} {gen['best_objective']:.4g} at "
-                  f"{np.round(actions[i], 3).tolist()}  (paper gait {paper['objective']:.4g})", flush=True)
+                  f"{np.round(actions[i], 3).tolist()}  (paper gait {paper['objective']:.4g}, zero action "
+                  f"{zero['objective']:.4g})", flush=True)
     assert best is not None
     wall = time.perf_counter() - t0
     record: dict[str, Any] = {
@@ -159,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
         "best_gait": {**dict(zip(rl.GAIT_FIELDS, best["action"])), **rl.describe_gait(best["action"], spec.period),
                       "peak_strain": rl.gait_peak_strain(mode, best["action"], **settings)},
         "paper_peak_strain": rl.gait_peak_strain(mode, [0.0, 0.0, 0.0], **settings),
-        "best": best, "paper_gait": paper, "history": generations, "eval_cycles": args.cycles,
+        "best": best, "paper_gait": paper, "zero_action": zero, "history": generations, "eval_cycles": args.cycles,
         "argv": [str(a) for a in (argv if argv is not None else sys.argv[1:])],
     }
     if not args.no_video:

@@ -185,7 +185,8 @@ def main(argv: list[str] | None = None) -> int:
     best = max(history, key=lambda r: r["reward"])
     record: dict[str, Any] = {
         "mode": mode, "algo": args.algo, "action_mode": args.action_mode, "seed": args.seed, "envs": args.envs,
-        "settings": settings, "normalize": args.normalize, "log_std_init": args.log_std_init, "env_steps": steps, "wall_s": wall, "train_wall_s": cb.train_wall,
+        "settings": settings, "normalize": args.normalize, "log_std_init": args.log_std_init, "env_steps": steps,
+        "wall_s": wall, "train_wall_s": cb.train_wall,
         "train_real_time_factor": steps * spec.control_dt / cb.train_wall if cb.train_wall > 0 else None,
         "hyperparameters": {k: getattr(model, k) for k in HYPERPARAMETERS if hasattr(model, k)},
         "eval_cycles": args.eval_cycles, "paper_gait": paper, "final": final, "best": best, "history": history,

@@ -48,6 +48,7 @@ def test_zero_gait_action_is_the_paper_gait() -> None:
     zero = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=3)
     assert zero["efficiency"] == pytest.approx(paper["efficiency"], rel=0.02)
     bigger = rl.evaluate("Crawl", rl.constant_action([0.5, 0.0, 0.0]), action_mode="gait", cycles=3)
+    assert bigger["action_mean"] == [0.5, 0.0, 0.0] and bigger["action_std"] == [0.0, 0.0, 0.0]
     assert bigger["efficiency"] > 1.3 * zero["efficiency"]  # 1.5 x the strain: it crawls farther per cycle
 
 
