@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from beamloco import rl
-from beamloco.envs.modes import MODES
+from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import run_paper_gait
 
 
@@ -142,6 +142,25 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     paper_row = next(r for r in rows if "| paper gait" in r)
     cma_row = next(r for r in rows if "| CMA-ES (eta_forward)" in r)
     assert f"{rec['paper_gait']['eta_forward']:+.3f}" in paper_row and f"{best['eta_forward']:+.3f}" in cma_row
+    # the same gait at other resolutions: its first rung is the record's own setting, measured again
+    res = script("gait_resolution")
+    assert res.main([str(out), "--cycles", "2"]) == 0
+    rows = json.loads((out / "resolution.json").read_text())
+    assert rows[0]["gait"]["eta_forward"] == best["eta_forward"]
+    assert rows[0]["paper_gait"]["eta_forward"] == rec["paper_gait"]["eta_forward"]
+    assert len(rows) == 5 and (out / "resolution.md").read_text().count("\n| ") == 6  # header + 5 rungs
+
+
+def test_resolution_ladder_keeps_the_control_period(script) -> None:
+    res = script("gait_resolution")
+    settings = rl.training_settings("Crawl")
+    rungs = res.ladder(settings, "Crawl", segments=True)
+    assert [label for label, _ in rungs] == ["as found (N 20, dt 1 ms, contact 2 ms)", "dt 0.5 ms",
+                                             "dt 0.5 ms, contact 1 ms", "N 10", "N 40, dt 0.5 ms"]
+    for _, overrides in rungs:
+        s = make_spec("Crawl", **overrides)  # (valid: the spec refuses a timestep over contact_timeconst / 2)
+        assert s.timestep * s.frame_skip == pytest.approx(MODES["Crawl"].control_dt)
+    assert len(res.ladder(settings, "Crawl", segments=False)) == 3  # a trained policy: timestep rungs only
 
 
 def test_optimize_gait_fix_is_validated(script) -> None:
