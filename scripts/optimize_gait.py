@@ -120,7 +120,8 @@ def main(argv: list[str] | None = None) -> int:
 
     t0 = time.perf_counter()
     # the paper gait as the reproduce run plays it (joint targets at each step's middle), the row every gait is
-    # compared with; CMA-ES starts from the zero gait action, the same pattern at each step's start (within 2 %)
+    # compared with; CMA-ES starts from the zero gait action, the same pattern sampled at each step's start (close for
+    # slow gaits, less so for a quick release: the record keeps both, "paper_gait" and "zero_action")
     paper = rl.evaluate(mode, cycles=args.cycles, seed=args.seed, **settings)
     paper["objective"] = paper.get(args.objective, math.nan)
     zero = score(mode, [0.0, 0.0, 0.0], args.objective, args.cycles, settings, args.seed)
