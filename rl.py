@@ -141,10 +141,10 @@ def evaluate(
         return play
 
     rec = _record(run_policy(mode, recorded, action_mode=action_mode, seed=seed, cycles=cycles, **overrides))
-    a = np.abs(np.concatenate(actions)) if actions else np.zeros(1)
-    rec.update(action_rms=float(np.sqrt(np.mean(a * a))), action_saturated=float(np.mean(a >= 0.99)))
-    played = np.asarray(actions) if actions else np.zeros((1, 1))  # per entry (gait: amplitude, rate, bias)
-    rec.update(action_mean=played.mean(axis=0).tolist(), action_std=played.std(axis=0).tolist())
+    played = np.asarray(actions) if actions else np.zeros((1, 1))  # steps x entries (gait: amplitude, rate, bias)
+    a = np.abs(played)
+    rec.update(action_rms=float(np.sqrt(np.mean(a * a))), action_saturated=float(np.mean(a >= 0.99)),
+               action_mean=played.mean(axis=0).tolist(), action_std=played.std(axis=0).tolist())
     env = envs[0]  # (a damaged beam's intact twin is envs[1])
     rec["gait_cycles"] = float(env.gait_cycles())
     rec["eta_per_gait_cycle"] = rec["eta_forward"] * rec["cycles"] / rec["gait_cycles"] if rec["gait_cycles"] else 0.0

@@ -30,12 +30,12 @@ def ladder(settings: dict[str, Any], mode: str, segments: bool) -> list[tuple[st
     half = {"timestep": dt / 2, "frame_skip": 2 * skip}  # the same control period
     rungs = [
         (f"as found (N {n}, dt {dt * 1e3:g} ms, contact {tc * 1e3:g} ms)", {}),
-        (f"dt {dt * 5e2:g} ms", half),
-        (f"dt {dt * 5e2:g} ms, contact {tc * 5e2:g} ms", {**half, "contact_timeconst": tc / 2}),
+        (f"dt {dt / 2 * 1e3:g} ms", half),
+        (f"dt {dt / 2 * 1e3:g} ms, contact {tc / 2 * 1e3:g} ms", {**half, "contact_timeconst": tc / 2}),
     ]
     if segments:
         rungs.append((f"N {n // 2}", {"n_segments": n // 2}))
-        rungs.append((f"N {2 * n}, dt {dt * 5e2:g} ms", {**half, "n_segments": 2 * n}))
+        rungs.append((f"N {2 * n}, dt {dt / 2 * 1e3:g} ms", {**half, "n_segments": 2 * n}))
     return [(label, {**settings, **extra}) for label, extra in rungs]
 
 

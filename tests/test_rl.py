@@ -145,10 +145,10 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     # the same gait at other resolutions: its first rung is the record's own setting, measured again
     res = script("gait_resolution")
     assert res.main([str(out), "--cycles", "2"]) == 0
-    rows = json.loads((out / "resolution.json").read_text())
-    assert rows[0]["gait"]["eta_forward"] == best["eta_forward"]
-    assert rows[0]["paper_gait"]["eta_forward"] == rec["paper_gait"]["eta_forward"]
-    assert len(rows) == 5 and (out / "resolution.md").read_text().count("\n| ") == 6  # header + 5 rungs
+    measured = json.loads((out / "resolution.json").read_text())
+    assert measured[0]["gait"]["eta_forward"] == best["eta_forward"]
+    assert measured[0]["paper_gait"]["eta_forward"] == rec["paper_gait"]["eta_forward"]
+    assert len(measured) == 5 and (out / "resolution.md").read_text().count("\n| ") == 6  # header + 5 rungs
 
 
 def test_resolution_ladder_keeps_the_control_period(script) -> None:
