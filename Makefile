@@ -1,20 +1,35 @@
 # Two commands from a fresh clone (Python >= 3.11 with venv; Mesa EGL for videos, Debian:
 # `apt-get install python3-venv libegl1 libegl-mesa0 libgl1-mesa-dri`; see README "Quick start"):
-#   make reproduce   set up .venv, then run every mode: results/REPORT.md, results.json, MP4s, contact sheet
-#   make test        set up .venv, then run the test suite (what .ci/run calls)
-#   make rl          add the learning extra (PyTorch CPU build, Stable-Baselines3, CMA-ES) for scripts/train.py,
-#                    scripts/optimize_gait.py and their tests (skipped without it); .ci/run does this first
+#   make reproduce   set up .venv from the lock, then run every mode: results/REPORT.md, results.json, MP4s
+#   make test        set up .venv from the lock, then run the test suite (what .ci/run calls)
+# More:
+#   make rl          add the learning extra from the lock (PyTorch CPU build, Stable-Baselines3, CMA-ES) for
+#                    scripts/train.py, scripts/optimize_gait.py and their tests (skipped without it); .ci/run does this
+#   make lock        re-resolve requirements/lock*.txt to the newest releases, keeping requirements/pins.txt
+#   make test-latest the suite on the newest releases (no lock), in .venv-latest: drift shows before the lock moves
+#   make versions    every mode's headline metrics under the lock and under the newest MuJoCo, side by side
+#                    (docs/mujoco-versions.md)
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-
 RL_STAMP := $(VENV)/.installed-rl
-# a CPU build of PyTorch (a plain `torch` pulls a CUDA build of several GB); on machines without that file on disk:
-#   make rl TORCH="torch --index-url https://download.pytorch.org/whl/cpu"
-TORCH ?= torch==2.13.0
+LATEST := .venv-latest
+LOCKER := .venv-lock
 
-.PHONY: reproduce test readme rl clean
+LOCK    := requirements/lock.txt
+LOCK_RL := requirements/lock-rl.txt
+PINS    := requirements/pins.txt
+# PyTorch's CPU build comes from PyTorch's own index (plain `torch` on PyPI is a CUDA build of several GB).  The
+# index is passed only where it answers: on a closed network the wheel must lie in a pip find-links folder.
+TORCH_INDEX ?= https://download.pytorch.org/whl/cpu
+TORCH_PIN    = $(shell grep '^torch==' $(PINS))
+TORCH_FLAG   = $(shell $(PYTHON) -c "import sys, urllib.request as u; u.urlopen(sys.argv[1], timeout=5)" \
+                 "$(TORCH_INDEX)/torch/" 2>/dev/null && echo --extra-index-url $(TORCH_INDEX))
+COMPILE = $(LOCKER)/bin/pip-compile -q --allow-unsafe --strip-extras --no-emit-index-url --no-emit-find-links \
+          --upgrade -c $(PINS)
+
+.PHONY: reproduce test readme rl lock test-latest latest-install versions clean
 
 reproduce: $(STAMP)
 	$(BIN)/beamloco reproduce
@@ -26,19 +41,40 @@ test: $(STAMP)
 readme: $(STAMP)
 	$(BIN)/python scripts/make_readme_table.py
 
-# (re)install when .venv is missing or pyproject.toml changed
-$(STAMP): pyproject.toml
+# (re)install when .venv is missing or the lock changed: exactly the lock's releases, then beamloco itself
+$(STAMP): pyproject.toml $(LOCK)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test,plot,dm]'
+	$(BIN)/python -m pip install -q -r $(LOCK)
+	$(BIN)/python -m pip install -q --no-deps -e .
+	$(BIN)/python -m beamloco.versions --check $(LOCK)
 	touch $(STAMP)
 
 rl: $(RL_STAMP)
 
-$(RL_STAMP): $(STAMP)
-	$(BIN)/python -m pip install -q $(TORCH)
-	$(BIN)/python -m pip install -q -e '.[rl]'
+$(RL_STAMP): $(STAMP) $(LOCK_RL)
+	$(BIN)/python -m pip install -q --no-deps $(TORCH_FLAG) "$(TORCH_PIN)"
+	$(BIN)/python -m pip install -q -r $(LOCK_RL)
+	$(BIN)/python -m beamloco.versions --check $(LOCK_RL)
 	touch $(RL_STAMP)
 
+lock: $(PINS) pyproject.toml
+	test -x $(LOCKER)/bin/pip-compile || { $(PYTHON) -m venv $(LOCKER) && $(LOCKER)/bin/pip install -q pip-tools==7.7.0; }
+	$(COMPILE) --extra test --extra plot --extra dm -o $(LOCK) pyproject.toml
+	$(COMPILE) $(TORCH_FLAG) -c $(LOCK) --extra test --extra plot --extra dm --extra rl -o $(LOCK_RL) \
+	    pyproject.toml requirements/torch.in
+
+# the newest release of everything (PyTorch: the lock's CPU build), beside the lock's .venv
+test-latest: latest-install
+	$(LATEST)/bin/python -m pytest -q -n auto
+
+versions: $(STAMP) latest-install
+	$(BIN)/python scripts/mujoco_versions.py --lock-python $(BIN)/python --latest-python $(LATEST)/bin/python
+
+latest-install:
+	test -x $(LATEST)/bin/python || $(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install -q --no-deps $(TORCH_FLAG) "$(TORCH_PIN)"
+	$(LATEST)/bin/python -m pip install -q --upgrade --upgrade-strategy eager -e '.[test,plot,dm,rl]' "$(TORCH_PIN)"
+	$(LATEST)/bin/python -m beamloco.versions
+
 clean:
-	rm -rf $(VENV) results
+	rm -rf $(VENV) $(LATEST) $(LOCKER) results

@@ -40,6 +40,7 @@ import mujoco
 import numpy as np
 
 from beamloco.envs.beam_env import BeamEnv
+from beamloco.versions import versions_line, versions_record
 from beamloco.envs.gait import gait_targets, paper_gait
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
 from beamloco.envs.runner import run_paper_gait
@@ -591,6 +592,7 @@ def _machine() -> dict[str, Any]:
         "processor": platform.processor() or platform.machine(),
         "python": platform.python_version(),
         "mujoco": mujoco.__version__,
+        "versions": versions_record(),
         "date": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
 
@@ -612,7 +614,7 @@ def speed_error_markdown(results: dict[str, Any]) -> str:
         "# Speed against error",
         "",
         f"Produced by `scripts/bench_speed_error.py` (`beamloco bench speed-error`) on {results['machine']['date']}, "
-        f"{results['machine']['cpus']} CPUs, MuJoCo {results['machine']['mujoco']}. "
+        f"{results['machine']['cpus']} CPUs; {versions_line(results['machine']['versions'])}. "
         "Real-time factor (RTF) = simulated seconds per wall second of `env.step` (one run each, on a shared machine: "
         "timings carry a few to tens of percent of noise). "
         f"**recommended** = the cheapest setting within {100 * tol:g} % of the finest, without physics warnings; "
@@ -733,12 +735,16 @@ def _clean(obj: Any) -> Any:
 
 
 def write_report(path: Path | str, text: str, data: Any = None, echo: bool = True) -> Path:
-    """A script's Markdown report: written to ``path`` (folders made), ``data`` as JSON beside it (same name,
-    ``.json``) when given, and the text printed unless ``echo`` is False."""
+    """A script's Markdown report: written to ``path`` (folders made) with a last line naming the versions it ran
+    under (:mod:`beamloco.versions`), ``data`` as JSON beside it (same name, ``.json``, with a ``versions`` entry)
+    when given, and the text printed unless ``echo`` is False."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text if text.endswith("\n") else text + "\n")
+    record = versions_record()
+    text = f"{text.rstrip()}\n\nVersions: {versions_line(record)}.\n"
+    path.write_text(text)
     if data is not None:
+        data = {**data, "versions": record} if isinstance(data, dict) else {"versions": record, "data": data}
         path.with_suffix(".json").write_text(json.dumps(data, indent=1, default=str))
     if echo:
         print(text)
@@ -1067,7 +1073,7 @@ def overhead_markdown(res: dict[str, Any]) -> str:
         "# Environment overhead and batched stepping",
         "",
         f"Produced by `scripts/bench_overhead.py` (`beamloco bench overhead`) on {res['machine']['date']}, "
-        f"{res['machine']['cpus']} CPUs, MuJoCo {res['machine']['mujoco']}. Overhead: CPU time of the process "
+        f"{res['machine']['cpus']} CPUs; {versions_line(res['machine']['versions'])}. Overhead: CPU time of the process "
         f"(`time.process_time`), best of {res['repeats']} interleaved repeats. Batch: wall time.",
         "",
         "## env.step against raw mj_step",

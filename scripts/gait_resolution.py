@@ -41,6 +41,7 @@ def ladder(settings: dict[str, Any], mode: str, segments: bool) -> list[tuple[st
 
 def main(argv: list[str] | None = None) -> int:
     from beamloco import rl
+    from beamloco.versions import LEARNING, versions_line, versions_record
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", help="a scripts/optimize_gait.py or scripts/train.py output folder (record.json)")
@@ -75,8 +76,10 @@ def main(argv: list[str] | None = None) -> int:
         warn = "; ".join(w.split(":")[0] for w in p["warnings"] + g["warnings"])
         lines.append(f"| {r['resolution']} | {p['eta_forward']:+.3f} | {p['max_height']:.2f} | {g['eta_forward']:+.3f} "
                      f"| {g['max_height']:.2f} | {warn} |")
+    versions = versions_record(*LEARNING)
+    lines += ["", f"Versions: {versions_line(versions)}."]
     (folder / "resolution.md").write_text("\n".join(lines) + "\n")
-    (folder / "resolution.json").write_text(json.dumps(rows, indent=1, default=str))
+    (folder / "resolution.json").write_text(json.dumps({"versions": versions, "rungs": rows}, indent=1, default=str))
     print(f"-> {folder / 'resolution.md'}")
     return 0
 

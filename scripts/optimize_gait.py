@@ -68,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     from beamloco import rl
     from beamloco.cli import parse_overrides
     from beamloco.envs.modes import MODES, make_spec
+    from beamloco.versions import LEARNING, versions_record
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("mode")
@@ -159,6 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     record: dict[str, Any] = {
         "mode": mode, "objective": args.objective, "settings": settings, "fixed": {rl.GAIT_FIELDS[i]: v for i, v in
                                                                                    fixed.items()},
+        "versions": versions_record(*LEARNING),
         "popsize": args.popsize, "generations": len(generations), "evaluations": n_eval, "workers": args.workers,
         "env_steps": int(round(sim / spec.control_dt)), "wall_s": wall, "period": spec.period,
         "real_time_factor": sim / wall / args.workers if wall > 0 else None,

@@ -14,6 +14,7 @@ import pathlib
 from typing import Any
 
 from beamloco.envs.modes import MODES
+from beamloco.versions import versions_line
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -67,6 +68,14 @@ def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
     return lines
 
 
+def versions_lines(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
+    """The versions each record ran under (records from before versions were kept say so)."""
+    lines = ["Versions of each run:", ""]
+    for name, rec in sorted(records):
+        lines.append(f"- `{name}`: " + (versions_line(rec["versions"]) if "versions" in rec else "not recorded"))
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dir", default=str(ROOT / "results" / "rl"))
@@ -79,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     text = "\n".join(["# Learned gaits against the paper's", "",
                       "Every gait measured by `beamloco.rl.evaluate` (the reproduce run's loop: first "
                       "`settle_cycles` discarded, per cycle = per the mode's period) on the paper run's episode; "
-                      "`python scripts/rl_table.py`.", "", *table(records)])
+                      "`python scripts/rl_table.py`.", "", *table(records), "", *versions_lines(records)])
     out = pathlib.Path(args.out or folder / "REPORT.md")
     out.write_text(text + "\n")
     print(text)

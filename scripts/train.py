@@ -102,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from beamloco import rl
     from beamloco.envs.modes import MODES, make_spec
+    from beamloco.versions import LEARNING, versions_record
 
     mode = args.mode
     if mode not in MODES:
@@ -190,6 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         "train_real_time_factor": steps * spec.control_dt / cb.train_wall if cb.train_wall > 0 else None,
         "hyperparameters": {k: getattr(model, k) for k in HYPERPARAMETERS if hasattr(model, k)},
         "eval_cycles": args.eval_cycles, "paper_gait": paper, "final": final, "best": best, "history": history,
+        "versions": versions_record(*LEARNING),
         "argv": [str(a) for a in (argv if argv is not None else sys.argv[1:])],
     }
     # the final policy from other starts (the reset noise of seeds 1..n): one evaluation can be a lucky one

@@ -26,20 +26,35 @@ def _run(mode, steps, seed=3, **overrides):
 
 
 GOLDEN_MUJOCO = "4.1.0"
-"""The MuJoCo version that printed the golden trajectory (another version may round differently)."""
+"""The MuJoCo version that printed the golden trajectory: the lock's (asserted below, so the test runs to the digit
+under the lock and never skips there)."""
+OTHER_VERSION_ATOL = 1e-4
+"""Agreement (m, quaternion units) of the root pose under another MuJoCo release.  These numerics cap CG at 20
+iterations, where it stops short of convergence on most steps, so the answer depends on the solver's internals:
+MuJoCo 4.2.0's reworked CG leaves 4.1.0's trajectory after 706 physics steps and ends 2e-5 away."""
 
 
-@pytest.mark.skipif(mujoco.__version__ != GOLDEN_MUJOCO, reason=f"golden trajectory recorded with MuJoCo {GOLDEN_MUJOCO}")
+def test_golden_mujoco_is_the_locks() -> None:
+    from beamloco import versions
+
+    assert versions.lock_pins(versions.LOCK)["mujoco"] == GOLDEN_MUJOCO
+
+
 def test_slither_at_alpha_one_is_unchanged_to_every_digit():
     """The golden numbers (100 control steps, seed 3: the root's pose and the observation's sum) pin Slither's
     physics.  They were first printed by the code before differential excitation existed (alpha = 1 adds no DOF and
     no strain, so they did not move), and printed again once, when the edge spheres lowered below their compiled
     bounding box started to collide (``envs/beam.py`` ``configure_options``: the midphase is off for edge contact;
-    before, the root's x moved 0.5 mm less in these 100 steps)."""
+    before, the root's x moved 0.5 mm less in these 100 steps).  Under another MuJoCo release: the root pose within
+    OTHER_VERSION_ATOL (the observation's sum, velocities included, is not compared there)."""
     env, obs = _run("Slither", 100, **SLITHER_NUMERICS)
     golden = [-0.6828341871117489, -0.032897672706659345, 0.02576423846463319, 0.7802366572721483,
               8.380792076008362e-05, -8.914459823053352e-05, 0.6254844072223198]
     assert env.model.nq == 66 and env.model.nu == 19  # free joint + 19 yaw + 20 x (foot slide + foot roll)
+    if mujoco.__version__ != GOLDEN_MUJOCO:
+        np.testing.assert_allclose(env.data.qpos[:7], golden, rtol=0, atol=OTHER_VERSION_ATOL,
+                                   err_msg=f"MuJoCo {mujoco.__version__} against the golden {GOLDEN_MUJOCO}")
+        return
     np.testing.assert_allclose(env.data.qpos[:7], golden, rtol=1e-12, atol=1e-15)
     assert float(obs.sum()) == pytest.approx(0.020673510977641918, rel=1e-10)
 

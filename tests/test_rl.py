@@ -145,7 +145,9 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     # the same gait at other resolutions: its first rung is the record's own setting, measured again
     res = script("gait_resolution")
     assert res.main([str(out), "--cycles", "2"]) == 0
-    measured = json.loads((out / "resolution.json").read_text())
+    resolution = json.loads((out / "resolution.json").read_text())
+    assert resolution["versions"]["stable-baselines3"] == rec["versions"]["stable-baselines3"] != "not installed"
+    measured = resolution["rungs"]
     assert measured[0]["gait"]["eta_forward"] == best["eta_forward"]
     assert measured[0]["paper_gait"]["eta_forward"] == rec["paper_gait"]["eta_forward"]
     assert len(measured) == 5 and (out / "resolution.md").read_text().count("\n| ") == 6  # header + 5 rungs

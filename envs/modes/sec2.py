@@ -94,17 +94,18 @@ add(
         pattern=TravellingWave(amplitude=0.2, n_waves=2.0, plane="yaw"),
         period=4.0,
         ramp_cycles=0.5,
-        # dt = 1 ms, at most 20 CG iterations: the cheapest setting within 5 % (4.4 %) of the finest solved to
-        # convergence (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and nu = +0.3 speeds, ~7x real time
-        # (results/speed_error/speed_error.md) that also runs bang-bang random actions clean.  The constraint solve is
-        # two thirds of a step and CG runs to its cap.  dt = 1.25 ms at 15 iterations reaches ~10x within 5 % (0.1 %
-        # / 4.2 %) and keeps the nine reference cases, but under bang-bang random actions the beam whips to
-        # |qvel| = 358 within 2.8 s, beyond what 1.25 ms / 16 resolves (tests/test_stability.py): not the default.
-        # 10 iterations at 1 ms are 6.5 % off at nu = +0.3; dt = 2 ms (~15x, 3.9 %) misses the reference at nu = 0,
-        # Tmax = 0.2 (0.075 c vs 0.041 c; 1 ms: 0.056 c): the level-edge load split on the roll hinges depends on dt.
+        # dt = 1 ms: within 5 % of the finest ladder rung (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and
+        # nu = +0.3 speeds (beamloco's speed-error ladder, scripts/bench_speed_error.py); dt = 2 ms misses the
+        # reference at nu = 0 (the level-edge load split on the roll hinges depends on dt).
         timestep=0.001,
         frame_skip=20,
-        solver_iterations=20,
+        # Newton, solved to convergence (4-7 iterations a step).  CG capped at 20 iterations ran to its cap on most
+        # steps: its unconverged contact forces depended on the solver's internals, so MuJoCo 4.2.0's reworked CG
+        # gave another trajectory than 4.1.0 (bit-identical for 706 physics steps, then apart), and 3 s of bang-bang
+        # seed 0 then peaked past what timestep / 16 resolves.  Converged, both versions give one trajectory (to
+        # rounding) and the headline metrics are unchanged to 4 digits, for ~1.1-1.3x the cost at N = 20 (1.4-1.6x
+        # at N = 40: SlitherTurn, SlitherDamaged, which inherit it).  docs: "MuJoCo versions".
+        solver="Newton",
         episode_cycles=5.0,
         settle_cycles=1.0,
         checks=slither_checks(),

@@ -301,9 +301,9 @@ class ModeSpec:
     """MuJoCo integrator: ``discrete`` (implicit in joint stiffness and actuator gains), ``implicitfast`` or
     ``Euler``."""
     solver: str = "CG"
-    """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: CG (at most 20 iterations) is
-    faster on Slither's edge contacts, Newton 1.1-1.4x faster than CG at 50 iterations on Crawl, Rise, Hop and the
-    sleds with the same result (README "The model")."""
+    """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: Newton converges in a few
+    iterations where CG runs to its cap (Crawl, Rise, Hop, the sleds, Slither); a CG solve cut off at its cap is
+    faster but its answer depends on the solver's internals, so it may change with the MuJoCo version."""
     solver_iterations: int = 50
     """Maximum constraint-solver iterations per step."""
     solver_tolerance: float = 1e-8

@@ -1,0 +1,80 @@
+"""Golden paper-gait rollouts of every registered id: the record that pins every mode's behaviour to the digit.
+
+``record(name)`` plays the mode's paper gait for :data:`STEPS` control steps (:data:`STEPS_DEM` in the DEM sand bed,
+on the registry tests' 3 cm bed) from ``reset(seed=SEED)`` through ``gymnasium.make`` and returns the observations,
+rewards and the final ``qpos`` / ``qvel``.  ``tests/test_rollouts.py`` replays them after every change: bit for bit
+under the MuJoCo version that recorded them (the lock's), within :data:`tests.test_rollouts.OTHER_VERSION_RTOL`
+elsewhere.
+
+Write the file anew (only when a change of behaviour is intended, and say so in the commit)::
+
+    python tests/rollouts.py            # -> tests/data/rollouts.npz
+"""
+
+from __future__ import annotations
+
+import pathlib
+import sys
+
+import numpy as np
+
+PATH = pathlib.Path(__file__).resolve().parent / "data" / "rollouts.npz"
+STEPS = 40
+"""Control steps of each mode's rollout."""
+STEPS_DEM = 5
+"""Control steps in the DEM sand bed (~0.25x real time on the 3 cm test bed)."""
+SEED = 0
+DEM_OVERRIDES = {"grain_radius": 0.03, "bed_below": 0.07, "bed_width": 0.7}
+"""The registry tests' 3 cm SandSwim bed (``tests/conftest.py`` REGISTRY_TEST_OVERRIDES)."""
+
+
+def overrides(name: str) -> dict:
+    return DEM_OVERRIDES if name == "SandSwim" else {}
+
+
+def record(name: str) -> dict[str, np.ndarray]:
+    import gymnasium
+
+    import beamloco
+    from beamloco.envs.modes import MODES
+
+    spec = MODES[name]
+    env = gymnasium.make(spec.env_id, **overrides(name))
+    policy = beamloco.paper_gait(env)
+    obs, _ = env.reset(seed=SEED)
+    steps = STEPS_DEM if spec.medium == "sand" else STEPS
+    observations, rewards = [obs], []
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(policy(obs))
+        observations.append(obs)
+        rewards.append(reward)
+        assert not (terminated or truncated), f"{name}: the paper gait ended its rollout early"
+    data = env.unwrapped.data
+    out = {
+        "obs": np.asarray(observations, dtype=np.float64),
+        "reward": np.asarray(rewards, dtype=np.float64),
+        "qpos": data.qpos.copy(),
+        "qvel": data.qvel.copy(),
+    }
+    env.close()
+    return out
+
+
+def record_all(names=None) -> dict[str, np.ndarray]:
+    import mujoco
+
+    from beamloco.envs.modes import MODES
+
+    flat: dict[str, np.ndarray] = {"mujoco_version": np.array(mujoco.__version__)}
+    for name in names or MODES:
+        for key, value in record(name).items():
+            flat[f"{name}/{key}"] = value
+        print(f"recorded {name}", flush=True)
+    return flat
+
+
+if __name__ == "__main__":
+    names = sys.argv[1:] or None
+    PATH.parent.mkdir(exist_ok=True)
+    np.savez_compressed(PATH, **record_all(names))
+    print(f"wrote {PATH}")
