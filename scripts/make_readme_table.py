@@ -22,6 +22,7 @@ import imageio.v3 as iio
 
 from beamloco import cli
 from beamloco.envs import render
+from beamloco.versions import versions_line
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 START, END = "<!-- beamloco:results:start -->", "<!-- beamloco:results:end -->"
@@ -39,12 +40,17 @@ def frames_table(doc: dict, frames: list[pathlib.Path]) -> str:
             f"the head (s = L); every mode is on `{doc.get('results_dir', 'results')}/contact_sheet.png`.\n")
 
 
+def _versions(doc: dict) -> str:
+    """The versions the run was made under (results from before they were kept name MuJoCo only)."""
+    return versions_line(doc["versions"]) if "versions" in doc else f"MuJoCo {doc['mujoco']}"
+
+
 def table_block(doc: dict, results_dir: str, frames: list[pathlib.Path]) -> str:
     prefix = results_dir.rstrip("/") + "/"
     return (
         f"{START}\n"
         f"_Generated from `{prefix}results.json` by `scripts/make_readme_table.py` (run `make reproduce`, then "
-        f"`make readme`): `{' '.join(doc['command'])}` on {doc['generated']}, MuJoCo {doc['mujoco']}, "
+        f"`make readme`): `{' '.join(doc['command'])}` on {doc['generated']}, {_versions(doc)}, "
         f"{cli.verdict_summary(doc)}, {doc['wall_seconds']:.0f} s wall time. A mode passes on the paper's "
         "qualitative outcome; the paper's figures are measured beside the paper's value, confirmed or not (with the "
         "reason and the measurement behind it), never a failure. "
