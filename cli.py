@@ -39,7 +39,7 @@ from tqdm import tqdm
 
 import beamloco
 from beamloco import versions as versions_mod
-from beamloco.envs import render
+from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys
 from beamloco.envs.runner import RunResult, run_paper_gait
 
@@ -79,9 +79,9 @@ HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
     ("dofs", "dofs", ""),
     ("contact", "contact", ""),
     ("disabled", "damaged", "s/L"),
-    ("walls_gap", "walls", "m apart"),
-    ("pillar_radius", "pillar radius", "m"),
-    ("pipe_radius", "pipe radius", "m"),
+    ("structure.walls_gap", "walls", "m apart"),
+    ("structure.pillar_radius", "pillar radius", "m"),
+    ("structure.pipe_radius", "pipe radius", "m"),
 )
 
 
@@ -224,7 +224,9 @@ def headline_settings(spec: ModeSpec) -> str:
     """One line of the settings that define a mode, e.g. ``L = 1 m, N = 20, E = 1e+07 Pa, ...``."""
     parts = []
     for field, symbol, unit in HEADLINE_SETTINGS:
-        value = getattr(spec, field, None)
+        value = spec
+        for name in field.split("."):  # a nested config's field: "structure.walls_gap"
+            value = getattr(value, name, None)
         if value is None or value == ():
             continue
         if field == "disabled":
@@ -312,16 +314,16 @@ def run_mode(
     seed: int = 0,
     video: pathlib.Path | None = None,
     keyframes: int = 0,
-    width: int = render.DEFAULT_WIDTH,
-    height: int = render.DEFAULT_HEIGHT,
-    fps: float = render.DEFAULT_FPS,
+    width: int = view.DEFAULT_WIDTH,
+    height: int = view.DEFAULT_HEIGHT,
+    fps: float = view.DEFAULT_FPS,
     playback: float = 1.0,
     bar: tqdm | None = None,
 ) -> ModeRun:
     """Run ``spec``'s paper gait for ``cycles`` periods; film it to ``video`` and keep ``keyframes`` frames if asked.
 
     Exceptions from the simulation are caught and returned in :attr:`ModeRun.error` (a failing mode never stops the
-    others); :class:`~beamloco.envs.render.RenderBackendError` is raised (nothing can be filmed at all).
+    others); :class:`~beamloco.envs.view.RenderBackendError` is raised (nothing can be filmed at all).
     """
     run = ModeRun(spec, overrides, cycles)
     duration = cycles * spec.period
@@ -344,7 +346,7 @@ def run_mode(
     if recorder is not None:
         try:
             recorder.close(_drawing_progress(bar))  # draws and encodes the recorded frames (also of a crashed run)
-        except render.RenderBackendError:
+        except view.RenderBackendError:
             raise
         except Exception as err:  # noqa: BLE001
             run.error = (run.error + "; " if run.error else "") + f"video: {type(err).__name__}: {err}"
@@ -364,11 +366,11 @@ def ensure_rendering(argv: Sequence[str], hint: str = "") -> int | None:
 
     The backend is fixed when ``mujoco`` is imported, so the fallback needs a new process."""
     try:
-        render.probe_backend()
+        view.probe_backend()
         return None
-    except render.RenderBackendError as err:
-        backend = render.gl_backend()
-        if backend == "egl" and not os.environ.get("BEAMLOCO_GL_FALLBACK") and render.osmesa_available():
+    except view.RenderBackendError as err:
+        backend = view.gl_backend()
+        if backend == "egl" and not os.environ.get("BEAMLOCO_GL_FALLBACK") and view.osmesa_available():
             cause = err.__cause__ or err
             print(
                 f"{PROG}: EGL off-screen rendering failed ({type(cause).__name__}: {cause}); "
@@ -666,7 +668,7 @@ def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: fl
         "beamloco": beamloco.__version__,
         "mujoco": mujoco.__version__,
         "versions": versions_mod.versions_record(),
-        "gl_backend": render.gl_backend() if settings.get("video") else None,
+        "gl_backend": view.gl_backend() if settings.get("video") else None,
         "settings": settings,
         "passed": all(r.passed for r in runs),
         "n_modes": len(runs),
@@ -832,9 +834,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--set", action="extend", nargs="+", metavar="KEY=VALUE", default=[],
                        help="override a spec or pattern field (see 'beamloco list -v'), e.g. poisson=0.3 n_waves=3")
         p.add_argument("--seed", type=int, default=0, help="reset seed (default 0)")
-        p.add_argument("--width", type=_frame_size, default=render.DEFAULT_WIDTH, help="video width (px, 640)")
-        p.add_argument("--height", type=_frame_size, default=render.DEFAULT_HEIGHT, help="video height (px, 480)")
-        p.add_argument("--fps", type=_positive(float, "--fps", 240), default=render.DEFAULT_FPS,
+        p.add_argument("--width", type=_frame_size, default=view.DEFAULT_WIDTH, help="video width (px, 640)")
+        p.add_argument("--height", type=_frame_size, default=view.DEFAULT_HEIGHT, help="video height (px, 480)")
+        p.add_argument("--fps", type=_positive(float, "--fps", 240), default=view.DEFAULT_FPS,
                        help="video frame rate (30)")
         p.add_argument("--playback", type=_positive(float, "--playback", 1000), default=1.0,
                        help="video speed relative to real time (1)")

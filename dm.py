@@ -88,7 +88,7 @@ class BeamPhysics(dm_mujoco.Physics):
         """Advance ``nstep`` physics steps of the mode's timestep (s), each run as ``r`` steps of ``timestep / r``
         when the env's step refinement asks for it (``BeamEnv.step``'s own advance); one control step is
         ``nstep = frame_skip``."""
-        self.substeps = self._env._advance(nstep)
+        self.substeps = self._env.advance(nstep)
 
     def copy(self, share_model: bool = False) -> BeamPhysics:
         """Not supported: a copy's state would be stepped by the same env; build another with :func:`load`."""
@@ -128,7 +128,7 @@ class BeamTask(base.Task):
         self._begun = (0.0, 0.0)  # (control reward, x before) of the step under way
         self._reward = 0.0
         self._obs = np.zeros(self.env.observation_space.shape)
-        k = self.env._n_obs_joint
+        k = self.env.n_beam_actuators  # the observation's joint block: one entry per actuated joint
         sizes = (k, k, 3, 1, 1, 3, 2)
         self._split = np.cumsum(sizes)[:-1]
         self._observation_spec = collections.OrderedDict(
@@ -163,12 +163,12 @@ class BeamTask(base.Task):
         """What ``BeamEnv.step`` does before ``mj_step`` (its first phase): the action checked (shape, finite;
         ``ValueError`` naming it) and clipped, written to ``ctrl``, the Poisson edge heights and the medium's
         between-step forces."""
-        self._begun = self.env._begin_step(action)
+        self._begun = self.env.begin_step(action)
 
     def after_step(self, physics: BeamPhysics) -> None:
         """``BeamEnv.step``'s last phase: the reward, the env's physics check (fatal warnings, runaway velocity, the
         next step's refinement) and the observation."""
-        obs, self._reward, _, truncated, info = self.env._end_step(*self._begun, physics.substeps)
+        obs, self._reward, _, truncated, info = self.env.end_step(*self._begun, physics.substeps)
         self._obs = obs
         self._warnings = info.get("physics_warning") if truncated else None
 

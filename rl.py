@@ -19,10 +19,12 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
+import gymnasium
 import numpy as np
 
 from beamloco.envs.beam_env import BeamEnv
-from beamloco.envs.gait import paper_gait
+from beamloco.envs.gait import gait_targets, paper_gait
+from beamloco.envs.render import VideoRecorder
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import Policy, RunResult, run_policy
 
@@ -91,8 +93,6 @@ def describe_gait(action: Any, period: float) -> dict[str, float]:
 def gait_peak_strain(mode: str, action: Any, **overrides: Any) -> float:
     """Peak actuator command of the constant gait ``action`` over one of its cycles, as a fraction of the material's
     limit (``ctrl_limit``, where the env clips): 1 means the gait bends some joint to the strain limit."""
-    from beamloco.envs.gait import gait_targets
-
     env = BeamEnv(mode, action_mode="gait", **overrides)
     spec, amp = env.mode, float(np.clip(np.asarray(action, dtype=float)[0], -1.0, 1.0))
     peak = 0.0
@@ -178,10 +178,7 @@ def make_env(mode: str, action_mode: str = "curvature", **overrides: Any) -> Cal
     env_id = MODES[mode].env_id
 
     def thunk() -> Any:
-        import gymnasium
-
-        import beamloco  # noqa: F401  (registers the ids in a fresh worker)
-
+        # a fresh worker unpickles this from beamloco.rl, whose import runs beamloco's registration of the ids
         return gymnasium.make(env_id, action_mode=action_mode, **overrides)
 
     return thunk
@@ -200,8 +197,6 @@ def film(
     """Film ``policy`` on ``mode`` to the MP4 ``path`` through the reproduce run's video code
     (:class:`~beamloco.envs.render.VideoRecorder`); returns :func:`evaluate`'s record of the filmed run plus the
     video's frame count."""
-    from beamloco.envs.render import VideoRecorder
-
     recorder = VideoRecorder(path, make_spec(mode, **overrides))
     result = run_policy(mode, policy, action_mode=action_mode, seed=seed, cycles=cycles, on_frame=recorder,
                         **overrides)

@@ -21,7 +21,7 @@ Contact (``spec.contact``):
   axial strain eps changes the local thickness by ``-nu eps h``, so the outer edge of a bend protrudes for nu < 0 and
   the inner edge for nu > 0.  The foot gives every segment its own vertical compliance, so each carries its own weight
   instead of the statically indeterminate load sharing of a rigid chain on a rigid floor; a stiff roll hinge on the
-  foot (``spec.foot_roll_sink``) does the same for the two edges of one segment when they are level (nu = 0).
+  foot (``spec.feet.foot_roll_sink``) does the same for the two edges of one segment when they are level (nu = 0).
 """
 
 from __future__ import annotations
@@ -32,19 +32,9 @@ import math
 import mujoco
 import numpy as np
 
+from beamloco.envs.constants import BOX_BITS, GRAVITY, GROUND_BITS
+from beamloco.envs.media.base import Medium
 from beamloco.envs.modes import ModeSpec, end_segments
-
-GRAVITY = 9.81
-# Collision groups: ground/scene = 1, segment boxes = 2 (self-contact), edge spheres = 4 (ground only).
-GROUND_BITS = 1
-BOX_BITS = 2
-FLUID_GROUP = 3
-"""Geom group of the fluid slices (hidden in the default render)."""
-INTEGRATORS = {
-    "discrete": mujoco.mjtIntegrator.mjINT_DISCRETE,
-    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
-    "Euler": mujoco.mjtIntegrator.mjINT_EULER,
-}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -135,32 +125,18 @@ def rest_shape(spec: ModeSpec) -> tuple[np.ndarray, np.ndarray]:
     return centres - centres.mean(axis=0), angles
 
 
-SUBMERGED_DEPTH = 0.5
-"""``immersion="submerged"``: depth (m) of the beam's centre line below the (undrawn) water surface z = 0."""
-
-
-def rest_height(spec: ModeSpec) -> float:
-    """Height (m) of the centre line of the beam at reset, before ``init_height``: resting on the floor (h / 2), in
-    deep water (-SUBMERGED_DEPTH), floating at its buoyant equilibrium (the immersed fraction of the section equals
-    density / fluid_density, surface at z = 0), or buried in sand (envs/sand.py)."""
-    if spec.medium == "water":
-        if spec.immersion == "submerged":
-            return -SUBMERGED_DEPTH
-        return spec.height * (0.5 - spec.density / spec.fluid_density)
-    if spec.medium in ("sand", "rft"):
-        from beamloco.envs.sand import beam_rest_height
-
-        return beam_rest_height(spec)
-    return spec.height / 2
-
-
 def _zquat(angle: float) -> list[float]:
     return [math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)]
+
+
+FOOT_FRACTION = 0.1
+"""Share of a segment's mass carried by its foot (``contact="edges"``)."""
 
 
 def add_beam(
     mj: mujoco.MjSpec,
     spec: ModeSpec,
+    medium: Medium,
     rgba: np.ndarray | None = None,
     prefix: str = "",
     *,
@@ -170,130 +146,153 @@ def add_beam(
     root_hinge: dict | None = None,
 ) -> BeamLayout:
     """Add the beam of ``spec`` to ``mj``: by default its stress-free shape (:func:`rest_shape`) centred on the
-    origin, resting on z = 0, with a free joint ``<prefix>root`` on segment 0.
+    origin at the ``medium``'s rest height, with a free joint ``<prefix>root`` on segment 0; then one actuator per
+    joint DOF.
 
     The kinematic tree grows from segment ``root_index`` toward both ends; the joint between segments ``i - 1`` and
     ``i`` is always named ``<prefix><dof><i>`` and has the same sign convention whichever of the two is the parent.
     ``parent`` / ``root_pos`` (in the parent's frame) / ``root_hinge`` (``dict(pos=..., axis=...)`` in the root
     segment's frame) attach the root segment to another body through a hinge ``<prefix>link`` instead of a free
-    joint.
+    joint.  A ring's closure (:class:`beamloco.envs.parts.RingClosure`) is added by the scene parts: its joints are
+    the N-th of every DOF, which the actuators here already name.
     """
     lay = layout(spec)
-    n, ds, h, d = lay.n, lay.ds, spec.height, spec.width
-    mu = segment_friction(spec)
-    edges = spec.contact == "edges"
-    foot_fraction = 0.1 if edges else 0.0
-    m_seg = lay.segment_mass
-    m_body = m_seg * (1.0 - foot_fraction)
-    z0 = rest_height(spec) + spec.init_height
-    if rgba is None:
-        rgba = body_colours(n)
+    n = lay.n
     if not 0 <= root_index < n:
         raise ValueError(f"root_index={root_index} must be in [0, {n - 1}]")
     if root_index > 0 and "axial" in spec.dofs:
         raise ValueError("a beam rooted at an inner segment (root_index > 0) supports hinge DOFs only, not 'axial'")
+    rgba = body_colours(n) if rgba is None else rgba
+    mu = segment_friction(spec)
+    z0 = medium.rest_height(spec) + spec.init_height
     centres, angles = rest_shape(spec)
-    # rest rotation of each segment relative to its tail-side neighbour: about z for an arc on the ground, about y
-    # (top face outward) for a ring standing up
-    bend_axis, turn = ("pitch", 2.0 * math.pi / n) if spec.ring else ("yaw", spec.rest_curvature_yaw * ds)
+    bend_axis, turn = rest_turn(spec)
     bodies: dict[int, mujoco.MjsBody] = {}
     r = root_index
     for i in [*range(r, n), *range(r - 1, -1, -1)]:
+        side = 1.0 if i > r else -1.0  # grows toward the head (joint at the child's tail end) or the tail
         if i == r:
             host = mj.worldbody if parent is None else parent
             pos = [float(centres[r, 0]), float(centres[r, 1]), z0] if root_pos is None else list(root_pos)
             quat = _zquat(float(angles[r])) if parent is None else [1.0, 0.0, 0.0, 0.0]
             if parent is None and (spec.ring or spec.init_tilt != 0.0):
                 pos, quat = _standing_root_pose(spec)
-        elif i > r:  # grows toward the head: joint at the child's tail end
-            host, side = bodies[i - 1], 1.0
-        else:  # grows toward the tail: joint at the child's head end
-            host, side = bodies[i + 1], -1.0
-        if i != r:
-            pos, quat = _child_pose(bend_axis, side * turn, side, ds)
-        body = host.add_body(name=f"{prefix}seg{i}", pos=pos)
-        if quat != [1.0, 0.0, 0.0, 0.0]:
-            body.quat = quat
-        bodies[i] = body
-        body.explicitinertial = True
-        body.ipos = [0.0, 0.0, 0.0]  # MjSpec otherwise copies the body's pos into ipos
-        body.iquat = [1.0, 0.0, 0.0, 0.0]
-        body.mass = m_body
-        body.inertia = _box_inertia(m_body, ds, d, h)
+        else:
+            host = bodies[i - 1] if i > r else bodies[i + 1]
+            pos, quat = child_pose(bend_axis, side * turn, side, lay.ds)
+        body = bodies[i] = _add_segment(host, spec, lay, prefix, i, pos, quat, mu[i], rgba[i])
         if i == r and root_hinge is None:
             body.add_freejoint(name=f"{prefix}root")
         elif i == r:
             body.add_joint(name=f"{prefix}link", type=mujoco.mjtJoint.mjJNT_HINGE, **root_hinge)
         else:
-            _add_beam_joints(body, spec, lay, prefix, i if side > 0 else i + 1, side, bend_axis, turn)
+            add_joints(body, spec, lay, prefix, i if side > 0 else i + 1, side, bend_axis, turn)
         body.add_geom(
             name=f"{prefix}box{i}",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[ds / 2, d / 2, h / 2],
+            size=[lay.ds / 2, spec.width / 2, spec.height / 2],
             rgba=rgba[i],
-            friction=[mu[i] if not edges else spec.self_friction, 0.0, 0.0],
-            contype=BOX_BITS if edges else BOX_BITS | GROUND_BITS,
-            conaffinity=BOX_BITS if edges else BOX_BITS | GROUND_BITS,
+            friction=[mu[i] if spec.feet is None else spec.self_friction, 0.0, 0.0],
+            contype=BOX_BITS if spec.feet is not None else BOX_BITS | GROUND_BITS,
+            conaffinity=BOX_BITS if spec.feet is not None else BOX_BITS | GROUND_BITS,
             condim=3,
             density=0.0,
         )
-        if spec.medium == "water" and spec.fluid_shape == "slice":
-            add_fluid_slice(body, spec, ds, prefix, i)
-        if spec.medium == "rft" or (spec.medium == "water" and spec.immersion == "submerged"):
-            # neutral buoyancy in deep water; in rft sand the bed carries the weight (only horizontal forces modelled)
-            body.gravcomp = 1.0
-        if edges:
-            m_foot = m_seg * foot_fraction
-            k_foot = m_body * GRAVITY / spec.foot_sink
-            foot = body.add_body(name=f"{prefix}foot{i}", pos=[0.0, 0.0, 0.0])
-            foot.explicitinertial = True
-            foot.ipos = [0.0, 0.0, 0.0]
-            foot.iquat = [1.0, 0.0, 0.0, 0.0]
-            foot.mass = m_foot
-            foot.inertia = _box_inertia(m_foot, ds, d, lay.edge_radius * 2)
-            foot.add_joint(
-                name=f"{prefix}foot{i}",
-                type=mujoco.mjtJoint.mjJNT_SLIDE,
-                axis=[0, 0, 1],
-                stiffness=k_foot,
-                damping=2.0 * math.sqrt(k_foot * m_seg),
-                # spring preloaded by the segment's weight: q = 0 is the static equilibrium, box resting on z = 0
-                springref=-spec.foot_sink,
-            )
-            if spec.foot_roll_sink is not None:
-                # Stiff roll hinge at the centre line: makes the split between two level edges determinate.  Its
-                # armature is the roll inertia of the whole section (m_seg (d^2 + h^2) / 12): the foot alone is 20x
-                # lighter in roll, which left CG at its 10-iteration cap 60 % off the converged speed at nu = +0.3;
-                # the relative roll stays < 1e-3 rad, so the extra inertia (roll period ~8 ms) does not enter the gait.
-                k_roll = m_body * GRAVITY * d * d / (4.0 * spec.foot_roll_sink)
-                arm_roll = m_seg * (d * d + h * h) / 12.0
-                i_roll = m_foot * (d * d + 4 * lay.edge_radius**2) / 12.0 + arm_roll
-                foot.add_joint(
-                    name=f"{prefix}footroll{i}",
-                    type=mujoco.mjtJoint.mjJNT_HINGE,
-                    axis=[1, 0, 0],
-                    stiffness=k_roll,
-                    armature=arm_roll,
-                    damping=2.0 * spec.foot_roll_damping * math.sqrt(k_roll * i_roll),
-                )
-            r = lay.edge_radius
-            # sphere centres on the lateral faces: the contact point under each sphere is exactly at y = +-d/2
-            for side, y in (("L", d / 2), ("R", -d / 2)):
-                foot.add_geom(
-                    name=f"{prefix}edge{side}{i}",
-                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                    size=[r],
-                    pos=[0.0, y, -h / 2 + r],
-                    rgba=[0.2, 0.2, 0.2, 0.0],
-                    friction=[mu[i], 0.0, 0.0],
-                    contype=GROUND_BITS,
-                    conaffinity=0,
-                    condim=3,
-                    density=0.0,
-                )
+        medium.dress_segment(body, spec, lay.ds, prefix, i)
+        if spec.feet is not None:
+            _add_foot(body, spec, lay, prefix, i, mu[i])
+    _add_actuators(mj, spec, lay, prefix)
+    return lay
+
+
+def rest_turn(spec: ModeSpec) -> tuple[str, float]:
+    """The rest rotation (rad) of each segment relative to its tail-side neighbour and its axis: about z for an arc
+    on the ground, about y (top face outward) for a ring standing up."""
     if spec.ring:
-        _close_ring(mj, spec, lay, bodies, prefix, turn)
-    # one position actuator per joint DOF, control = spontaneous curvature (1/m) or axial strain
+        return "pitch", 2.0 * math.pi / spec.n_segments
+    return "yaw", spec.rest_curvature_yaw * spec.segment_length
+
+
+def _segment_mass(spec: ModeSpec, lay: BeamLayout) -> float:
+    """Mass (kg) of a segment's body: the whole segment, less its foot's share under edge contact."""
+    return lay.segment_mass * (1.0 - (FOOT_FRACTION if spec.feet is not None else 0.0))
+
+
+def _add_segment(host: mujoco.MjsBody, spec: ModeSpec, lay: BeamLayout, prefix: str, i: int, pos: list[float],
+                 quat: list[float], mu: float, rgba: np.ndarray) -> mujoco.MjsBody:
+    """Segment ``i``'s body under ``host``: explicit box inertia at its centre (its joints and geoms come next)."""
+    body = host.add_body(name=f"{prefix}seg{i}", pos=pos)
+    if quat != [1.0, 0.0, 0.0, 0.0]:
+        body.quat = quat
+    body.explicitinertial = True
+    body.ipos = [0.0, 0.0, 0.0]  # MjSpec otherwise copies the body's pos into ipos
+    body.iquat = [1.0, 0.0, 0.0, 0.0]
+    m_body = _segment_mass(spec, lay)
+    body.mass = m_body
+    body.inertia = _box_inertia(m_body, lay.ds, spec.width, spec.height)
+    return body
+
+
+def _add_foot(body: mujoco.MjsBody, spec: ModeSpec, lay: BeamLayout, prefix: str, i: int, mu: float) -> None:
+    """``contact="edges"``: segment ``i``'s foot on a soft, critically damped vertical slide, its stiff roll hinge
+    and its two edge spheres (:class:`~beamloco.envs.modes.config.EdgeFeet`)."""
+    feet, ds, d, h = spec.feet, lay.ds, spec.width, spec.height
+    m_seg = lay.segment_mass
+    m_body = _segment_mass(spec, lay)
+    m_foot = m_seg * FOOT_FRACTION
+    k_foot = m_body * GRAVITY / feet.foot_sink
+    foot = body.add_body(name=f"{prefix}foot{i}", pos=[0.0, 0.0, 0.0])
+    foot.explicitinertial = True
+    foot.ipos = [0.0, 0.0, 0.0]
+    foot.iquat = [1.0, 0.0, 0.0, 0.0]
+    foot.mass = m_foot
+    foot.inertia = _box_inertia(m_foot, ds, d, lay.edge_radius * 2)
+    foot.add_joint(
+        name=f"{prefix}foot{i}",
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=[0, 0, 1],
+        stiffness=k_foot,
+        damping=2.0 * math.sqrt(k_foot * m_seg),
+        # spring preloaded by the segment's weight: q = 0 is the static equilibrium, box resting on z = 0
+        springref=-feet.foot_sink,
+    )
+    if feet.foot_roll_sink is not None:
+        # Stiff roll hinge at the centre line: makes the split between two level edges determinate.  Its armature is
+        # the roll inertia of the whole section (m_seg (d^2 + h^2) / 12): the foot alone is 20x lighter in roll,
+        # which left CG at its 10-iteration cap 60 % off the converged speed at nu = +0.3; the relative roll stays
+        # < 1e-3 rad, so the extra inertia (roll period ~8 ms) does not enter the gait.
+        k_roll = m_body * GRAVITY * d * d / (4.0 * feet.foot_roll_sink)
+        arm_roll = m_seg * (d * d + h * h) / 12.0
+        i_roll = m_foot * (d * d + 4 * lay.edge_radius**2) / 12.0 + arm_roll
+        foot.add_joint(
+            name=f"{prefix}footroll{i}",
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=[1, 0, 0],
+            stiffness=k_roll,
+            armature=arm_roll,
+            damping=2.0 * feet.foot_roll_damping * math.sqrt(k_roll * i_roll),
+        )
+    r = lay.edge_radius
+    # sphere centres on the lateral faces: the contact point under each sphere is exactly at y = +-d/2
+    for side, y in (("L", d / 2), ("R", -d / 2)):
+        foot.add_geom(
+            name=f"{prefix}edge{side}{i}",
+            type=mujoco.mjtGeom.mjGEOM_SPHERE,
+            size=[r],
+            pos=[0.0, y, -h / 2 + r],
+            rgba=[0.2, 0.2, 0.2, 0.0],
+            friction=[mu, 0.0, 0.0],
+            contype=GROUND_BITS,
+            conaffinity=0,
+            condim=3,
+            density=0.0,
+        )
+
+
+def _add_actuators(mj: mujoco.MjSpec, spec: ModeSpec, lay: BeamLayout, prefix: str) -> None:
+    """One position actuator per joint DOF, control = spontaneous curvature (1/m) or axial strain, gain = the
+    material's stiffness, through a first-order response (``activation_time``)."""
+    ds = lay.ds
     for dof in spec.dofs:
         limit = 2.0 * spec.strain_limit / (spec.height if dof == "pitch" else spec.width)
         if dof == "axial":
@@ -314,7 +313,6 @@ def add_beam(
             act.actlimited = False
             act.ctrllimited = True
             act.ctrlrange = [-limit, limit]
-    return lay
 
 
 def _rotation(axis: str, angle: float) -> np.ndarray:
@@ -325,7 +323,7 @@ def _rotation(axis: str, angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def _child_pose(axis: str, a: float, side: float, ds: float) -> tuple[list[float], list[float]]:
+def child_pose(axis: str, a: float, side: float, ds: float) -> tuple[list[float], list[float]]:
     """Position and orientation of a segment in its neighbour's frame, turned by its rest rotation ``a`` about
     ``axis``; the joint sits at the neighbour's end ``side * ds / 2`` (side = +1 toward the head)."""
     c, s = math.cos(a), math.sin(a)
@@ -348,7 +346,7 @@ def _standing_root_pose(spec: ModeSpec) -> tuple[list[float], list[float]]:
     return centre.tolist(), [math.cos(-t / 2), 0.0, math.sin(-t / 2), 0.0]
 
 
-def _add_beam_joints(
+def add_joints(
     body: mujoco.MjsBody, spec: ModeSpec, lay: BeamLayout, prefix: str, index: int, side: float, bend_axis: str,
     turn: float,
 ) -> None:
@@ -388,102 +386,11 @@ def _add_beam_joints(
         )
 
 
-RING_CLOSURE_SHARE = 0.5
-"""Share of segment 0's mass and inertia carried by the ring's closure body, which is welded to it (the two are one
-segment).  An equal share makes the weld as stiff as the segments it joins: MuJoCo scales a soft constraint's
-stiffness with the mass it acts on, and a closure body of 1 % of a segment let the ring's gap reach 1.1 % of ds at
-N = 40 (0.5: see tests/test_wheel.py)."""
-
-
-def _close_ring(
-    mj: mujoco.MjSpec, spec: ModeSpec, lay: BeamLayout, bodies: dict, prefix: str, turn: float
-) -> None:
-    """Close a ring (``spec.ring``): a light body ``<prefix>ring_close`` hangs from the last segment through the N-th
-    joint (every DOF, stiffness, damping and actuator as the others), placed where segment 0 is in the rest shape,
-    and a weld equality holds it on segment 0.  So every joint of the ring, the closing one included, is an elastic,
-    actuated MuJoCo joint, and the constraint only has to hold two coincident frames together (its violation is the
-    gap, tests/test_wheel.py).  The two boxes beside the closing joint do not collide, as a parent and child do
-    not."""
-    n, ds = lay.n, lay.ds
-    pos, quat = _child_pose("pitch", turn, 1.0, ds)
-    close = bodies[n - 1].add_body(name=f"{prefix}ring_close", pos=pos, quat=quat)
-    seg0 = bodies[0]
-    close.explicitinertial = True
-    close.ipos = [0.0, 0.0, 0.0]
-    close.iquat = [1.0, 0.0, 0.0, 0.0]
-    close.mass = RING_CLOSURE_SHARE * seg0.mass
-    close.inertia = [RING_CLOSURE_SHARE * i for i in seg0.inertia]
-    seg0.mass = (1.0 - RING_CLOSURE_SHARE) * seg0.mass
-    seg0.inertia = [(1.0 - RING_CLOSURE_SHARE) * i for i in seg0.inertia]
-    _add_beam_joints(close, spec, lay, prefix, n, 1.0, "pitch", turn)
-    mj.add_equality(
-        type=mujoco.mjtEq.mjEQ_WELD,
-        objtype=mujoco.mjtObj.mjOBJ_BODY,
-        name1=f"{prefix}ring_close",
-        name2=f"{prefix}seg0",
-        solref=[2.0 * spec.timestep, 1.0],
-        # impedance near 1 from zero violation: the weld stands for material, not for a soft contact
-        solimp=[0.99, 0.999, 0.001, 0.5, 2.0],
-    )
-    mj.add_exclude(bodyname1=f"{prefix}seg{n - 1}", bodyname2=f"{prefix}seg0")
-
-
-def add_fluid_slice(body: mujoco.MjsBody, spec: ModeSpec, ds: float, prefix: str, i: int) -> mujoco.MjsGeom:
-    """The segment's share of the water's forces: one massless, non-colliding, invisible ellipsoid geom with
-    ``fluidshape="ellipsoid"`` (package doc ``computation/fluid.rst``), semi-axes ``(ds / 2, fluid_slice ds / 2,
-    h / 2)``: along the beam, lateral, vertical.
-
-    Why a thin slice and not the segment's box: MuJoCo's fluid models treat each geom (or body) as an isolated body.
-    A segment's box is short and thick (at N = 80, 25 mm long and 50 mm wide), so on its own it resists motion along
-    the beam as much as across it, and the chain swam backwards or barely (scripts/swim_fluid.py).  A slice with a
-    fixed aspect ratio keeps the forces per unit length independent of N: across the beam its projected area is
-    ``pi (ds / 2) (h / 2)`` (the beam's side, per length ``pi h / 4``), along it mostly the slender-drag term.
-    """
-    return body.add_geom(
-        name=f"{prefix}fluid{i}",
-        type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
-        size=[ds / 2, spec.fluid_slice * ds / 2, spec.height / 2],
-        fluid_ellipsoid=1,
-        fluid_coefs=list(spec.fluid_coef),
-        contype=0,
-        conaffinity=0,
-        density=0.0,
-        group=FLUID_GROUP,
-        rgba=[0.3, 0.5, 1.0, 0.0],
-    )
-
-
 def body_colours(n: int) -> np.ndarray:
     """The paper's colouring: cyan at the tail (s = 0) to orange at the head (s = L)."""
     cyan, orange = np.array([0.0, 0.8, 0.9, 1.0]), np.array([1.0, 0.55, 0.1, 1.0])
     t = np.linspace(0.0, 1.0, n)[:, None]
     return (1 - t) * cyan + t * orange
-
-
-def configure_options(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
-    """Numerical settings (chosen by measurement, see README "Numerics")."""
-    opt = mj.option
-    opt.timestep = spec.timestep
-    opt.integrator = INTEGRATORS[spec.integrator]
-    # elliptic cones: pyramidal cones make Coulomb friction anisotropic and doubled the slithering speed (exploratory run)
-    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    opt.solver = mujoco.mjtSolver.mjSOL_CG if spec.solver == "CG" else mujoco.mjtSolver.mjSOL_NEWTON
-    # sparse: "auto" picks dense below 60 DOFs, which was 2x slower on the beam's contact-rich constraint rows
-    opt.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
-    opt.iterations = spec.solver_iterations
-    opt.tolerance = spec.solver_tolerance
-    opt.gravity = [0.0, 0.0, -GRAVITY]
-    mj.default.geom.solref = [spec.contact_timeconst, 1.0]
-    if spec.contact == "edges":
-        # The edge spheres move inside their foot body at run time (Poisson offsets,
-        # BeamEnv._update_contact_geometry), but the midphase tests a body's bounding-volume tree built at compile time: a sphere lowered below its
-        # compiled box was not collided at all until the whole foot had sunk by the offset (an extended, thickened
-        # segment carried no load; tests/test_square.py::test_lowered_edges_take_the_load).  Without the midphase
-        # every sphere pair goes to the narrow phase, which reads the current geom_pos; same speed on these chains.
-        opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
-    if spec.medium == "water":
-        opt.density = spec.fluid_density
-        opt.viscosity = spec.fluid_viscosity
 
 
 def edge_offsets(kappa_yaw: np.ndarray, eps_axial: np.ndarray, spec: ModeSpec) -> tuple[np.ndarray, np.ndarray]:
@@ -500,11 +407,11 @@ def edge_offsets(kappa_yaw: np.ndarray, eps_axial: np.ndarray, spec: ModeSpec) -
 
 
 def second_beam(spec: ModeSpec) -> ModeSpec | None:
-    """The second (sled) beam of ``spec`` as a beam spec of its own (length ``beam2_length``, the first beam's
+    """The second (sled) beam of ``spec`` as a beam spec of its own (length ``sled.beam2_length``, the first beam's
     segment length rounded to a whole number of segments), or None for a single beam."""
-    if spec.beam2_length is None:
+    if spec.sled is None:
         return None
-    return dataclasses.replace(spec, length=spec.beam2_length, n_segments=spec.beam2_segments, beam2_length=None)
+    return dataclasses.replace(spec, length=spec.sled.beam2_length, n_segments=spec.beam2_segments, sled=None)
 
 
 def link_segment(spec: ModeSpec, s_bar: float) -> tuple[int, float]:
@@ -512,67 +419,3 @@ def link_segment(spec: ModeSpec, s_bar: float) -> tuple[int, float]:
     n, ds = spec.n_segments, spec.segment_length
     k = min(int(s_bar * n), n - 1)
     return k, s_bar * spec.length - (k + 0.5) * ds
-
-
-def add_second_beam(mj: mujoco.MjSpec, spec: ModeSpec) -> BeamLayout:
-    """The sled's second beam, parallel to the first at ``beam2_spacing`` on its -y side, tails aligned at
-    ``link_station = 0`` and middles at 0.5 (the station is at the same s/L on both beams).
-
-    The cross-link: the second beam's kinematic tree is rooted at its segment holding the station, which is a child
-    of the first beam's station segment through one hinge about the common lateral axis through both stations.  So
-    the link is exact (no constraint drift, no extra stiffness to choose), each beam bends to its own arch, and the
-    two beams share everything else: no relative yaw, roll, lift or slip at the station.
-    """
-    spec2 = second_beam(spec)
-    k1, x1 = link_segment(spec, spec.link_station)
-    k2, x2 = link_segment(spec2, spec.link_station)
-    host = mj.body(f"seg{k1}")
-    rgba = body_colours(spec2.n_segments)
-    rgba[:, :3] *= 0.7  # darker, to tell the beams apart
-    lay2 = add_beam(
-        mj,
-        spec2,
-        rgba=rgba,
-        prefix=SECOND_BEAM_PREFIX,
-        parent=host,
-        root_index=k2,
-        root_pos=[x1 - x2, -spec.beam2_spacing, 0.0],
-        root_hinge=dict(pos=[x2, 0.0, 0.0], axis=[0.0, 1.0, 0.0]),
-    )
-    # The cross-link drawn: geom "<SECOND_BEAM_PREFIX>crosslink", a bar along the hinge axis from the first beam's
-    # station to the second's (both on that axis in the host frame, so it stays on them whatever the hinge angle).
-    # Visual only: no collision (contype = conaffinity = 0), no mass (density 0; the segment bodies' inertia is
-    # explicit anyway), group 2 (drawn by default, as the boxes in group 0): the dynamics are bit-identical without it.
-    host.add_geom(
-        name=f"{SECOND_BEAM_PREFIX}crosslink",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[x1, 0.0, 0.0, x1, -spec.beam2_spacing, 0.0],
-        size=[0.3 * min(spec.height, spec.width), 0.0, 0.0],
-        rgba=[0.15, 0.15, 0.18, 1.0],
-        contype=0,
-        conaffinity=0,
-        density=0.0,
-        mass=0.0,
-        group=2,
-    )
-    return lay2
-
-
-def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout]:
-    """The MjSpec of a mode: ground scene + beam (+ the sled's second beam) + options (compiled by the caller).
-
-    The returned layout is the first beam's."""
-    from beamloco.envs.scenes import add_scene
-
-    mj = mujoco.MjSpec()
-    mj.modelname = spec.name
-    configure_options(mj, spec)
-    add_scene(mj, spec)
-    lay = add_beam(mj, spec)
-    if spec.beam2_length is not None:
-        add_second_beam(mj, spec)
-    if spec.medium == "rft":
-        from beamloco.envs.sand import add_rft_dampers
-
-        add_rft_dampers(mj, spec)
-    return mj, lay

@@ -11,11 +11,13 @@ import numpy as np
 from gymnasium import spaces
 
 from beamloco.actuation import excitation_mask
-from beamloco.envs.beam import SECOND_BEAM_PREFIX, build_model, edge_offsets, layout, second_beam
+from beamloco.envs.beam import SECOND_BEAM_PREFIX, edge_offsets, layout, second_beam
 from beamloco.envs.gait import gait_targets
 from beamloco.envs.helix import coil_on_vertical_axis, coiled_start
-from beamloco.envs.media import medium_hook
+from beamloco.envs.media.base import BeamHandles
+from beamloco.envs.model import build_model
 from beamloco.envs.modes import ModeSpec, make_spec
+from beamloco.envs.view import BeamView
 
 # MuJoCo warnings that mean the physics can no longer be trusted; they end the episode (truncated=True).
 FATAL_WARNINGS = (
@@ -64,7 +66,7 @@ class BeamEnv(gymnasium.Env):
       played at ``2**rate`` times its frequency, plus a uniform curvature ``bias * strain_limit / h`` on the first
       DOF (steering).  The zero action is the paper gait.
 
-    A sled (``beam2_length`` set, Figs 5c-h) has a second beam whose actuators are not in the action: they follow
+    A sled (``sled`` set, Figs 5c-h) has a second beam whose actuators are not in the action: they follow
     the first beam's command at the same s/L, scaled to ``beam2_load`` times its central angles (0: passive).
 
     The paper's open-loop gait is ``beamloco.paper_gait(env)``.
@@ -128,27 +130,28 @@ class BeamEnv(gymnasium.Env):
             raise ValueError(f"render_mode={render_mode!r} must be None or 'rgb_array'")
         self.action_mode = action_mode
         self.render_mode = render_mode
-        self._render_size = (int(render_height), int(render_width))
-        self.mjspec, self.layout = build_model(self.mode)
+        self.render_size = (int(render_height), int(render_width))
+        """(height, width) of rendered frames (px)."""
+        self.mjspec, self.layout, self.medium = build_model(self.mode)
         self.model = self.mjspec.compile()
         self.data = mujoco.MjData(self.model)
         self.metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / self.mode.control_dt))}
         self._resolve_ids()
 
         spec = self.mode
-        n_act = self._n_beam_act
+        n_act = self.n_beam_actuators
         if action_mode == "curvature":
             self.action_space = spaces.Box(-1.0, 1.0, (self.ctrl_limit.size,), dtype=np.float32)
         else:
             self.action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         obs_dim = 2 * n_act + 3 + 1 + 1 + 3 + 2
         self.observation_space = spaces.Box(-np.inf, np.inf, (obs_dim,), dtype=np.float64)
-        self._renderer: Any = None  # envs.render.BeamView, created on the first render()
+        self._view: BeamView | None = None  # created on the first frame()
         self._phase = 0.0
         self._com0 = np.zeros(3)
         self._heading0 = 0.0
         self._ctrl_rate_scale = spec.period / self._act_limit
-        # constants of the hot path (step / _get_obs)
+        # constants of the hot path (step / observation)
         self._action_shape = self.action_space.shape
         self._edges = spec.contact == "edges"
         self._ring = spec.ring
@@ -156,8 +159,8 @@ class BeamEnv(gymnasium.Env):
         self._warn_counts: list[int] = [0] * _N_WARN  # warning counters at the last check
         self._n_obs_joint = n_act
         self._obs = np.zeros(obs_dim)
-        self._q_scale = 1.0 / (self._joint_ds * self._act_limit)
-        self._qd_scale = self._ctrl_rate_scale / self._joint_ds
+        self._q_scale = 1.0 / (self.joint_ds * self._act_limit)
+        self._qd_scale = self._ctrl_rate_scale / self.joint_ds
         # views into MjData (they stay valid: MjData never reallocates) and buffers, so that the hot path makes no
         # property lookups and no temporaries
         d = self.data
@@ -166,26 +169,29 @@ class BeamEnv(gymnasium.Env):
         # step refinement and the runaway check look at the beam, not at grains knocked about by it
         self._v_qvel_beam = d.qvel[self._root_dof :]
         self._v_warn = d.warning.number[:_N_WARN]
-        self._v_com = d.subtree_com[self._root_body]
-        self._v_linvel = d.subtree_linvel[self._root_body]
-        self._v_tilt = d.xmat[self._root_body, 6:9]  # world z in the tail frame (third row of its xmat)
+        self._v_com = d.subtree_com[self.root_body]
+        self._v_linvel = d.subtree_linvel[self.root_body]
+        self._v_tilt = d.xmat[self.root_body, 6:9]  # world z in the tail frame (third row of its xmat)
         self._v_head_pos, self._v_tail_pos = d.xpos[self._head_body], d.xpos[self._tail_body]
         self._v_head_mat, self._v_tail_mat = d.xmat[self._head_body], d.xmat[self._tail_body]
-        self._v_qj = _contiguous_view(d.qpos, self._joint_qpos)
+        self._v_qj = _contiguous_view(d.qpos, self.joint_qpos)
         self._v_qdj = _contiguous_view(d.qvel, self._joint_dof)
         self._yaw_dof = self._root_dof + 5
         self._action = np.zeros(self.action_space.shape)
         # curvature actions write MuJoCo's ctrl in place: the first beam's block, then a sled's follower block
         self._direct_ctrl = action_mode == "curvature"
         n_drive = self.ctrl_limit.size
-        self._v_ctrl1, self._v_ctrl2 = d.ctrl[:n_drive], d.ctrl[n_drive : self._n_beam_act]
-        self._v_ctrl = d.ctrl[: self._n_beam_act]
+        self._v_ctrl1, self._v_ctrl2 = d.ctrl[:n_drive], d.ctrl[n_drive : self.n_beam_actuators]
+        self._v_ctrl = d.ctrl[: self.n_beam_actuators]
         self._phase_rate = 2.0 * math.pi / spec.period
         # step refinement under fast motion: |qvel|^2 above which the next env step subdivides the physics step
         self._dt = spec.timestep
         self._v2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
         self._substeps = 1
-        self._medium = medium_hook(self)  # between-step model of the medium (surface buoyancy, sand), or None
+        self.between_steps = self.medium.between_steps(BeamHandles(
+            self.model, self.data, spec, self.layout.ds, self.layout.segment_mass, self.segment_bodies,
+            self.all_segment_bodies))
+        """The medium's between-step model (surface buoyancy, granular resistive forces), or None."""
         self.start_scale = 1.0
         """Amplitude scale of the coiled start shape (PillarClimb, PipeClimb: see
         :func:`~beamloco.envs.helix.coiled_start`)."""
@@ -195,38 +201,38 @@ class BeamEnv(gymnasium.Env):
     # ------------------------------------------------------------------------------------------------ model ids
     def _resolve_ids(self) -> None:
         m, spec, n = self.model, self.mode, self.mode.n_segments
-        self._seg_body = np.array([m.body(f"seg{i}").id for i in range(n)])
-        self._head_body, self._tail_body = int(self._seg_body[-1]), int(self._seg_body[0])
+        self.segment_bodies = np.array([m.body(f"seg{i}").id for i in range(n)])
+        self._head_body, self._tail_body = int(self.segment_bodies[-1]), int(self.segment_bodies[0])
         root = m.joint("root")
-        self._root_body = int(m.jnt_bodyid[root.id])  # the tree's root: its subtree is the whole body
-        self._root_qpos = int(m.jnt_qposadr[root.id])
+        self.root_body = int(m.jnt_bodyid[root.id])  # the tree's root: its subtree is the whole body
+        self.root_qpos = int(m.jnt_qposadr[root.id])
         self._root_dof = int(m.jnt_dofadr[root.id])
         # every actuated joint, in actuator order (first beam: each DOF tail to head; then the second beam)
         # the beam's actuators come first and drive joints; a medium may add its own after them (sand "rft": the
         # granular resistance as dampers on the segments, envs/sand.py), which the action and observation leave out
         joint_act = m.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT
-        self._n_beam_act = nb = int(np.count_nonzero(joint_act))
+        self.n_beam_actuators = nb = int(np.count_nonzero(joint_act))
         if not np.all(joint_act[:nb]):
             raise RuntimeError("the beam's joint actuators must come before any other actuator")
         act_joint = m.actuator_trnid[:nb, 0]
-        self._joint_qpos = m.jnt_qposadr[act_joint].astype(int)
+        self.joint_qpos = m.jnt_qposadr[act_joint].astype(int)
         self._joint_dof = m.jnt_dofadr[act_joint].astype(int)
         self._act_limit = self.model.actuator_ctrlrange[:nb, 1].copy()
         self._ds = self.layout.ds
-        self._joint_ds = np.full(nb, self._ds)  # joint coordinate / ds = curvature (or strain)
+        self.joint_ds = np.full(nb, self._ds)  # joint coordinate / ds = curvature (or strain)
         # the sled's second beam: its segments and the fixed map from the first beam's command to its actuators
         spec2 = second_beam(spec)
         n_drive = len(spec.dofs) * spec.joints_per_dof
-        self._all_seg_body = self._seg_body
+        self.all_segment_bodies = self.segment_bodies
         self._follow: np.ndarray | None = None
         if spec2 is not None:
             n2 = spec2.n_segments
             body2 = [m.body(f"{SECOND_BEAM_PREFIX}seg{i}").id for i in range(n2)]
-            self._all_seg_body = np.concatenate([self._seg_body, body2])
+            self.all_segment_bodies = np.concatenate([self.segment_bodies, body2])
             lay2 = layout(spec2)
             self._follow = _follower_map(spec, self.layout.joint_s_bar, lay2.joint_s_bar)
             self._follow_limit = self._act_limit[n_drive:].copy()
-            self._joint_ds[n_drive:] = lay2.ds
+            self.joint_ds[n_drive:] = lay2.ds
         self.ctrl_limit = self._act_limit[:n_drive].copy()
         """Limits (physical units) of the actuators the action drives: the first beam's; +-1 maps to these."""
         # damaged stretches (ModeSpec.disabled): their actuators get 0 whatever the action asks (1 = excited)
@@ -236,9 +242,9 @@ class BeamEnv(gymnasium.Env):
         if spec2 is not None and spec.disabled:
             self._drive2 = np.tile(excitation_mask(lay2.joint_s_bar, spec.disabled), len(spec2.dofs)).astype(float)
         if spec.contact == "edges":
-            self._edge_l = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
-            self._edge_r = np.array([m.geom(f"edgeR{i}").id for i in range(n)])
-            self._edge_z0 = m.geom_pos[self._edge_l, 2].copy()
+            self.edge_left = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
+            self.edge_right = np.array([m.geom(f"edgeR{i}").id for i in range(n)])
+            self.edge_rest_z = m.geom_pos[self.edge_left, 2].copy()
             self._yaw_slice = self._dof_slice("yaw")
             self._axial_slice = self._dof_slice("axial")
 
@@ -259,50 +265,50 @@ class BeamEnv(gymnasium.Env):
         noise = spec.reset_noise_scale
         if noise > 0:
             if spec.ring:  # random joint angles would open a ring (its closure is a weld); only the position is noisy
-                self.np_random.uniform(-noise, noise, self._joint_qpos.size)  # same random stream as an open beam
+                self.np_random.uniform(-noise, noise, self.joint_qpos.size)  # same random stream as an open beam
             else:
-                d.qpos[self._joint_qpos] += self.np_random.uniform(-noise, noise, self._joint_qpos.size)
+                d.qpos[self.joint_qpos] += self.np_random.uniform(-noise, noise, self.joint_qpos.size)
             xy = self.np_random.uniform(-noise, noise, 2)
             if spec.coiled:  # round a pillar / in a pipe: the noisy coil placed on the axis again, lifted by the noise
-                d.qpos[:] = coil_on_vertical_axis(m, d, self._seg_body, self._root_qpos, self._joint_qpos,
-                                                  d.qpos[self._joint_qpos].copy(), spec.init_height + abs(xy[0]),
-                                                  spec.head_down)
+                d.qpos[:] = coil_on_vertical_axis(m, d, self.segment_bodies, self.root_qpos, self.joint_qpos,
+                                                  d.qpos[self.joint_qpos].copy(), spec.init_height + abs(xy[0]),
+                                                  spec.structure.head_down)
             else:
-                d.qpos[self._root_qpos : self._root_qpos + 2] += xy
+                d.qpos[self.root_qpos : self.root_qpos + 2] += xy
         self._phase = 0.0
         self._substeps = 1
         m.opt.timestep = self._dt
-        self._update_contact_geometry()
-        if self._medium is not None:
-            self._medium.reset(self)
+        self.update_contact_geometry()
+        if self.between_steps is not None:
+            self.between_steps.reset()
         mujoco.mj_forward(m, d)
         self._com0 = self.com().copy()
         self._x0 = float(self._com0[0])
         self._heading0 = self.heading()
         self._warn_counts = self.data.warning.number[:_N_WARN].tolist()
-        return self._get_obs(), self._info(float(self.com()[0]))
+        return self.observation(), self._info(float(self.com()[0]))
 
     def step(self, action):
         # The hot path: every line here costs against raw mj_step (bench overhead); checks are one dot product each,
         # MjData is read through views cached at construction, and the action is clipped into a buffer.  Three
         # phases, which beamloco.dm's task and physics call one by one (the same dynamics under dm_control).
-        reward_ctrl, x_before = self._begin_step(action)
-        r = self._advance(self.mode.frame_skip)
-        return self._end_step(reward_ctrl, x_before, r)
+        reward_ctrl, x_before = self.begin_step(action)
+        r = self.advance(self.mode.frame_skip)
+        return self.end_step(reward_ctrl, x_before, r)
 
-    def _begin_step(self, action: Any) -> tuple[float, float]:
+    def begin_step(self, action: Any) -> tuple[float, float]:
         """Before the physics: the action checked and written to ``ctrl``, the Poisson edge heights, the medium's
         between-step forces.  Returns the control reward and the centre of mass's x (m) before the step."""
         a = self._checked_action(action)
         self._write_ctrl(a)
         x_before = float(self._v_com[0])
         if self._edges:
-            self._update_contact_geometry()
-        if self._medium is not None:
-            self._medium.before_step(self)
+            self.update_contact_geometry()
+        if self.between_steps is not None:
+            self.between_steps.before_step()
         return -self.mode.ctrl_cost_weight * float(a @ a), x_before
 
-    def _advance(self, nstep: int) -> int:
+    def advance(self, nstep: int) -> int:
         """``nstep`` physics steps of the mode's timestep, each as ``r`` steps of ``timestep / r`` under fast motion
         (``r`` chosen after the previous env step); returns ``r``."""
         m, d, r = self.model, self.data, self._substeps
@@ -316,7 +322,7 @@ class BeamEnv(gymnasium.Env):
                 m.opt.timestep = self._dt
         return r
 
-    def _end_step(self, reward_ctrl: float, x_before: float, r: int):
+    def end_step(self, reward_ctrl: float, x_before: float, r: int):
         """After the physics (refined ``r`` times): reward, physics checks (and the next step's refinement),
         observation and info -- the Gymnasium step's return value."""
         x_com = float(self._v_com[0])
@@ -327,7 +333,7 @@ class BeamEnv(gymnasium.Env):
         info["reward_forward"] = reward_forward
         info["reward_ctrl"] = reward_ctrl
         info["substeps"] = r
-        obs = self._get_obs()
+        obs = self.observation()
         if warnings:
             info["reward_forward"] = 0.0
             info["physics_warning"] = warnings
@@ -383,19 +389,19 @@ class BeamEnv(gymnasium.Env):
         ctrl[:n1] += 0.5 * bias * self.ctrl_limit[:n1]
         return np.clip(ctrl, -self.ctrl_limit, self.ctrl_limit)
 
-    def _update_contact_geometry(self) -> None:
+    def update_contact_geometry(self) -> None:
         """Poisson edge heights from the current shape (once per control step, vectorised)."""
         if self.mode.contact != "edges":
             return
-        q = self.data.qpos[self._joint_qpos] / self._ds
+        q = self.data.qpos[self.joint_qpos] / self._ds
         n = self.mode.n_segments
         kappa = np.zeros(n)
         if self._yaw_slice is not None:
-            kappa = _joint_to_segment(q[self._yaw_slice])
-        eps = np.zeros(n) if self._axial_slice is None else _joint_to_segment(q[self._axial_slice])
+            kappa = joint_to_segment(q[self._yaw_slice])
+        eps = np.zeros(n) if self._axial_slice is None else joint_to_segment(q[self._axial_slice])
         down_l, down_r = edge_offsets(kappa, eps, self.mode)
-        self.model.geom_pos[self._edge_l, 2] = self._edge_z0 - down_l
-        self.model.geom_pos[self._edge_r, 2] = self._edge_z0 - down_r
+        self.model.geom_pos[self.edge_left, 2] = self.edge_rest_z - down_l
+        self.model.geom_pos[self.edge_right, 2] = self.edge_rest_z - down_r
 
     def _physics_check(self, v2: float, r: int) -> list[str] | None:
         """After a step (``v2 = |qvel|^2``, ``r`` its refinement): new fatal MuJoCo warnings (MuJoCo catches
@@ -440,10 +446,10 @@ class BeamEnv(gymnasium.Env):
         self._warn_counts = counts
         return new
 
-    def _get_obs(self) -> np.ndarray:
+    def observation(self) -> np.ndarray:
         d, k, o = self.data, self._n_obs_joint, self._obs
         qj, qdj = self._v_qj, self._v_qdj
-        np.multiply(d.qpos[self._joint_qpos] if qj is None else qj, self._q_scale, out=o[:k])
+        np.multiply(d.qpos[self.joint_qpos] if qj is None else qj, self._q_scale, out=o[:k])
         np.multiply(d.qvel[self._joint_dof] if qdj is None else qdj, self._qd_scale, out=o[k : 2 * k])
         mujoco.mj_subtreeVel(self.model, d)
         vx, vy, vz = self._v_linvel.tolist()
@@ -477,29 +483,29 @@ class BeamEnv(gymnasium.Env):
 
     def com(self) -> np.ndarray:
         """Centre of mass of the beam (m, world)."""
-        return self.data.subtree_com[self._root_body]
+        return self.data.subtree_com[self.root_body]
 
     def com_velocity(self) -> np.ndarray:
         """Centre-of-mass velocity of the beam (m/s, world)."""
         mujoco.mj_subtreeVel(self.model, self.data)
-        return self.data.subtree_linvel[self._root_body].copy()
+        return self.data.subtree_linvel[self.root_body].copy()
 
     def head(self) -> np.ndarray:
         """Position of the head end (s = L) of the beam's centre line (m)."""
-        b = self._seg_body[-1]
+        b = self.segment_bodies[-1]
         return self.data.xpos[b] + self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
 
     def tail(self) -> np.ndarray:
         """Position of the tail end (s = 0) of the beam's centre line (m)."""
-        b = self._seg_body[0]
+        b = self.segment_bodies[0]
         return self.data.xpos[b] - self.data.xmat[b].reshape(3, 3)[:, 0] * (0.5 * self._ds)
 
     def lowest_point(self) -> float:
         """Height (m) of the lowest corner of any segment box (of both beams of a sled); > 0 means the beam is off the
         ground."""
-        rot = self.data.xmat[self._all_seg_body].reshape(-1, 3, 3)
+        rot = self.data.xmat[self.all_segment_bodies].reshape(-1, 3, 3)
         half = np.array([0.5 * self._ds, 0.5 * self.mode.width, 0.5 * self.mode.height])
-        return float(np.min(self.data.xpos[self._all_seg_body, 2] - np.abs(rot[:, 2, :]) @ half))
+        return float(np.min(self.data.xpos[self.all_segment_bodies, 2] - np.abs(rot[:, 2, :]) @ half))
 
     def ground_contacts(self) -> int:
         """Number of active contacts between the body and the scene (geoms of the world body: floor, walls, ...);
@@ -513,7 +519,7 @@ class BeamEnv(gymnasium.Env):
     def segment_quaternions(self) -> np.ndarray:
         """World orientation (w, x, y, z) of every segment, shape (N, 4) (both beams of a sled: first beam, then the
         second).  Segment axes: local x = tangent toward the head, y = lateral (left), z = up when lying flat."""
-        return self.data.xquat[self._all_seg_body].copy()
+        return self.data.xquat[self.all_segment_bodies].copy()
 
     def heading(self) -> float:
         """Yaw (rad) of the tail-to-head axis, 0 along +x (= head() - tail(), on the hot path of every step).  A ring,
@@ -570,17 +576,21 @@ class BeamEnv(gymnasium.Env):
     def render(self):
         """An RGB frame ``(render_height, render_width, 3)`` (uint8) from a camera that tracks the centre of mass, or
         None unless ``render_mode="rgb_array"``.  Off-screen through ``MUJOCO_GL`` (EGL by default); see
-        :mod:`beamloco.envs.render`."""
+        :mod:`beamloco.envs.view`."""
         if self.render_mode != "rgb_array":
             return None
-        from beamloco.envs.render import render_env
+        return self.frame()
 
-        return render_env(self)
+    def frame(self, title: str | None = None) -> np.ndarray:
+        """The current state drawn from the tracking camera (whatever ``render_mode``), ``title`` burned in."""
+        if self._view is None:
+            self._view = BeamView(self.model, self.mode, self.all_segment_bodies, self.layout.ds, *self.render_size)
+        return self._view.render(self.data, self.com(), title)
 
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        if self._view is not None:
+            self._view.close()
+            self._view = None
 
 
 def _follower_map(spec: ModeSpec, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
@@ -597,15 +607,15 @@ def _follower_map(spec: ModeSpec, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
         k = int(np.clip(np.searchsorted(s1, s) - 1, 0, n1 - 2))
         w = float(np.clip((s - s1[k]) / (s1[k + 1] - s1[k]), 0.0, 1.0))
         interp[j, k], interp[j, k + 1] = 1.0 - w, w
-    ratio = spec.length / spec.beam2_length
-    blocks = [interp * spec.beam2_load * (1.0 if dof == "axial" else ratio) for dof in spec.dofs]
+    ratio = spec.length / spec.sled.beam2_length
+    blocks = [interp * spec.sled.beam2_load * (1.0 if dof == "axial" else ratio) for dof in spec.dofs]
     out = np.zeros((len(blocks) * n2, len(blocks) * n1))
     for b, block in enumerate(blocks):
         out[b * n2 : (b + 1) * n2, b * n1 : (b + 1) * n1] = block
     return out
 
 
-def _joint_to_segment(per_joint: np.ndarray) -> np.ndarray:
+def joint_to_segment(per_joint: np.ndarray) -> np.ndarray:
     """Per-segment value from the N-1 joint values: mean of the two neighbouring joints (one at the ends)."""
     out = np.empty(per_joint.size + 1)
     out[0], out[-1] = per_joint[0], per_joint[-1]

@@ -15,6 +15,8 @@ import math
 import mujoco
 import numpy as np
 
+from beamloco.envs.gait import gait_targets
+
 
 @dataclasses.dataclass(frozen=True)
 class HelixFit:
@@ -129,20 +131,19 @@ def coiled_start(env) -> np.ndarray:
     axis on the pillar's or pipe's (world z, tail at the bottom, or the head for ``head_down``) and its lowest corner
     ``init_height`` above the floor.  Scales tried: 0.05 .. 3 in steps of 0.01; none fits -> ``ValueError`` naming
     the radius.  Sets ``env.start_scale``."""
-    from beamloco.envs.gait import gait_targets
-
     spec, model, data = env.mode, env.model, env.data
-    names = ["pillar"] if spec.pillar_radius is not None else [f"pipe{i}" for i in range(spec.pipe_pieces)]
+    st = spec.structure
+    names = ["pillar"] if st.pillar_radius is not None else [f"pipe{i}" for i in range(st.pipe_pieces)]
     obstacles = [model.geom(n).id for n in names]
     boxes = [model.geom(f"box{i}").id for i in range(spec.n_segments)]
     # one uniform helix, of the main amplitude (PillarClimb's larger head amplitude forms once it runs: its own
     # helix has another axis and would start inside the pillar)
     uniform = dataclasses.replace(spec, pattern=dataclasses.replace(spec.pattern, head_amplitude=None))
-    angles = gait_targets(uniform, env.layout.joint_s_bar, 0.0) * env._joint_ds
+    angles = gait_targets(uniform, env.layout.joint_s_bar, 0.0) * env.joint_ds
     best: tuple[float, np.ndarray] | None = None
     for scale in sorted(np.round(np.arange(0.05, 3.0 + 1e-9, 0.01), 2), key=lambda s: (abs(s - 1.0), s)):
-        qpos = coil_on_vertical_axis(model, data, env._seg_body, env._root_qpos, env._joint_qpos, scale * angles,
-                                     spec.init_height, spec.head_down)
+        qpos = coil_on_vertical_axis(model, data, env.segment_bodies, env.root_qpos, env.joint_qpos, scale * angles,
+                                     spec.init_height, st.head_down)
         data.qpos[:] = qpos
         mujoco.mj_kinematics(model, data)
         gap = min(mujoco.mj_geomDistance(model, data, b, o, 1.0, None) for b in boxes for o in obstacles)
@@ -150,8 +151,8 @@ def coiled_start(env) -> np.ndarray:
             best = (scale, qpos)
             break
     if best is None:
-        what = (f"pillar_radius={spec.pillar_radius:g} m" if spec.pillar_radius is not None
-                else f"pipe_radius={spec.pipe_radius:g} m")
+        what = (f"pillar_radius={st.pillar_radius:g} m" if st.pillar_radius is not None
+                else f"pipe_radius={st.pipe_radius:g} m")
         raise ValueError(f"{what}: the beam's helix does not fit round the pillar / in the pipe at any amplitude "
                          "scale 0.05-3 (a thinner pillar or a wider pipe)")
     env.start_scale = best[0]

@@ -26,7 +26,7 @@ def test_stage_one_matches_arc_kinematics():
     while env.data.time < 0.5 * P - 1e-9:
         obs, *_ = env.step(policy(obs))
         t_bar = env.data.time / P
-        theta = float(env.data.qpos[env._joint_qpos].sum())
+        theta = float(env.data.qpos[env.joint_qpos].sum())
         if t_bar >= 0.25:
             x_pred = env.head()[0] - (L / theta) * math.sin(theta / 2) - x_a0
             errors.append(abs(env.com()[0] - x_a0 - x_pred) / x_pred)

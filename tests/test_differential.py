@@ -7,7 +7,7 @@ import pytest
 
 from beamloco.actuation import TravellingWave, excitation_mask
 from beamloco.envs.beam import edge_offsets
-from beamloco.envs.beam_env import BeamEnv, _joint_to_segment
+from beamloco.envs.beam_env import BeamEnv, joint_to_segment
 from beamloco.envs.gait import gait_targets, paper_gait
 from beamloco.envs.modes import MODES, make_spec
 
@@ -44,7 +44,7 @@ def test_slither_at_alpha_one_is_unchanged_to_every_digit():
     """The golden numbers (100 control steps, seed 3: the root's pose and the observation's sum) pin Slither's
     physics.  They were first printed by the code before differential excitation existed (alpha = 1 adds no DOF and
     no strain, so they did not move), and printed again once, when the edge spheres lowered below their compiled
-    bounding box started to collide (``envs/beam.py`` ``configure_options``: the midphase is off for edge contact;
+    bounding box started to collide (``envs/options.py`` ``configure_options``: the midphase is off for edge contact;
     before, the root's x moved 0.5 mm less in these 100 steps).  Under another MuJoCo release: the root pose within
     OTHER_VERSION_ATOL (the observation's sum, velocities included, is not compared there)."""
     env, obs = _run("Slither", 100, **SLITHER_NUMERICS)
@@ -98,13 +98,13 @@ def test_edge_offsets_follow_each_fibre_strain():
     extension plus the actual bend; the axial part is not negligible (it shifts both edges by the same amount)."""
     env, _ = _run("SlitherTurn", 60)
     spec, n, ds = env.mode, env.mode.n_segments, env.layout.ds
-    q = env.data.qpos[env._joint_qpos] / ds
-    kappa, eps = _joint_to_segment(q[: n - 1]), _joint_to_segment(q[n - 1 :])
+    q = env.data.qpos[env.joint_qpos] / ds
+    kappa, eps = joint_to_segment(q[: n - 1]), joint_to_segment(q[n - 1 :])
     assert np.max(np.abs(eps)) > 0.03  # the slides stretch: (1 - alpha) T_max / 2 = 0.1 commanded
-    env._update_contact_geometry()  # the heights the next step would use, from the current shape
+    env.update_contact_geometry()  # the heights the next step would use, from the current shape
     down_l, down_r = edge_offsets(kappa, eps, spec)
-    np.testing.assert_allclose(env.model.geom_pos[env._edge_l, 2], env._edge_z0 - down_l, atol=1e-15)
-    np.testing.assert_allclose(env.model.geom_pos[env._edge_r, 2], env._edge_z0 - down_r, atol=1e-15)
+    np.testing.assert_allclose(env.model.geom_pos[env.edge_left, 2], env.edge_rest_z - down_l, atol=1e-15)
+    np.testing.assert_allclose(env.model.geom_pos[env.edge_right, 2], env.edge_rest_z - down_r, atol=1e-15)
     # the same edges from the fibre strains directly: eps_left = eps - kappa d / 2, eps_right = eps + kappa d / 2
     k = -spec.poisson * spec.height / 2
     np.testing.assert_allclose(down_l, k * (eps - kappa * spec.width / 2), atol=1e-15)
@@ -146,10 +146,10 @@ def test_damaged_joints_get_no_excitation_whatever_the_action(mode):
     dead = ~np.tile(excitation_mask(env.layout.joint_s_bar, env.mode.disabled), len(env.mode.dofs))
     assert dead.sum() >= len(env.mode.dofs) and env.action_space.shape == (len(env.mode.dofs) * n1,)
     assert np.all(env.data.ctrl[: dead.size][dead] == 0.0) and np.any(env.data.ctrl[: dead.size][~dead] != 0.0)
-    if env.mode.beam2_length is not None:  # the sled's second beam is damaged over the same s/L
+    if env.mode.sled is not None:  # the sled's second beam is damaged over the same s/L
         s2 = np.arange(1, env.mode.beam2_segments) / env.mode.beam2_segments
         dead2 = ~np.tile(excitation_mask(s2, env.mode.disabled), len(env.mode.dofs))
-        ctrl2 = env.data.ctrl[dead.size : env._n_beam_act]
+        ctrl2 = env.data.ctrl[dead.size : env.n_beam_actuators]
         assert np.all(ctrl2[dead2] == 0.0) and np.any(ctrl2[~dead2] != 0.0)
     # the paper gait asks nothing of them either
     action = paper_gait(env)(None)

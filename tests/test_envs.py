@@ -184,11 +184,11 @@ def test_runaway_velocity_truncates_with_named_warning():
 @pytest.mark.parametrize("env_id", IDS)
 def test_render_rgb_array_returns_frames(env_id):
     """``render_mode="rgb_array"``: ``env.render()`` returns an RGB frame of the requested size showing the beam."""
-    from beamloco.envs import render
+    from beamloco.envs import view
 
     try:
-        render.probe_backend()
-    except render.RenderBackendError as err:  # pragma: no cover - machines without any off-screen OpenGL
+        view.probe_backend()
+    except view.RenderBackendError as err:  # pragma: no cover - machines without any off-screen OpenGL
         pytest.skip(str(err))
     env = gymnasium.make(env_id, render_mode="rgb_array", render_width=96, render_height=64)
     env.reset(seed=0)

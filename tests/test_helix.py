@@ -14,6 +14,7 @@ import pytest
 from beamloco.actuation import HelixWave, surface_to_curvature
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import gait_targets
+from beamloco.envs.modes.config import StructureConfig
 from beamloco.envs.helix import START_CLEARANCE, fit_helix, helix_radius
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import run_paper_gait
@@ -58,7 +59,7 @@ def _formed(env: BeamEnv, t_bar: float) -> None:
     """Set ``env``'s joints to the actuator targets at ``t_bar`` (no ramp) and compute the kinematics."""
     m, d = env.model, env.data
     d.qpos[:] = m.qpos0
-    d.qpos[env._joint_qpos] = gait_targets(env.mode, env.layout.joint_s_bar, t_bar) * env._joint_ds
+    d.qpos[env.joint_qpos] = gait_targets(env.mode, env.layout.joint_s_bar, t_bar) * env.joint_ds
     mujoco.mj_kinematics(m, d)
 
 
@@ -88,10 +89,10 @@ def test_actuators_set_the_material_curvature_of_a_helix(amplitude, n_waves, t_b
     env = BeamEnv("HelixRoll", amplitude=amplitude, n_waves=n_waves, ramp_cycles=0.0)
     _formed(env, t_bar)
     kappa, k = 2 * amplitude / H, 2 * math.pi * n_waves / env.mode.length
-    measured, torsion = _frame_curvature_torsion(env.data.xmat[env._seg_body].reshape(-1, 3, 3), env.layout.ds)
+    measured, torsion = _frame_curvature_torsion(env.data.xmat[env.segment_bodies].reshape(-1, 3, 3), env.layout.ds)
     assert measured.mean() == pytest.approx(kappa, rel=0.02)
     assert abs(torsion) == pytest.approx(k, rel=0.02)
-    fit = fit_helix(env.data.xpos[env._seg_body])
+    fit = fit_helix(env.data.xpos[env.segment_bodies])
     assert fit.curvature == pytest.approx(kappa, rel=0.03)
     assert abs(fit.torsion) == pytest.approx(k, rel=0.03)
     assert fit.radius == pytest.approx(helix_radius(kappa, k), rel=0.03)
@@ -144,15 +145,15 @@ def test_coiled_start_clears_the_cylinder_and_stands_on_the_floor(mode):
     env = BeamEnv(mode)
     env.reset(seed=0)
     m, d, spec = env.model, env.data, env.mode
-    names = ["pillar"] if spec.pillar_radius else [f"pipe{i}" for i in range(spec.pipe_pieces)]
+    names = ["pillar"] if spec.structure.pillar_radius else [f"pipe{i}" for i in range(spec.structure.pipe_pieces)]
     gap = min(mujoco.mj_geomDistance(m, d, m.geom(f"box{i}").id, m.geom(n).id, 1.0, None)
               for i in range(spec.n_segments) for n in names)
     assert gap >= 0.5 * START_CLEARANCE
     assert env.lowest_point() == pytest.approx(spec.init_height, abs=2e-3)
-    fit = fit_helix(d.xpos[env._seg_body])
+    fit = fit_helix(d.xpos[env.segment_bodies])
     assert abs(fit.axis[2]) > 0.999 and np.hypot(*fit.centre[:2]) < 2e-3  # on the cylinder's axis
-    tail_low = d.xpos[env._seg_body[0], 2] < d.xpos[env._seg_body[-1], 2]
-    assert tail_low != spec.head_down
+    tail_low = d.xpos[env.segment_bodies[0], 2] < d.xpos[env.segment_bodies[-1], 2]
+    assert tail_low != spec.structure.head_down
 
 
 def test_pillar_climb_climbs_with_the_wave_down_and_not_with_it_up():
@@ -174,7 +175,7 @@ def test_pipe_climb_climbs_with_the_wave_faster_than_round_the_pillar_and_not_re
 def test_pipe_pieces_doubled_change_the_climb_by_under_5_percent():
     spec = MODES["PipeClimb"]
     coarse = _run("PipeClimb", cycles=3.0)
-    fine = _run("PipeClimb", cycles=3.0, pipe_pieces=2 * spec.pipe_pieces)
+    fine = _run("PipeClimb", cycles=3.0, pipe_pieces=2 * spec.structure.pipe_pieces)
     assert fine.metrics["climb"] == pytest.approx(coarse.metrics["climb"], rel=0.05)
 
 
@@ -202,4 +203,9 @@ def test_a_pillar_too_thick_for_the_coil_is_a_named_error():
 
 def test_a_pillar_needs_the_helical_wave():
     with pytest.raises(ValueError, match="HelixWave"):
-        make_spec("Wheel", pillar_radius=0.01, ramp_cycles=0.0)
+        dataclasses.replace(MODES["Wheel"], structure=StructureConfig(pillar_radius=0.01), ramp_cycles=0.0)
+
+
+def test_a_pillar_on_a_mode_without_one_is_refused_naming_the_modes_with_one():
+    with pytest.raises(ValueError, match=r"pillar_radius=0.01 does not apply to mode 'Wheel'.*PillarClimb"):
+        make_spec("Wheel", pillar_radius=0.01)

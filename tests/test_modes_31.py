@@ -22,7 +22,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from beamloco.actuation import BendPattern, triangle
-from beamloco.envs.beam import add_beam, configure_options, rest_shape, second_beam
+from beamloco.envs.beam import add_beam, rest_shape, second_beam
+from beamloco.envs.media.ground import Ground
+from beamloco.envs.options import configure_options
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import run_paper_gait
@@ -114,7 +116,7 @@ def test_release_profile_hold() -> None:
 def _chain(spec, root_index: int):
     mj = mujoco.MjSpec()
     configure_options(mj, spec)
-    add_beam(mj, spec, root_index=root_index)
+    add_beam(mj, spec, Ground(), root_index=root_index)
     m = mj.compile()
     return m, mujoco.MjData(m)
 
@@ -148,7 +150,7 @@ def test_precurved_beam_rest_shape() -> None:
     kappa, n, ds = spec.rest_curvature_yaw, spec.n_segments, spec.segment_length
     np.testing.assert_allclose(np.diff(angles), kappa * ds)
     assert angles[-1] - angles[0] + kappa * ds == pytest.approx(kappa * spec.length)
-    pos = env.data.xpos[env._seg_body, :2]
+    pos = env.data.xpos[env.segment_bodies, :2]
     np.testing.assert_allclose(pos, centres, atol=3e-3)  # reset noise 1e-3 on angles and position
     assert abs(env.heading()) < 0.01 and np.linalg.norm(env.com()[:2]) < 3e-3
     # the arc bulges toward -y (centre of curvature on +y for kappa > 0)
@@ -172,7 +174,7 @@ def test_sled_structure_and_follower_loading() -> None:
     assert mid2[1] - mid1[1] == pytest.approx(-0.3, abs=3e-3) and abs(mid2[0] - mid1[0]) < 0.03
     # the whole sled is one tree: its centre of mass includes both beams
     total = float(np.sum(m.body_mass[1:]))
-    assert m.body_subtreemass[env._root_body] == pytest.approx(total)
+    assert m.body_subtreemass[env.root_body] == pytest.approx(total)
     env.step(np.full(n - 1, 0.5, dtype=np.float32))
     c1, c2 = env.data.ctrl[: n - 1], env.data.ctrl[n - 1 :]
     np.testing.assert_allclose(c2, 2.0 * c1[0], rtol=1e-12)  # uniform command, L1 / L2 = 2

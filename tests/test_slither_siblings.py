@@ -41,7 +41,7 @@ def test_slither_turn_rate_against_the_reference_at_alpha_one_quarter():
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: -0.347 against -0.454 rad/cycle (24 %) since the lowered edge "
-                   "spheres collide (envs/beam.py configure_options); README Known gaps")
+                   "spheres collide (envs/options.py configure_options); README Known gaps")
 def test_slither_turn_rate_against_the_reference_at_the_paper_alpha():
     """alpha = 1/2 (the paper's), the constraint solve converged (Newton): within max(20 %, 0.02 rad per cycle) of
     the reference.  It held (19 %) while the edge spheres lowered by the Poisson offsets were not collided; with

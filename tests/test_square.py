@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import SquareWave, surface_to_curvature
-from beamloco.envs.beam_env import BeamEnv, _joint_to_segment
+from beamloco.envs.beam_env import BeamEnv, joint_to_segment
 from beamloco.envs.modes import make_spec
 from beamloco.envs.runner import run_paper_gait
 
@@ -90,7 +90,7 @@ def test_lowered_edges_take_the_load():
         if not name.startswith("edge"):
             name = m.geom(d.contact[i].geom[0]).name
         load[int(name[5:])] += force[0]
-    eps = _joint_to_segment(d.qpos[env._joint_qpos] / env._ds)
+    eps = joint_to_segment(d.qpos[env.joint_qpos] / env.layout.ds)
     extended = eps > 0.2
     assert extended.sum() >= 4
     assert load[extended].sum() > 0.9 * load.sum(), load.round(2)

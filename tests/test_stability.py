@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import beamloco  # noqa: F401  (registers the envs)
-from beamloco.envs.beam import GRAVITY
+from beamloco.envs.constants import GRAVITY
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
@@ -57,7 +57,7 @@ class Outcome:
 def penetration_bound(spec) -> float:
     """Deepest penetration (m) accepted by default: PENETRATION_LIMIT, but one grain radius in a DEM sand bed, whose
     grains are soft MuJoCo contacts pressed into each other (a grain never passes another's centre)."""
-    return spec.grain_radius if spec.medium == "sand" else PENETRATION_LIMIT
+    return spec.sand.grain_radius if spec.medium == "sand" else PENETRATION_LIMIT
 
 
 def energy_bound(env: BeamEnv) -> float:
@@ -192,13 +192,13 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
             reason="a steel-stiff (1e10 Pa) beam pushes the grains 31-32 mm into each other (3 cm grains): MuJoCo's "
             "soft 10 ms contacts cannot hold its push; at the default 1e7 Pa the grains stay within one radius",
         ))
-    if "stiffest" in case and MODES[name].walls_gap is not None:
+    if "stiffest" in case and MODES[name].structure is not None and MODES[name].structure.walls_gap is not None:
         request.applymarker(pytest.mark.xfail(
             strict=True,
             reason="a steel-stiff (1e10 Pa) beam squeezed into walls 17 mm narrower than its wave: the soft contact is "
             "the only compliance left and gives 10.3 mm (1.2 / 1.7 / 4.0 mm at 1e7 / 1e8 / 1e9 Pa)",
         ))
-    if "stiffest" in case and MODES[name].pillar_radius is not None:
+    if "stiffest" in case and MODES[name].structure is not None and MODES[name].structure.pillar_radius is not None:
         request.applymarker(pytest.mark.xfail(
             strict=True,
             reason="a steel-stiff (1e10 Pa) coil closing onto the 10 mm pillar it grips by 2.4 mm: the soft contact is "
@@ -236,7 +236,7 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
     mass = float(np.sum(env.model.body_mass))
     assert out.ke_max <= 1.02 * mass * GRAVITY * 0.2 + 1e-3, out.ke_max
     assert out.ke_final < 1e-3 * mass * GRAVITY * 0.2, f"still moving: {out.ke_final:.3g} J"
-    neutral = spec.medium == "water" and spec.immersion == "submerged"
+    neutral = spec.medium == "water" and spec.water.immersion == "submerged"
     # at rest: where the undropped beam starts (lying, standing on its tail, a ring on the floor, floating)
     resting = BeamEnv(name, reset_noise_scale=0.0)
     resting.reset(seed=0)
@@ -404,7 +404,7 @@ def test_largest_timestep_full_episode(name: str) -> None:
     dt = largest_timestep(name, young=1e10)
     if dt > spec.contact_timeconst / 2:
         pytest.xfail(f"timestep={dt:g} > contact_timeconst / 2 (MuJoCo clamps the time constant; see above)")
-    if spec.walls_gap is not None:
+    if spec.structure is not None and spec.structure.walls_gap is not None:
         pytest.xfail("a 1e10 Pa beam squeezed into walls narrower than its wave sinks 10 mm into them "
                      "(test_accepted_limits_run_clean)")
     env = BeamEnv(name, young=1e10, timestep=dt, frame_skip=_frame_skip(name, dt))

@@ -41,7 +41,7 @@ def test_converged_in_segments():
 
 def test_the_kutta_lift_makes_the_thrust():
     """Without MuJoCo's Kutta lift term the beam hardly swims (scripts/swim_fluid.py, part 'terms')."""
-    coef = beamloco.MODES["Swim"].fluid_coef
+    coef = beamloco.MODES["Swim"].water.fluid_coef
     without = per_cycle(fluid_coef=(coef[0], coef[1], coef[2], 0.0, coef[4]))
     assert abs(without) < 0.3 * abs(per_cycle())
 
@@ -101,7 +101,7 @@ def test_against_the_numpy_reference():
 
     spec = beamloco.MODES["Swim"]
     ref = swim_reference(amplitude=0.2, n_waves=2.0, length=spec.length, height=spec.height, width=spec.width,
-                         period=spec.period, body_density=spec.density, fluid_density=spec.fluid_density,
-                         viscosity=spec.fluid_viscosity, n_segments=spec.n_segments, fluidcoef=spec.fluid_coef,
-                         lateral_semi_axis=spec.fluid_slice * spec.segment_length / 2, n_periods=3)
+                         period=spec.period, body_density=spec.density, fluid_density=spec.water.fluid_density,
+                         viscosity=spec.water.fluid_viscosity, n_segments=spec.n_segments, fluidcoef=spec.water.fluid_coef,
+                         lateral_semi_axis=spec.water.fluid_slice * spec.segment_length / 2, n_periods=3)
     assert per_cycle(cycles=3.0) == pytest.approx(ref["body_lengths_per_cycle"], rel=0.10)

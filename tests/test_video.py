@@ -12,18 +12,19 @@ import numpy as np
 import pytest
 
 from beamloco import cli
-from beamloco.envs import render
-from beamloco.envs.beam import build_model
+from beamloco.envs import render, view
+from beamloco.envs.constants import AIRBORNE_CLEARANCE
+from beamloco.envs.model import build_model
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.modes import MODES
-from beamloco.envs.runner import AIRBORNE_CLEARANCE, run_paper_gait
+from beamloco.envs.runner import run_paper_gait
 
 
 @pytest.fixture(scope="module")
 def gl() -> None:
     try:
-        render.probe_backend()
-    except render.RenderBackendError as err:  # pragma: no cover - machines without any off-screen OpenGL
+        view.probe_backend()
+    except view.RenderBackendError as err:  # pragma: no cover - machines without any off-screen OpenGL
         pytest.skip(str(err))
 
 
@@ -74,20 +75,19 @@ def test_overlay_text_is_burned_into_the_frame(gl):
     env.reset(seed=0)
     try:
         plain = env.render()
-        titled = render.render_env(env, render.overlay_title(env.mode, 3.2))
+        titled = env.frame(view.overlay_title(env.mode, 3.2))
     finally:
         env.close()
     assert plain.shape == titled.shape == (120, 160, 3)
     changed = np.abs(plain.astype(int) - titled).sum(axis=2) > 30
     ys, xs = np.nonzero(changed)
     assert changed.sum() > 50 and ys.max() < 60 and xs.min() < 20, "text at the top left, nowhere else"
-    assert render.overlay_title(env.mode, 3.2).endswith(f"t = 3.20 s   cycle {3.2 / env.mode.period:.2f}")
-    assert env._renderer is None
+    assert view.overlay_title(env.mode, 3.2).endswith(f"t = 3.20 s   cycle {3.2 / env.mode.period:.2f}")
 
 
 def test_tracking_camera_follows_with_a_lag():
     spec = MODES["Crawl"]
-    cam = render.TrackingCamera(spec, follow_time=1.0, max_lag=10.0)
+    cam = view.TrackingCamera(spec, follow_time=1.0, max_lag=10.0)
     cam.update(np.zeros(3), 0.0)
     cam.update(np.array([1.0, 0.0, 0.0]), 1.0)
     assert cam.camera.lookat[0] == pytest.approx(1 - np.exp(-1.0))
@@ -102,9 +102,9 @@ def test_tracking_camera_follows_with_a_lag():
 @pytest.mark.parametrize("name", list(MODES))
 def test_every_mode_gets_a_camera_and_title(name):
     spec = MODES[name]
-    cam = render.TrackingCamera(spec)
+    cam = view.TrackingCamera(spec)
     assert cam.camera.distance > spec.length and -90 < cam.camera.elevation < 0
-    assert render.overlay_title(spec, 0.0).startswith(f"{spec.name} ({spec.figure})")
+    assert view.overlay_title(spec, 0.0).startswith(f"{spec.name} ({spec.figure})")
     times = render.keyframe_times(spec, spec.episode_seconds, 4)
     assert times[0] == 0 and times[-1] < spec.episode_seconds and np.all(np.diff(times) > 0)
     phases = np.round(np.mod(times, spec.period) / spec.period * 4).astype(int) % 4
@@ -124,29 +124,29 @@ def test_no_gl_context_without_video(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("a renderer was created for a run without video")
 
-    monkeypatch.setattr(render, "FrameRenderer", refuse)
+    monkeypatch.setattr(view, "FrameRenderer", refuse)
     run = cli.run_mode(MODES["Crawl"], {}, cycles=0.25)
     assert run.result is not None and run.video is None and not run.keyframes
 
 
 def test_egl_failure_falls_back_to_osmesa_or_says_what_to_install(monkeypatch, capsys):
     def broken() -> None:
-        raise render.RenderBackendError("off-screen rendering through MUJOCO_GL=egl failed: simulated")
+        raise view.RenderBackendError("off-screen rendering through MUJOCO_GL=egl failed: simulated")
 
     calls = []
-    monkeypatch.setattr(render, "probe_backend", broken)
-    monkeypatch.setattr(render, "gl_backend", lambda: "egl")
+    monkeypatch.setattr(view, "probe_backend", broken)
+    monkeypatch.setattr(view, "gl_backend", lambda: "egl")
     monkeypatch.delenv("BEAMLOCO_GL_FALLBACK", raising=False)
     monkeypatch.setattr(cli.subprocess, "call", lambda cmd, env: calls.append((cmd, env)) or 0)
 
-    monkeypatch.setattr(render, "osmesa_available", lambda: True)
+    monkeypatch.setattr(view, "osmesa_available", lambda: True)
     assert cli.main(["run", "Crawl", "--video", "x.mp4"]) == 0
     (cmd, env), = calls
     assert cmd[1:] == ["-m", "beamloco", "run", "Crawl", "--video", "x.mp4"]
     assert env["MUJOCO_GL"] == "osmesa" and env["BEAMLOCO_GL_FALLBACK"] == "1"
     assert "falling back to OSMesa" in capsys.readouterr().err
 
-    monkeypatch.setattr(render, "osmesa_available", lambda: False)
+    monkeypatch.setattr(view, "osmesa_available", lambda: False)
     assert cli.main(["reproduce", "--modes", "Crawl"]) == 3
     err = capsys.readouterr().err.strip()
     assert err.startswith("beamloco: error:") and "--no-video" in err and len(calls) == 1
@@ -162,7 +162,7 @@ def test_renderer_failure_names_the_packages(monkeypatch):
     monkeypatch.setattr(gl_context, "GLContext", NoContext)
     env = BeamEnv("Crawl", render_mode="rgb_array")
     env.reset(seed=0)
-    with pytest.raises(render.RenderBackendError, match="libegl1.*libosmesa6"):
+    with pytest.raises(view.RenderBackendError, match="libegl1.*libosmesa6"):
         env.render()
     env.close()
 
@@ -220,7 +220,7 @@ def test_camera_keeps_every_segment_in_frame_through_a_jump(gl, tmp_path):
     model = BeamEnv(spec.name).model
     worst = max(outside_frustum(model, track, i, 160 / 120) for i in range(len(track.times)))
     assert worst < 0, f"a segment is {worst:.3f} m outside the field of view"
-    base = render.TrackingCamera(spec).base_distance
+    base = view.TrackingCamera(spec).base_distance
     assert track.distance.min() == pytest.approx(base) and track.distance.max() > 1.1 * base, "widens for the jump"
     step = np.abs(np.diff(np.log(track.distance)))
     assert np.all(step <= np.diff(track.times) / 1.0 + 1e-9), "never faster than a factor e per zoom_time (1 s)"
@@ -228,7 +228,7 @@ def test_camera_keeps_every_segment_in_frame_through_a_jump(gl, tmp_path):
 
 def test_camera_plan_keeps_the_fixed_distance_when_the_beam_fits_and_widens_ahead_of_need():
     spec = MODES["Crawl"]
-    cam = render.TrackingCamera(spec)
+    cam = view.TrackingCamera(spec)
     times = np.arange(0.0, 3.0, 0.05)
     flat = np.stack([np.linspace(-0.5, 0.5, 20), np.zeros(20), np.full(20, 0.025)], axis=1)
     up = np.stack([np.zeros(20), np.zeros(20), np.linspace(0.0, 1.2, 20)], axis=1)  # the beam standing up at 2 s
@@ -238,7 +238,7 @@ def test_camera_plan_keeps_the_fixed_distance_when_the_beam_fits_and_widens_ahea
     assert dist[0] == cam.base_distance and dist[-1] == pytest.approx(cam.base_distance, rel=0.2)
     assert dist[i_up] == pytest.approx(cam.fit_distance(up, 0.03, lookats[i_up])) and dist[i_up] > cam.base_distance
     assert cam.base_distance < dist[i_up - 5] < dist[i_up], "widening starts before the beam stands up"
-    live = render.TrackingCamera(spec)
+    live = view.TrackingCamera(spec)
     live.update(flat.mean(axis=0), 0.0, flat, 0.03)
     assert live.camera.distance == live.base_distance, "a beam that fits keeps the existing look"
 
@@ -303,7 +303,7 @@ def test_frame_count_when_drawing_fails_part_way(gl, tmp_path, monkeypatch):
     with imageio.get_writer(path, fps=10, macro_block_size=2) as old:  # a stale video from an earlier run
         for _ in range(3):
             old.append_data(np.zeros((48, 64, 3), np.uint8))
-    render_frame = render.FrameRenderer.render
+    render_frame = view.FrameRenderer.render
     drawn = []
 
     def failing(self, *args, **kwargs):
@@ -312,7 +312,7 @@ def test_frame_count_when_drawing_fails_part_way(gl, tmp_path, monkeypatch):
         drawn.append(1)
         return render_frame(self, *args, **kwargs)
 
-    monkeypatch.setattr(render.FrameRenderer, "render", failing)
+    monkeypatch.setattr(view.FrameRenderer, "render", failing)
     run = cli.run_mode(MODES["Crawl"], {}, cycles=1.0, video=path, width=64, height=48, fps=10)
     assert run.error and "GL lost" in run.error
     assert run.video == path and run.video_frames == len(iio.imread(path)) == 5
@@ -328,10 +328,10 @@ def test_sled_cross_link_is_visual_only():
     assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 and m.geom_group[g] <= 2
     assert m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
     # the documented masses: two beams of density rho, section h x d, lengths L and L2
-    beams = spec.density * spec.height * spec.width * (spec.length + spec.beam2_length)
+    beams = spec.density * spec.height * spec.width * (spec.length + spec.sled.beam2_length)
     assert m.body_mass.sum() == pytest.approx(beams, rel=1e-12)
     # the same model without the bar: identical masses and inertias, a bit-identical trajectory under load
-    mj, _ = build_model(spec)
+    mj, _, _ = build_model(spec)
     mj.delete(mj.geom("beam2_crosslink"))
     bare = mj.compile()
     assert bare.ngeom == m.ngeom - 1
@@ -354,11 +354,11 @@ def test_sled_cross_link_is_drawn(gl):
     env = BeamEnv("SledRollOver", render_mode="rgb_array", render_width=160, render_height=120)
     env.reset(seed=0)
     try:
-        view = render.BeamView(env, 120, 160)
-        shown = view.render(env)
-        view.renderer.option.geomgroup[2] = 0  # hide the bar's group
-        hidden = view.draw(env.data)
-        view.close()
+        beam_view = view.BeamView(env.model, env.mode, env.all_segment_bodies, env.layout.ds, 120, 160)
+        shown = beam_view.render(env.data, env.com())
+        beam_view.renderer.option.geomgroup[2] = 0  # hide the bar's group
+        hidden = beam_view.draw(env.data)
+        beam_view.close()
     finally:
         env.close()
     changed = np.abs(shown.astype(int) - hidden).sum(axis=2) > 60

@@ -63,7 +63,7 @@ def test_ring_is_a_closed_circle_at_rest():
     assert env.action_space.shape == (2 * spec.n_segments,)  # N joints per DOF round a ring
     gap, angle = _closure_gap(env)
     assert gap < 1e-9 and angle < 1e-9
-    centres = env.data.xpos[env._seg_body]
+    centres = env.data.xpos[env.segment_bodies]
     radius = np.linalg.norm(centres[:, [0, 2]] - centres[:, [0, 2]].mean(axis=0), axis=1)
     apothem = 0.5 * spec.segment_length / math.tan(math.pi / spec.n_segments)
     np.testing.assert_allclose(radius, apothem, rtol=1e-9)

@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from beamloco.actuation import BendPattern, crawl_bend
+from beamloco.envs.modes.config import SledConfig
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 # ------------------------------------------------------------------------------------------------------------------
@@ -314,8 +315,8 @@ add(
 )
 
 # The sled (Figs 5c-h): two parallel beams, beam 1 = the paper's "upper" beam (+y), beam 2 = "lower" (-y), joined by
-# one rigid cross-link between their middles (hinge about the lateral axis only, see ModeSpec.link_station).
-_SLED = dict(beam2_spacing=0.3, link_station=0.5, period=2.0)
+# one rigid cross-link between their middles (hinge about the lateral axis only, see SledConfig.link_station).
+_SLED_LINK = dict(beam2_spacing=0.3, link_station=0.5)
 _SLED_NOTES = (
     _SEC31_MATERIAL
     + " Sled (paper: 'two connected parallel beams'): beam 1 = upper (+y), beam 2 = lower, 0.3 m apart, joined by one"
@@ -343,8 +344,8 @@ add(
         figure="Fig 5c-d",
         description="sled of a long (1 m) and a short (0.5 m) parallel beam, both bent to theta = pi: turns",
         pattern=crawl_bend(_PI, height=_H, length=1.0),
-        beam2_length=0.5,
-        beam2_load=1.0,
+        sled=SledConfig(beam2_length=0.5, beam2_load=1.0, **_SLED_LINK),
+        period=2.0,
         episode_cycles=10.0,
         settle_cycles=1.0,
         checks=(
@@ -360,7 +361,6 @@ add(
         "  Measured: turns clockwise toward the short beam, 9.4 deg per cycle (90 deg in 10 cycles; CurvedTurn: 4.7)"
         " on a 0.41 m radius (CurvedTurn: 0.51 m), tilting up to 28 deg; 9.8 / 6.0 deg per cycle with a 0.3 /"
         " 0.75 m short beam (below 0.3 m its mu_1 end would hold no segment at N = 20).",
-        **_SLED,
     )
 )
 
@@ -378,8 +378,8 @@ add(
         figure="Fig 5e-f",
         description="sled of two equal beams bent to theta_Upper = pi and theta_Lower = 2pi/3: turns",
         pattern=crawl_bend(_PI, height=_H, length=1.0),
-        beam2_length=1.0,
-        beam2_load=2.0 / 3.0,
+        sled=SledConfig(beam2_length=1.0, beam2_load=2.0 / 3.0, **_SLED_LINK),
+        period=2.0,
         episode_cycles=15.0,
         settle_cycles=1.0,
         checks=(
@@ -394,7 +394,6 @@ add(
         + "  Measured: turns clockwise toward the less loaded beam, 6.2 deg per cycle (90 deg in 15 cycles; CurvedTurn:"
         " 4.7) -- faster in time, but on a 0.65 m radius, wider than CurvedTurn's 0.51 m (the paper says tighter);"
         " tilts up to 14 deg.  Equal loading (beam2_load = 1) goes straight.",
-        **_SLED,
     )
 )
 
@@ -409,8 +408,8 @@ add(
         figure="Fig 5g-h",
         description="sled of two equal beams, the upper one bent quickly to 2pi/3, the lower one not: rolls over",
         pattern=BendPattern(theta_tail=_PI / 3, theta_head=_PI / 3, height=_H, length=1.0, rise=_HOP_RISE, fall=0.5),
-        beam2_length=1.0,
-        beam2_load=0.0,
+        sled=SledConfig(beam2_length=1.0, beam2_load=0.0, **_SLED_LINK),
+        period=2.0,
         episode_cycles=1.0,
         settle_cycles=0.0,
         checks=(Check("roll", "~", _PI, tol=0.5, paper="rolls over in the lateral direction (over the lower beam)"),),
@@ -424,6 +423,5 @@ add(
         " falls back, at 3e7 (34 J) it tips up to 102 deg and comes to rest on its side at 73 deg: energy is"
         " necessary, not sufficient"
         " (results/modes31_sensitivity.md).",
-        **_SLED,
     )
 )

@@ -20,6 +20,7 @@ from typing import Any
 
 from beamloco.actuation import TravellingWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
+from beamloco.envs.modes.config import StructureConfig
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 _MATERIAL = (
@@ -108,8 +109,7 @@ add(
         # the squeeze fades (none at 0.145 m) and slows as the walls flatten the wave (the no-slip reference), so
         # the default sits between, where MuJoCo climbs at the no-slip rate.  Friction 0.8 (rubber on a rough wall).
         # The climb against both: scripts/modes32_wheel.py --part walls (results/modes32_wheel.md)
-        walls_gap=0.13,
-        wall_friction=0.8,
+        structure=StructureConfig(walls_gap=0.13, wall_friction=0.8),
         # the stiffest contact a 2 ms step resolves (2 dt): a steel-stiff beam (1e10 Pa) squeezed into the gap sank
         # 10.4 mm into the walls at 5 ms (tests/test_stability.py); the climb moves by < 1 % (results/speed_error_wheel)
         contact_timeconst=0.004,

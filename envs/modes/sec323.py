@@ -15,6 +15,7 @@ import math
 from typing import Any
 
 from beamloco.actuation import HelixWave
+from beamloco.envs.modes.config import StructureConfig
 from beamloco.envs.modes.spec import MODES, Check, ModeSpec, add
 
 _SLITHER = MODES["Slither"]
@@ -103,8 +104,8 @@ add(
         # 53 mm, its corners reach 17 mm from the axis) its lower end peels off and the beam falls within 3-4 cycles,
         # although the numpy squeeze budget (envs/reference_helix.py) grows with the radius
         # (scripts/modes323_helix.py --part climb)
-        pillar_radius=0.010,
-        wall_friction=_SLITHER.friction,  # the paper's one friction coefficient of section 3.2
+        # wall friction: the paper's one friction coefficient of section 3.2
+        structure=StructureConfig(pillar_radius=0.010, wall_friction=_SLITHER.friction),
         ramp_cycles=0.0,
         # tail at the bottom, the wave running head -> tail, i.e. down: the paper's prescription for climbing up; the
         # larger head amplitude at the top (without it the coil slides off within two cycles, although the head's
@@ -131,8 +132,7 @@ add(
         # 86.5 mm: 3 mm inside the free T = 0.24 helix's outer corners (89.7 mm from the axis at N = 40): squeezed
         # enough to carry the weight several times over (envs/reference_helix.py squeeze) and little enough to leave
         # the helix near its actuated shape; the climb against the radius: scripts/modes323_helix.py --part climb
-        pipe_radius=0.0865,
-        wall_friction=_SLITHER.friction,
+        structure=StructureConfig(pipe_radius=0.0865, wall_friction=_SLITHER.friction),
         ramp_cycles=0.0,
         pattern=HelixWave(amplitude=0.24, n_waves=3.0, direction=1),
         checks=(

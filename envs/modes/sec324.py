@@ -17,6 +17,7 @@ from typing import Any
 
 from beamloco.actuation import SquareWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
+from beamloco.envs.modes.config import EdgeFeet
 from beamloco.envs.modes.spec import Check, ModeSpec, add
 
 _MATERIAL = (
@@ -80,7 +81,7 @@ add(
         # 0.2 mm: the feet's own compliance must be small beside the 1.8 mm Poisson thickening, or every segment
         # keeps its share of the weight and the thickened region cannot take the load (3 mm, the slithering beam's,
         # moves against the wave at both signs of nu); 0.2 mm keeps the foot's natural period, 28 ms, 56 steps
-        foot_sink=2e-4,
+        feet=EdgeFeet(foot_sink=2e-4),
         # N = 40, dt = 0.25 ms: the cheapest setting within 5 % of the finest (N = 80) on both nu = -0.3 and +0.3
         # (4.2 %; 0.5 ms: 6.0 %, results/speed_error_square/speed_error.md): slow (~0.5-1x real time), the feet
         timestep=0.00025,

@@ -14,9 +14,11 @@ import dataclasses
 import math
 from typing import Any
 
-import numpy as np
-
-from beamloco.actuation import HelixWave, check_range, disabled_ranges
+from beamloco.actuation import HelixWave, disabled_ranges
+from beamloco.envs.modes.config import (
+    MEDIUM_PARTS, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
+    bounded, check_fields, choice, flag,
+)
 
 MEDIA = ("ground", "water", "sand", "rft")
 """Values of :attr:`ModeSpec.medium`."""
@@ -103,188 +105,92 @@ class ModeSpec:
     """One line for ``beamloco list``."""
 
     # --- beam geometry and material -------------------------------------------------------------------------------
-    length: float = 1.0
+    length: float = bounded(1.0, 0.0, 100.0, lo_open=True)
     """Beam length L (m)."""
-    height: float = 0.05
+    height: float = bounded(0.05, 0.0, 10.0, lo_open=True)
     """Section height h (m), vertical."""
-    width: float = 0.05
+    width: float = bounded(0.05, 0.0, 10.0, lo_open=True)
     """Section width d (m), lateral."""
-    n_segments: int = 20
+    n_segments: int = bounded(20, 4, 400, integer=True)
     """Number N of rigid segments the beam is divided into."""
-    density: float = 1100.0
+    density: float = bounded(1100.0, 0.0, 1e5, lo_open=True)
     """Mass density rho (kg/m^3); soft elastomers are 1000-1200 (paper gives none)."""
-    young: float = 1.0e7
+    young: float = bounded(1.0e7, 1e3, 1e10)
     """Young's modulus E (Pa).  Paper gives none; must dominate friction: ``E I kappa0 k_wave^2 >> mu rho A g``."""
-    poisson: float = 0.3
+    poisson: float = bounded(0.3, -1.0, 0.5, lo_open=True, hi_open=True)
     """Poisson's ratio nu, in (-1, 0.5).  Sets which edge of a bend touches the ground (``contact="edges"``)."""
-    damping_time: float = 0.01
+    damping_time: float = bounded(0.01, 0.0, 1.0)
     """Kelvin-Voigt retardation time tau (s): joint damping = stiffness * tau (material viscosity)."""
-    rest_curvature_yaw: float = 0.0
+    rest_curvature_yaw: float = bounded(0.0, -1e3, 1e3)
     """In-plane curvature of the stress-free beam (1/m, + = counter-clockwise seen from above, tail to head): the beam
     is built as an arc of central angle ``rest_curvature_yaw * L`` lying on the ground, chord along +x, its segments
     pre-rotated about the vertical axis (Fig 5a); 0 = straight.  ``|rest_curvature_yaw| L`` must stay below 2 pi."""
 
-    ring: bool = False
+    ring: bool = flag(False)
     """True: the beam is a closed ring standing vertically (Fig 7c): its stress-free shape is a circle of
     circumference L in the vertical x-z plane (regular N-gon of the segments), top face outward, resting on the floor
     under its lowest segment.  MuJoCo's kinematic tree is open, so the ring is closed by an N-th joint (with every DOF
     of ``dofs``, stiffness and actuator like the others) on a light closure body welded to segment 0 (equality
     constraint); the action has N joints per DOF instead of N - 1.  The pattern must be periodic round the ring
     (a travelling wave needs a whole number of waves)."""
-    init_tilt: float = 0.0
+    init_tilt: float = bounded(0.0, -math.pi, math.pi)
     """The beam starts with its axis raised by this angle (rad) about the tail end, tail end on the floor: pi / 2
     stands it upright on its tail (WallClimb, Fig 7d); 0 = lying on the ground."""
-    walls_gap: float | None = None
-    """Distance (m) between the faces of two parallel vertical walls standing either side of the tail end, normal
-    to the world x axis (the plane of a pitch-plane wave of an upright beam, so its crests press on them); None =
-    no walls.  Must exceed ``height``, the beam's thickness across the gap."""
-    wall_friction: float = 0.8
-    """Coulomb friction of the beam on the walls, the pillar or the pipe (their geom priority makes theirs the one
-    that acts)."""
-    pillar_radius: float | None = None
-    """Radius (m) of a vertical pillar standing on the floor at x = y = 0 (Fig 8c); the beam starts coiled round it
-    (see :func:`beamloco.envs.helix.coiled_start`).  None = no pillar."""
-    pipe_radius: float | None = None
-    """Inner radius (m) of a vertical pipe standing on the floor round x = y = 0 (Fig 8c), built of ``pipe_pieces``
-    flat boxes (a pipe is concave, which a single convex geom cannot be): the radius of the circle inscribed in
-    their inner faces.  The beam starts coiled inside it.  None = no pipe."""
-    head_down: bool = False
-    """A coiled start (pillar or pipe) with the head at the bottom and the tail at the top (False: tail at the
-    bottom)."""
-    pipe_pieces: int = 32
-    """Number of flat boxes round the pipe's circumference (>= 6)."""
-
-    # --- second, parallel beam (the "sled" of Figs 5c-h) --------------------------------------------------------
-    beam2_length: float | None = None
-    """Length (m) of a second beam lying parallel to the first on its right (-y) side; None = a single beam.  It has
-    the first beam's section, material, friction layout and segment length, and is joined to it by one rigid
-    cross-link (see ``link_station``)."""
-    beam2_spacing: float = 0.15
-    """Lateral distance (m) between the two beams' centre lines; must exceed ``width`` (no overlap)."""
-    beam2_load: float = 1.0
-    """Loading of the second beam relative to the first: its actuators get the first beam's command (at the same
-    s/L) scaled so that its central angles are ``beam2_load`` times the first beam's (theta_Lower / theta_Upper of
-    Fig 5; 0 leaves it passive)."""
-    link_station: float = 0.5
-    """Where the cross-link joins the beams, as s/L on each beam (0 = tails, 0.5 = middles, 1 = heads).  The link is
-    rigid except for a hinge about the common lateral axis, so each beam bends to its own arch while the two stay
-    parallel and transmit yaw, roll, lift and thrust to each other."""
+    structure: StructureConfig | None = None
+    """Walls, a pillar or a pipe to climb (:class:`~beamloco.envs.modes.config.StructureConfig`); None = none."""
+    sled: SledConfig | None = None
+    """A second, parallel beam joined by a cross-link: the "sled" of Figs 5c-h
+    (:class:`~beamloco.envs.modes.config.SledConfig`); None = a single beam."""
 
     # --- contact and friction ------------------------------------------------------------------------------------
-    friction: float = 0.4
+    friction: float = bounded(0.4, 0.0, 10.0)
     """Coulomb friction coefficient mu of the beam on the ground (mu_2 of Fig 1, mu of Fig 2)."""
-    tail_friction: float | None = None
+    tail_friction: float | None = bounded(None, 0.0, 10.0)
     """mu_1 on the tail end (left end of Fig 1); None = same as ``friction``."""
-    head_friction: float | None = None
+    head_friction: float | None = bounded(None, 0.0, 10.0)
     """Friction on the head end (Fig 3h's "claw"); None = same as ``friction``."""
-    end_fraction: float = 0.1
+    end_fraction: float = bounded(0.1, 0.0, 0.5, lo_open=True)
     """Length of each end region that carries ``tail_friction`` / ``head_friction``, as a fraction of L."""
-    self_friction: float = 0.4
+    self_friction: float = bounded(0.4, 0.0, 10.0)
     """Friction of beam-on-beam (self) contact."""
-    contact: str = "body"
+    contact: str = choice("body", "body", "edges")
     """``"body"``: the segment boxes touch the ground (all out-of-plane modes).  ``"edges"``: two small spheres per
     segment under the lateral edges, raised or lowered by the Poisson effect of the local strain, on a soft
     vertical foot (in-plane modes where the Poisson contact rule is the mechanism)."""
-    foot_sink: float = 0.003
-    """``contact="edges"``: static sink (m) of each segment's foot under its own weight (local contact compliance of
-    the soft body); sets the foot spring ``k = m_segment g / foot_sink``, critically damped."""
-    foot_roll_sink: float | None = 2e-5
-    """``contact="edges"``: vertical movement (m) of an edge when the whole weight of its segment moves onto it; sets
-    a stiff, critically damped roll hinge on each foot, ``k = m_segment g d^2 / (4 foot_roll_sink)`` (about
-    69 N m/rad at N = 20).  When both edges are level (nu = 0, or a straight segment) it makes each foot's load split
-    determinate (every foot carries an equal share of the beam's roll moment) instead of leaving it to the contact
-    solver (which put ~90 % on the outer edge).  2e-5 m is the order of the elastomer's own indentation under its
-    weight, rho g h^2 / E = 2.7e-5 m at E = 1e6 Pa, and far below the Poisson offsets (0.375 mm at Tmax = 0.05,
-    nu = 0.3), so a protruding edge still carries its segment alone.  nu = -0.3 hardly depends on it, nu = +0.3 by
-    8 %, nu = 0 strongly (0.031-0.096 c over 2e-4 .. 5e-6 m at Tmax = 0.2: scripts/slither_validate.py).
-    None = no roll hinge (rigid foot)."""
-    foot_roll_damping: float = 1.0
-    """``contact="edges"``: damping ratio of the feet's roll hinges (1 = critical).  Since the lowered edges collide
-    (``envs/beam.py`` ``configure_options``) the turn and spin rates hardly depend on it (nor on rigid feet); the
-    level-edge load split of nu = 0 still does, and 10 moves Slither's nu = 0 speed off its reference
-    (scripts/slither_siblings.py --part roll, results/slither_siblings.md)."""
-    contact_timeconst: float = 0.005
+    feet: EdgeFeet | None = None
+    """``contact="edges"``: the feet that carry the edge spheres (:class:`~beamloco.envs.modes.config.EdgeFeet`;
+    None there = its defaults).  None for ``contact="body"``."""
+    contact_timeconst: float = bounded(0.005, 1e-4, 1.0)
     """MuJoCo contact ``solref`` time constant (s)."""
 
     # --- medium (Fig 10): what the beam moves in ----------------------------------------------------------------
-    medium: str = "ground"
+    medium: str = choice("ground", *MEDIA)
     """``"ground"``: a flat floor (Secs 2-3.1).  ``"water"``: no floor; MuJoCo's ellipsoid fluid model on one
-    massless slice geom per segment (``fluid_*``, ``immersion``).  ``"sand"``: buried in a bed of free spherical
-    grains, beam-grain and grain-grain contact through MuJoCo (``grain_*``, ``bed_*``).  ``"rft"``: the same sand as
-    granular resistive forces on each segment instead of grains (:mod:`beamloco.envs.reference_sand`), for speed."""
-    fluid_density: float = 998.0
-    """``medium="water"``: fluid density (kg/m^3); water at 20 C."""
-    fluid_viscosity: float = 0.89e-3
-    """``medium="water"``: MuJoCo ``option viscosity`` (Pa s).  The engine's Stokes term is ``6 pi r beta v`` with no
-    density factor, so it takes the dynamic viscosity: 0.89e-3 Pa s for water at 25 C (its manual's "0.89e-4 m^2/s
-    kinematic" would be 100x water's 0.89e-6 m^2/s).  At Re ~ 1e5 this term is negligible beside the quadratic ones."""
-    fluid_coef: tuple[float, float, float, float, float] = (0.5, 0.25, 1.5, 1.0, 1.0)
-    """``medium="water"``: MuJoCo ``fluidcoef`` of every slice (blunt drag, slender drag, angular drag, Kutta lift,
-    Magnus lift; MuJoCo's defaults)."""
-    fluid_shape: str = "slice"
-    """``medium="water"``: ``"slice"``: MuJoCo's ellipsoid model on one slice geom per segment (``fluid_slice``);
-    ``"box"``: MuJoCo's inertia model on each segment's equivalent inertia box (the box itself), for comparison."""
-    fluid_slice: float = 0.4
-    """``medium="water"``: lateral semi-axis of each segment's fluid ellipsoid as a fraction of its half length
-    ``ds / 2`` (its other semi-axes are ``ds / 2`` along the beam and ``h / 2`` vertically).  The ellipsoid model
-    treats every geom as an isolated body, so a slice must keep one aspect ratio whatever N is, or the forces per
-    unit length change with the segmentation (scripts/swim_fluid.py)."""
-    immersion: str = "submerged"
-    """``medium="water"``: ``"submerged"``: the beam is neutrally buoyant in deep water (buoyancy = weight, through
-    MuJoCo's gravity compensation; no free surface).  ``"surface"``: it floats at the free surface z = 0 under a
-    depth-dependent buoyancy ``rho_f g A ds phi(z)`` per segment (``phi`` = immersed fraction of the section), its
-    fluid coefficients scaled by ``phi``, with heave damping (``heave_damping``); needs ``density < fluid_density``
-    (the paper's half immersion: ``density = fluid_density / 2``)."""
-    heave_damping: float = 1.0
-    """``immersion="surface"``: damping ratio of each segment's heave on its buoyancy spring (1 = critical), standing
-    for the wave radiation the fluid model lacks."""
-    grain_radius: float = 0.02
-    """``medium="sand"``: radius of the free spherical grains (m); the paper's DEM used ~2 cm "to save computational
-    cost".  Must be smaller than the beam's section."""
-    grain_size_spread: float = 0.1
-    """``medium="sand"``: grain radii are uniform in ``grain_radius (1 +- grain_size_spread)`` (the paper: "radius
-    ~2 cm"); a monodisperse bed crystallises."""
-    grain_density: float = 2500.0
-    """``medium="sand"`` / ``"rft"``: grain density (kg/m^3); the paper gives none: glass, as the beads of the
-    sand-swimming experiments the paper cites (Maladen et al. 2009)."""
-    grain_friction: float = 0.3
-    """``medium="sand"`` / ``"rft"``: friction of every grain contact (grain-grain, grain-beam), the paper's 0.3."""
-    burial_depth: float = 0.05
-    """``medium="sand"`` / ``"rft"``: sand over the beam's top face (m); the paper: "buried ... at the depth of about
-    its height (h)"."""
-    bed_below: float = 0.05
-    """``medium="sand"`` / ``"rft"``: sand under the beam's bottom face, down to the floor of the bed (m): one layer
-    of the largest grains (``sand`` needs at least ``2.1 grain_radius (1 + grain_size_spread)``)."""
-    bed_length: float = 3.1
-    """``medium="sand"`` / ``"rft"``: inner length of the bed along the beam's axis (m): the region the beam sweeps
-    in an episode plus a margin (scripts/sand_bed.py)."""
-    bed_width: float = 1.1
-    """``medium="sand"`` / ``"rft"``: inner width of the bed across the beam (m): the widest affordable (8650 grains
-    of 2 cm); 0.7 / 0.9 m beds swim 8 / 5 % faster (the walls), scripts/sand_bed.py ladder."""
-    bed_center_x: float = -0.4
-    """``medium="sand"`` / ``"rft"``: x of the bed's centre (m); the beam (centred at 0) swims toward its tail, -x."""
-    bed_seed: int = 0
-    """``medium="sand"``: seed of the grains' initial lattice jitter (a different seed settles a different bed)."""
-    rft_packing: float = 0.6
-    """``medium="rft"``: solid fraction of the sand in the RFT force scale (the settled DEM bed's, scripts/sand_bed.py)."""
-    rft_v_eps: float = 0.01
-    """``medium="rft"``: speed (m/s) below which the RFT force fades to zero (regularisation of the rate-independent
-    law; the gait's segments move at ~0.3 m/s)."""
+    massless slice geom per segment (``water``).  ``"sand"``: buried in a bed of free spherical grains, beam-grain
+    and grain-grain contact through MuJoCo (``sand``).  ``"rft"``: the same bed as granular resistive forces on each
+    segment instead of grains (``sand``, ``rft``; :mod:`beamloco.laws.rft`), for speed.  The medium's behaviour is
+    :mod:`beamloco.envs.media`."""
+    water: WaterConfig | None = None
+    """``medium="water"``: the water (:class:`~beamloco.envs.modes.config.WaterConfig`; None there = its defaults)."""
+    sand: SandConfig | None = None
+    """``medium="sand"`` / ``"rft"``: the sand bed (:class:`~beamloco.envs.modes.config.SandConfig`)."""
+    rft: RFTConfig | None = None
+    """``medium="rft"``: the resistive force law's settings (:class:`~beamloco.envs.modes.config.RFTConfig`)."""
 
     # --- joints and actuation ------------------------------------------------------------------------------------
     dofs: tuple[str, ...] = ("pitch",)
     """Joint DOFs between neighbouring segments, a subset of :data:`DOFS`; each one is actuated."""
     pattern: Any = None
     """The paper's surface-strain pattern (a :mod:`beamloco.actuation` dataclass)."""
-    period: float = 2.0
+    period: float = bounded(2.0, 0.01, 1000.0)
     """Gait period P (s)."""
-    ramp_cycles: float = 0.0
+    ramp_cycles: float = bounded(0.0, 0.0, 100.0)
     """The paper gait's amplitude ramps linearly from 0 over this many periods (0: start at full amplitude)."""
-    activation_time: float = 0.02
+    activation_time: float = bounded(0.02, 1e-4, 1.0)
     """Response time (s) of the actuators: the spontaneous curvature follows its target through a first-order lag
     (MuJoCo ``filterexact``), as a dielectric or pneumatic actuator does.  Without it, bang-bang random actions at
     100 Hz pumped energy through the ground contact until the solver diverged (tests/test_stability.py)."""
-    strain_limit: float = 0.4
+    strain_limit: float = bounded(0.4, 0.0, 1.0, lo_open=True)
     """Largest surface strain an action may ask for; action +-1 maps to curvature +-2 strain_limit / h."""
     disabled: tuple[tuple[float, float], ...] = ()
     """Damaged stretches (Fig 12): ranges ``(s0, s1)`` of arc length as fractions of L (tail 0, head 1; one range or
@@ -293,22 +199,22 @@ class ModeSpec:
     joint (joints sit at ``s/L = k/N``); a sled's second beam is damaged over the same ``s/L``.  () = intact."""
 
     # --- numerics ------------------------------------------------------------------------------------------------
-    timestep: float = 0.001
+    timestep: float = bounded(0.001, 1e-5, 0.01)
     """Physics timestep dt (s)."""
-    frame_skip: int = 10
+    frame_skip: int = bounded(10, 1, 10000, integer=True)
     """Physics steps per environment step (control period = timestep * frame_skip)."""
-    integrator: str = "discrete"
+    integrator: str = choice("discrete", "discrete", "implicitfast", "Euler")
     """MuJoCo integrator: ``discrete`` (implicit in joint stiffness and actuator gains), ``implicitfast`` or
     ``Euler``."""
-    solver: str = "CG"
+    solver: str = choice("CG", "CG", "Newton")
     """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: Newton converges in a few
     iterations where CG runs to its cap (Crawl, Rise, Hop, the sleds, Slither); a CG solve cut off at its cap is
     faster but its answer depends on the solver's internals, so it may change with the MuJoCo version."""
-    solver_iterations: int = 50
+    solver_iterations: int = bounded(50, 1, 10000, integer=True)
     """Maximum constraint-solver iterations per step."""
-    solver_tolerance: float = 1e-8
+    solver_tolerance: float = bounded(1e-8, 0.0, 1.0)
     """Constraint-solver tolerance (MuJoCo ``option tolerance``)."""
-    max_step_rotation: float = 0.025
+    max_step_rotation: float = bounded(0.025, 0.0, math.inf, lo_open=True)
     """Largest rotation (rad) per physics step that ``timestep`` is trusted with, measured as ``|qvel| dt`` after
     each environment step (|qvel| bounds the segments' angular speeds to ~20 % under whipping).  Beyond it the next
     environment step runs at ``timestep / r`` (r = 2, 4, ... up to :data:`~beamloco.envs.beam_env.MAX_SUBSTEPS`;
@@ -318,21 +224,21 @@ class ModeSpec:
     random actions a beam at 0.5-2 ms steps spun up in free flight to 6-36 kJ, while the converged motion (0.25 ms)
     stays below 240 J at |qvel| <= 300 rad/s.  0.05 rad lagged the onset of whipping by one environment step too many
     (Crawl still reached 6 kJ); at 0.025 every mode but Crawl runs 30 s of bang-bang clean (tests/test_stability.py).
-    Of the paper gaits only the jumps' landings refine (25 and 15 of 1200 environment steps, JumpForward and
-    JumpBackward).  ``math.inf`` disables refinement."""
+    Of the paper gaits only the jumps' landings refine (``info["substeps"]`` says when).  ``math.inf`` disables
+    refinement."""
 
     # --- episode, task, expectation ------------------------------------------------------------------------------
-    episode_cycles: float = 10.0
+    episode_cycles: float = bounded(10.0, 0.0, 10000.0, lo_open=True)
     """Length of the paper-gait run and of an episode, in periods."""
-    settle_cycles: float = 1.0
+    settle_cycles: float = bounded(1.0, 0.0, 10000.0)
     """Periods discarded at the start before steady-state measurements (displacement, efficiency) begin."""
-    init_height: float = 0.0
+    init_height: float = bounded(0.0, 0.0, 10.0)
     """Initial clearance of the beam's underside above the ground (m); > 0 drops it."""
-    reset_noise_scale: float = 1e-3
+    reset_noise_scale: float = bounded(1e-3, 0.0, 1.0)
     """Std of the uniform noise added to joint angles (rad) and position (m) at reset."""
-    forward_reward_weight: float = 1.0
+    forward_reward_weight: float = bounded(1.0, -1e6, 1e6)
     """Weight of the forward-progress term (per m/s of centre-of-mass speed along +x)."""
-    ctrl_cost_weight: float = 1e-3
+    ctrl_cost_weight: float = bounded(1e-3, 0.0, 1e6)
     """Weight of the control cost (per squared normalised action)."""
     checks: tuple[Check, ...] = ()
     """The paper's expected outcome, checked by ``beamloco reproduce``: qualitative outcomes pass or fail the mode,
@@ -344,71 +250,61 @@ class ModeSpec:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "disabled", disabled_ranges(self.disabled))  # normalised: a tuple of ranges
-        for name, (lo, hi, lo_open, hi_open) in _RANGES.items():
-            value = getattr(self, name)
-            if value is not None:
-                check_range(name, value, lo, hi, lo_open, hi_open)
-        if not isinstance(self.n_segments, int) or isinstance(self.n_segments, bool):
-            raise ValueError(f"n_segments={self.n_segments!r} must be an integer")
-        if not isinstance(self.ring, (bool, np.bool_)):
-            raise ValueError(f"ring={self.ring!r} must be True or False")
-        if not isinstance(self.bed_seed, int) or isinstance(self.bed_seed, bool):
-            raise ValueError(f"bed_seed={self.bed_seed!r} must be an integer")
-        if not isinstance(self.frame_skip, int) or isinstance(self.frame_skip, bool):
-            raise ValueError(f"frame_skip={self.frame_skip!r} must be an integer")
-        if not isinstance(self.head_down, (bool, np.bool_)):
-            raise ValueError(f"head_down={self.head_down!r} must be True or False")
-        if not isinstance(self.pipe_pieces, int) or isinstance(self.pipe_pieces, bool):
-            raise ValueError(f"pipe_pieces={self.pipe_pieces!r} must be an integer")
-        if self.contact not in ("body", "edges"):
-            raise ValueError(f"contact={self.contact!r} must be 'body' or 'edges'")
-        if self.medium not in MEDIA:
-            raise ValueError(f"medium={self.medium!r} must be one of {MEDIA}")
+        self._fill_parts()
+        check_fields(self)
+        self._check_parts()
+        self._check_dofs_and_pattern()
+        self._check_shape()
+        if self.ring:
+            self._check_ring()
+        if self.coiled:
+            self._check_coil()
+        if self.medium in ("sand", "rft"):
+            self._check_bed()
+        if self.water is not None:
+            self._check_water()
+        self._check_ends()
+        if self.contact_timeconst < 2 * self.timestep:
+            raise ValueError(
+                f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
+                f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
+            )
+
+    def _fill_parts(self) -> None:
+        """The configs the medium and the contact need, at their defaults where the spec gives none."""
+        needed = MEDIUM_PARTS.get(self.medium, ()) + (("feet",) if self.contact == "edges" else ())
+        for part in needed:
+            if getattr(self, part) is None:
+                object.__setattr__(self, part, PARTS[part]())
+
+    def _check_parts(self) -> None:
+        """Each nested config is of its type, and present only where the mode has the part."""
+        for part, cls in PARTS.items():
+            value = getattr(self, part)
+            if value is not None and not isinstance(value, cls):
+                raise ValueError(f"{part}={value!r} must be a {cls.__name__} or None")
+        used = set(MEDIUM_PARTS.get(self.medium, ()))
+        for part in ("water", "sand", "rft"):
+            if getattr(self, part) is not None and part not in used:
+                raise ValueError(f"{part}= is {PART_WHAT[part]}: mode {self.name!r} has medium={self.medium!r}")
+        if self.feet is not None and self.contact != "edges":
+            raise ValueError(f"feet= is {PART_WHAT['feet']}: mode {self.name!r} has contact={self.contact!r}")
         if self.medium != "ground" and self.contact != "body":
             raise ValueError(f"medium={self.medium!r} needs contact='body' (edge contact is a floor's), got {self.contact!r}")
-        if self.fluid_shape not in ("slice", "box"):
-            raise ValueError(f"fluid_shape={self.fluid_shape!r} must be 'slice' or 'box'")
-        if self.medium != "ground" and self.beam2_length is not None:
-            raise ValueError(f"medium={self.medium!r} supports a single beam, not a sled (beam2_length)")
-        if self.medium in ("sand", "rft"):
-            if self.grain_radius * (1 + self.grain_size_spread) >= min(self.height, self.width):
-                raise ValueError(
-                    f"grain_radius={self.grain_radius:g} m is larger than the beam's section ({self.height:g} x "
-                    f"{self.width:g} m): the grains would not resolve it"
-                )
-            if self.bed_length <= self.length + 4 * self.grain_radius or self.bed_width <= self.width + 4 * self.grain_radius:
-                raise ValueError(
-                    f"bed_length={self.bed_length:g} m x bed_width={self.bed_width:g} m is an empty bed around the "
-                    f"{self.length:g} m x {self.width:g} m beam: it needs more than two grain diameters on each side"
-                )
-            r_max = self.grain_radius * (1 + self.grain_size_spread)
-            if self.medium == "sand" and self.bed_below < 2.1 * r_max:
-                raise ValueError(
-                    f"bed_below={self.bed_below:g} m holds no grain layer under the beam: grains of radius up to "
-                    f"{r_max:g} m need bed_below >= {2.1 * r_max:.3g} m"
-                )
-            if abs(self.bed_center_x) + self.length / 2 + 2 * self.grain_radius > self.bed_length / 2:
-                raise ValueError(f"bed_center_x={self.bed_center_x:g} m puts the beam outside its {self.bed_length:g} m bed")
-        if self.medium == "rft" and self.integrator != "implicitfast":
-            raise ValueError(
-                f"medium='rft' needs integrator='implicitfast' (its granular dampers must be integrated implicitly; "
-                f"'discrete' fails to solve them, 'Euler' would be explicit), got integrator={self.integrator!r}"
-            )
-        if self.immersion not in ("submerged", "surface"):
-            raise ValueError(f"immersion={self.immersion!r} must be 'submerged' or 'surface'")
-        if len(self.fluid_coef) != 5 or not all(math.isfinite(c) and c >= 0 for c in self.fluid_coef):
-            raise ValueError(f"fluid_coef={self.fluid_coef!r} must be 5 finite non-negative numbers (MuJoCo fluidcoef)")
-        if self.medium == "water" and self.immersion == "surface" and self.fluid_shape != "slice":
-            raise ValueError("immersion='surface' scales the slices' fluid coefficients: it needs fluid_shape='slice'")
-        if self.medium == "water" and self.immersion == "surface" and self.density >= self.fluid_density:
-            raise ValueError(
-                f"immersion='surface' needs density < fluid_density to float, got density={self.density:g} >= "
-                f"fluid_density={self.fluid_density:g} kg/m^3 (the paper's half immersion: density = fluid_density / 2)"
-            )
-        if self.solver not in ("CG", "Newton"):
-            raise ValueError(f"solver={self.solver!r} must be 'CG' or 'Newton'")
-        if self.integrator not in ("discrete", "implicitfast", "Euler"):
-            raise ValueError(f"integrator={self.integrator!r} must be 'discrete', 'implicitfast' or 'Euler'")
+        if self.medium != "ground" and self.sled is not None:
+            raise ValueError(f"medium={self.medium!r} supports a single beam, not a sled")
+        if self.structure is not None and (self.medium != "ground" or self.contact != "body"):
+            raise ValueError("walls, a pillar or a pipe (structure) need medium='ground' and contact='body'")
+        if self.sled is not None:
+            if self.sled.beam2_spacing <= self.width:
+                raise ValueError(f"beam2_spacing={self.sled.beam2_spacing:g} m must exceed width={self.width:g} m "
+                                 "(the beams would overlap)")
+            if self.rest_curvature_yaw != 0.0 or self.contact != "body":
+                raise ValueError("a sled's second beam needs a straight beam (rest_curvature_yaw = 0) and "
+                                 f"contact='body', got rest_curvature_yaw={self.rest_curvature_yaw:g}, "
+                                 f"contact={self.contact!r}")
+
+    def _check_dofs_and_pattern(self) -> None:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
         if bad or len(set(self.dofs)) != len(self.dofs):
             raise ValueError(f"dofs={self.dofs!r} must be distinct entries of {DOFS}")
@@ -429,65 +325,85 @@ class ModeSpec:
                     f"disabled range ({s0:g}, {s1:g}) holds no joint at n_segments={self.n_segments} (joints at s/L = "
                     f"k/{self.n_segments}): widen it or use more segments"
                 )
-        if self.ring:
-            self._check_ring()
-        if self.coiled:
-            self._check_coil()
-        if self.init_tilt != 0.0 and (self.rest_curvature_yaw != 0.0 or self.beam2_length is not None):
-            raise ValueError("init_tilt needs a single straight beam (no rest_curvature_yaw, no beam2_length)")
-        if self.walls_gap is not None:
-            if self.walls_gap <= self.height:
-                raise ValueError(
-                    f"walls_gap={self.walls_gap:g} m is not wider than the beam's thickness height={self.height:g} m: "
-                    "the beam would not fit between the walls"
-                )
-            if self.medium != "ground" or self.contact != "body":
-                raise ValueError("walls (walls_gap) need medium='ground' and contact='body'")
+
+    def _check_shape(self) -> None:
+        """The start shape and pose: tilt, rest curvature, walls wider than the beam."""
+        if self.init_tilt != 0.0 and (self.rest_curvature_yaw != 0.0 or self.sled is not None):
+            raise ValueError("init_tilt needs a single straight beam (no rest_curvature_yaw, no sled)")
+        walls = self.structure.walls_gap if self.structure is not None else None
+        if walls is not None and walls <= self.height:
+            raise ValueError(
+                f"walls_gap={walls:g} m is not wider than the beam's thickness height={self.height:g} m: "
+                "the beam would not fit between the walls"
+            )
         if abs(self.rest_curvature_yaw) * self.length >= 2 * math.pi:
             raise ValueError(
                 f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam by "
                 f"{abs(self.rest_curvature_yaw) * self.length:.3g} rad; it must stay below 2 pi (= a closed ring)"
             )
-        if self.beam2_length is not None:
-            if self.beam2_spacing <= self.width:
-                raise ValueError(
-                    f"beam2_spacing={self.beam2_spacing:g} m must exceed width={self.width:g} m (the beams would overlap)"
-                )
-            if self.rest_curvature_yaw != 0.0:
-                raise ValueError("a second beam (beam2_length) with rest_curvature_yaw != 0 is not supported")
-            if self.contact != "body":
-                raise ValueError(f"a second beam (beam2_length) needs contact='body', got contact={self.contact!r}")
+
+    def _check_ends(self) -> None:
+        """An end region with its own friction must hold a segment, on each beam."""
+        if self.tail_friction is None and self.head_friction is None:
+            return
         beams = [(self.n_segments, f"n_segments={self.n_segments}")]
-        if self.beam2_length is not None:
+        if self.sled is not None:
             beams.append((self.beam2_segments, f"the second beam's {self.beam2_segments} segments "
-                                               f"(beam2_length={self.beam2_length:g} m)"))
-        uses_ends = self.tail_friction is not None or self.head_friction is not None
+                                               f"(beam2_length={self.sled.beam2_length:g} m)"))
         for n, beam in beams:
-            if uses_ends and end_segments(n, self.end_fraction) == 0:
+            if end_segments(n, self.end_fraction) == 0:
                 raise ValueError(
                     f"end_fraction={self.end_fraction:g} covers no segment at {beam}: an end region holds the"
                     f" segments whose centre lies within it, the first at s = {0.5 / n:g} of the beam's length; use"
                     f" end_fraction > {0.5 / n:g} or more segments"
                 )
-        if self.contact_timeconst < 2 * self.timestep:
+
+    def _check_water(self) -> None:
+        w = self.water
+        if w.immersion == "surface" and self.density >= w.fluid_density:
             raise ValueError(
-                f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
-                f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
+                f"immersion='surface' needs density < fluid_density to float, got density={self.density:g} >= "
+                f"fluid_density={w.fluid_density:g} kg/m^3 (the paper's half immersion: density = fluid_density / 2)"
+            )
+
+    def _check_bed(self) -> None:
+        """The sand bed resolves the beam and holds it: grains smaller than the section, room around the beam."""
+        b = self.sand
+        if b.largest_grain >= min(self.height, self.width):
+            raise ValueError(
+                f"grain_radius={b.grain_radius:g} m is larger than the beam's section ({self.height:g} x "
+                f"{self.width:g} m): the grains would not resolve it"
+            )
+        if b.bed_length <= self.length + 4 * b.grain_radius or b.bed_width <= self.width + 4 * b.grain_radius:
+            raise ValueError(
+                f"bed_length={b.bed_length:g} m x bed_width={b.bed_width:g} m is an empty bed around the "
+                f"{self.length:g} m x {self.width:g} m beam: it needs more than two grain diameters on each side"
+            )
+        if self.medium == "sand" and b.bed_below < 2.1 * b.largest_grain:
+            raise ValueError(
+                f"bed_below={b.bed_below:g} m holds no grain layer under the beam: grains of radius up to "
+                f"{b.largest_grain:g} m need bed_below >= {2.1 * b.largest_grain:.3g} m"
+            )
+        if abs(b.bed_center_x) + self.length / 2 + 2 * b.grain_radius > b.bed_length / 2:
+            raise ValueError(f"bed_center_x={b.bed_center_x:g} m puts the beam outside its {b.bed_length:g} m bed")
+        if self.medium == "rft" and self.integrator != "implicitfast":
+            raise ValueError(
+                f"medium='rft' needs integrator='implicitfast' (its granular dampers must be integrated implicitly; "
+                f"'discrete' fails to solve them, 'Euler' would be explicit), got integrator={self.integrator!r}"
             )
 
     @property
     def coiled(self) -> bool:
         """True where the beam climbs a pillar or a pipe: it starts coiled round the vertical axis."""
-        return self.pillar_radius is not None or self.pipe_radius is not None
+        return self.structure is not None and self.structure.coiled
 
     def _check_coil(self) -> None:
-        if self.pillar_radius is not None and self.pipe_radius is not None:
-            raise ValueError("pillar_radius and pipe_radius exclude each other: a pillar or a pipe, not both")
-        if self.medium != "ground" or self.contact != "body" or self.beam2_length is not None or self.ring:
-            raise ValueError("a pillar or a pipe needs medium='ground', contact='body' and a single open beam")
-        if self.walls_gap is not None or self.init_tilt != 0.0 or self.rest_curvature_yaw != 0.0:
-            raise ValueError("a pillar or a pipe sets the start pose itself: walls_gap, init_tilt and "
-                             "rest_curvature_yaw must be unset")
+        st = self.structure
+        if self.sled is not None or self.ring:
+            raise ValueError("a pillar or a pipe needs a single open beam (no sled, no ring)")
+        if self.init_tilt != 0.0 or self.rest_curvature_yaw != 0.0:
+            raise ValueError("a pillar or a pipe sets the start pose itself: init_tilt and rest_curvature_yaw must "
+                             "be 0")
         if not isinstance(self.pattern, HelixWave) or not {"pitch", "yaw"} <= set(self.dofs):
             raise ValueError("a pillar or a pipe needs the helical wave (pattern HelixWave, dofs pitch and yaw): "
                              "the beam starts coiled in its helix")
@@ -495,20 +411,18 @@ class ModeSpec:
             raise ValueError(f"ramp_cycles={self.ramp_cycles:g}: a beam that starts coiled round a pillar or in a "
                              "pipe must start in its helix, not straighten into a ramp (use ramp_cycles=0)")
         half_diagonal = 0.5 * math.hypot(self.height, self.width)
-        if self.pipe_radius is not None and self.pipe_radius <= half_diagonal:
+        if st.pipe_radius is not None and st.pipe_radius <= half_diagonal:
             raise ValueError(
-                f"pipe_radius={self.pipe_radius:g} m is narrower than the beam: its {self.height:g} x {self.width:g} m "
+                f"pipe_radius={st.pipe_radius:g} m is narrower than the beam: its {self.height:g} x {self.width:g} m "
                 f"section needs more than its half diagonal, {half_diagonal:.4g} m"
             )
-        if self.pipe_pieces < 6:
-            raise ValueError(f"pipe_pieces={self.pipe_pieces} must be >= 6 (a polygon close to the circle)")
 
     def _check_ring(self) -> None:
         """A ring must be buildable: one beam on a floor, body contact, a periodic pattern, no overlapping boxes."""
-        if self.contact != "body" or self.medium != "ground" or self.beam2_length is not None:
-            raise ValueError("ring=True needs contact='body', medium='ground' and a single beam (no beam2_length)")
-        if self.rest_curvature_yaw != 0.0 or self.init_tilt != 0.0 or self.walls_gap is not None:
-            raise ValueError("ring=True is its own rest shape: rest_curvature_yaw, init_tilt and walls_gap must be unset")
+        if self.contact != "body" or self.medium != "ground" or self.sled is not None:
+            raise ValueError("ring=True needs contact='body', medium='ground' and a single beam (no sled)")
+        if self.rest_curvature_yaw != 0.0 or self.init_tilt != 0.0 or self.structure is not None:
+            raise ValueError("ring=True is its own rest shape: rest_curvature_yaw, init_tilt and walls must be unset")
         if self.n_segments < 8:
             raise ValueError(f"ring=True needs n_segments >= 8 (a polygon close to the circle), got {self.n_segments}")
         n, ds, h = self.n_segments, self.segment_length, self.height
@@ -534,9 +448,9 @@ class ModeSpec:
     def beam2_segments(self) -> int | None:
         """Segments of the second (sled) beam: its length in the first beam's segment length, rounded (at least 4);
         None for a single beam."""
-        if self.beam2_length is None:
+        if self.sled is None:
             return None
-        return max(4, int(round(self.n_segments * self.beam2_length / self.length)))
+        return max(4, int(round(self.n_segments * self.sled.beam2_length / self.length)))
 
     @property
     def segment_length(self) -> float:
@@ -558,65 +472,6 @@ class ModeSpec:
 
 
 # name: (lo, hi, lo_open, hi_open)
-_RANGES: dict[str, tuple[float, float, bool, bool]] = {
-    "length": (0.0, 100.0, True, False),
-    "height": (0.0, 10.0, True, False),
-    "width": (0.0, 10.0, True, False),
-    "n_segments": (4, 400, False, False),
-    "density": (0.0, 1e5, True, False),
-    "young": (1e3, 1e10, False, False),
-    "poisson": (-1.0, 0.5, True, True),
-    "damping_time": (0.0, 1.0, False, False),
-    "rest_curvature_yaw": (-1e3, 1e3, False, False),
-    "init_tilt": (-math.pi, math.pi, False, False),
-    "walls_gap": (0.0, 10.0, True, False),
-    "wall_friction": (0.0, 10.0, False, False),
-    "pillar_radius": (0.0, 10.0, True, False),
-    "pipe_radius": (0.0, 10.0, True, False),
-    "beam2_length": (0.0, 100.0, True, False),
-    "beam2_spacing": (0.0, 10.0, True, False),
-    "beam2_load": (-10.0, 10.0, False, False),
-    "link_station": (0.0, 1.0, False, False),
-    "friction": (0.0, 10.0, False, False),
-    "tail_friction": (0.0, 10.0, False, False),
-    "head_friction": (0.0, 10.0, False, False),
-    "end_fraction": (0.0, 0.5, True, False),
-    "self_friction": (0.0, 10.0, False, False),
-    "foot_sink": (1e-5, 0.05, False, False),
-    "foot_roll_sink": (1e-7, 0.05, False, False),
-    "foot_roll_damping": (0.0, 100.0, False, False),
-    "contact_timeconst": (1e-4, 1.0, False, False),
-    "fluid_density": (0.0, 1e5, True, False),
-    "fluid_viscosity": (0.0, 1e3, False, False),
-    "fluid_slice": (0.0, 10.0, True, False),
-    "heave_damping": (0.0, 100.0, False, False),
-    "grain_radius": (0.0, 1.0, True, False),
-    "grain_density": (0.0, 1e5, True, False),
-    "grain_size_spread": (0.0, 0.5, False, False),
-    "grain_friction": (0.0, 10.0, False, False),
-    "burial_depth": (0.0, 10.0, False, False),
-    "bed_below": (0.0, 10.0, False, False),
-    "bed_length": (0.0, 100.0, True, False),
-    "bed_width": (0.0, 100.0, True, False),
-    "bed_center_x": (-100.0, 100.0, False, False),
-    "rft_packing": (0.0, 1.0, True, True),
-    "rft_v_eps": (1e-6, 10.0, False, False),
-    "solver_tolerance": (0.0, 1.0, False, False),
-    "period": (0.01, 1000.0, False, False),
-    "ramp_cycles": (0.0, 100.0, False, False),
-    "activation_time": (1e-4, 1.0, False, False),
-    "strain_limit": (0.0, 1.0, True, False),
-    "timestep": (1e-5, 0.01, False, False),
-    "frame_skip": (1, 10000, False, False),
-    "solver_iterations": (1, 10000, False, False),
-    "max_step_rotation": (0.0, math.inf, True, False),
-    "episode_cycles": (0.0, 10000.0, True, False),
-    "settle_cycles": (0.0, 10000.0, False, False),
-    "init_height": (0.0, 10.0, False, False),
-    "reset_noise_scale": (0.0, 1.0, False, False),
-    "forward_reward_weight": (-1e6, 1e6, False, False),
-    "ctrl_cost_weight": (0.0, 1e6, False, False),
-}
 
 
 MODES: dict[str, ModeSpec] = {}
@@ -628,26 +483,93 @@ def add(spec: ModeSpec) -> None:
     MODES[spec.name] = spec
 
 
+FIXED = ("name", "figure", "description", "pattern", "checks", "paper_result", "notes")
+"""ModeSpec fields that are the mode's identity and expectation, not settings: no override."""
+EDGE_ONLY = {"poisson": "Poisson's ratio acts on the ground through the edge contact (contact='edges')",
+             "self_friction": "beam-on-beam friction of the edge contact's boxes (contact='edges')"}
+"""Top-level settings that act only where ``contact="edges"``: overriding them elsewhere is refused."""
+NESTED_KEYS: dict[str, str] = {f.name: part for part, cls in PARTS.items() for f in dataclasses.fields(cls)}
+"""Flat keyword -> the nested config (ModeSpec field) that holds it."""
+
 
 def _pattern_fields(pattern: Any) -> set[str]:
     return {f.name for f in dataclasses.fields(pattern)} if dataclasses.is_dataclass(pattern) else set()
 
 
+def _spec_keys() -> set[str]:
+    return {f.name for f in dataclasses.fields(ModeSpec)} - set(FIXED) - set(PARTS)
+
+
 def override_keys(name: str) -> list[str]:
-    """Every flat keyword :func:`make_spec` accepts for mode ``name``."""
+    """Every flat keyword :func:`make_spec` accepts for mode ``name``: its settings, the fields of the nested
+    configs it has (and of those a ``medium`` / ``contact`` override brings), its pattern's fields."""
     base = MODES[name]
-    fixed = {"name", "figure", "description", "pattern", "checks", "paper_result", "notes"}
-    keys = [f.name for f in dataclasses.fields(ModeSpec) if f.name not in fixed]
+    keys = [k for k in (f.name for f in dataclasses.fields(ModeSpec)) if k in _spec_keys()
+            and (k not in EDGE_ONLY or base.contact == "edges")]
+    keys += [k for k, part in NESTED_KEYS.items() if getattr(base, part) is not None]
     keys += sorted(_pattern_fields(base.pattern) - {"height", "length"})
     return keys
+
+
+def modes_with(part: str) -> list[str]:
+    """The registered modes that have the nested config ``part``."""
+    return [n for n, s in MODES.items() if getattr(s, part) is not None]
+
+
+def _refuse_edge_only(base: ModeSpec, spec_over: dict) -> None:
+    """A ValueError for a top-level setting that acts only through the edge contact, on a mode without it."""
+    contact = spec_over.get("contact", base.contact)
+    for key, why in EDGE_ONLY.items():
+        if key in spec_over and contact != "edges":
+            edges = [n for n, s in MODES.items() if s.contact == "edges"]
+            raise ValueError(f"{key}={spec_over[key]!r} does not apply to mode {base.name!r} (contact="
+                             f"{contact!r}): {why}; modes that take it: {', '.join(edges)}")
+
+
+def _normalise(spec_over: dict) -> dict:
+    """Overrides given as floats, lists or strings where the field takes ints or tuples (command lines, JSON)."""
+    for key in ("n_segments", "frame_skip", "solver_iterations", "bed_seed", "pipe_pieces"):
+        if key in spec_over and isinstance(spec_over[key], float) and float(spec_over[key]).is_integer():
+            spec_over[key] = int(spec_over[key])
+    if "fluid_coef" in spec_over and isinstance(spec_over["fluid_coef"], list):
+        spec_over["fluid_coef"] = tuple(spec_over["fluid_coef"])
+    if "dofs" in spec_over and isinstance(spec_over["dofs"], (list, str)):
+        d = spec_over["dofs"]
+        spec_over["dofs"] = tuple(d.split(",")) if isinstance(d, str) else tuple(d)
+    return spec_over
+
+
+def _parts(base: ModeSpec, spec_over: dict, nested_over: dict) -> dict[str, Any]:
+    """The nested configs of the overridden spec, with ``nested_over`` applied.  A ``medium`` or ``contact``
+    override drops the parts the new one does not use and brings the ones it needs (at their defaults unless
+    overridden too); an override of a part the mode does not have is refused, naming the modes that have it."""
+    medium = spec_over.get("medium", base.medium)
+    contact = spec_over.get("contact", base.contact)
+    uses = set(MEDIUM_PARTS.get(medium, ())) | ({"feet"} if contact == "edges" else set())
+    uses |= {p for p in ("structure", "sled") if getattr(base, p) is not None}
+    out: dict[str, Any] = {p: None for p in ("water", "sand", "rft", "feet") if p not in uses}
+    by_part: dict[str, dict] = {}
+    for key, value in _normalise(dict(nested_over)).items():
+        by_part.setdefault(NESTED_KEYS[key], {})[key] = value
+    for part, kv in by_part.items():
+        if part not in uses:
+            key = next(iter(kv))
+            raise ValueError(
+                f"{key}={kv[key]!r} does not apply to mode {base.name!r}: it sets {PART_WHAT[part]}, which "
+                f"{base.name} does not have; modes that take it: {', '.join(modes_with(part)) or 'none'}"
+            )
+        out[part] = dataclasses.replace(getattr(base, part) or PARTS[part](), **kv)
+    return out
 
 
 def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
     """The registered spec ``name`` with flat overrides applied and validated.
 
-    Keys are :class:`ModeSpec` fields or fields of the mode's pattern (e.g. ``amplitude``, ``n_waves``,
-    ``theta_tail``).  Geometry the pattern depends on (``height``, ``length``) follows the beam.  A pattern override
-    that brings in a mean axial strain (``alpha < 1``) adds the ``axial`` DOF unless ``dofs`` is given too, so
+    Keys are :class:`ModeSpec` settings, fields of the nested configs the mode has (``fluid_density`` sets
+    ``spec.water.fluid_density``, ...), or fields of the mode's pattern (e.g. ``amplitude``, ``n_waves``,
+    ``theta_tail``).  A key that does not act on the mode is refused with a ValueError naming the modes it acts on.
+    Geometry the pattern depends on (``height``, ``length``) follows the beam.  A pattern override that brings in a
+    mean axial strain (``alpha < 1``) adds the ``axial`` DOF unless ``dofs`` is given too, so
     ``make_spec("Slither", alpha=0.5)`` is the differentially excited beam, not a beam bent without its extension.
     """
     if isinstance(name, ModeSpec):
@@ -656,23 +578,15 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
         if name not in MODES:
             raise ValueError(f"unknown mode {name!r}; registered modes: {', '.join(MODES)}")
         base = MODES[name]
-    spec_keys = {f.name for f in dataclasses.fields(ModeSpec)} - {"name", "figure", "description"}
     pattern_keys = _pattern_fields(base.pattern) - {"height", "length"}
-    spec_over = {k: v for k, v in overrides.items() if k in spec_keys}
-    pat_over = {k: v for k, v in overrides.items() if k in pattern_keys and k not in spec_keys}
-    unknown = sorted(set(overrides) - set(spec_over) - set(pat_over))
+    spec_over = _normalise({k: v for k, v in overrides.items() if k in _spec_keys()})
+    nested_over = {k: v for k, v in overrides.items() if k in NESTED_KEYS}
+    pat_over = {k: v for k, v in overrides.items() if k in pattern_keys and k not in spec_over}
+    unknown = sorted(set(overrides) - set(spec_over) - set(nested_over) - set(pat_over))
     if unknown:
         raise ValueError(
             f"unknown parameter(s) {unknown} for mode {base.name!r}; allowed: {', '.join(override_keys(base.name))}"
         )
-    for key in ("n_segments", "frame_skip", "solver_iterations", "bed_seed", "pipe_pieces"):
-        if key in spec_over and isinstance(spec_over[key], float) and float(spec_over[key]).is_integer():
-            spec_over[key] = int(spec_over[key])
-    if "fluid_coef" in spec_over and isinstance(spec_over["fluid_coef"], (list, tuple)):
-        spec_over["fluid_coef"] = tuple(float(c) for c in spec_over["fluid_coef"])
-    if "dofs" in spec_over and isinstance(spec_over["dofs"], (list, str)):
-        d = spec_over["dofs"]
-        spec_over["dofs"] = tuple(d.split(",")) if isinstance(d, str) else tuple(d)
     pattern = base.pattern
     if pattern is not None:
         geo = {k: spec_over.get(k, getattr(base, k)) for k in ("height", "length") if k in _pattern_fields(pattern)}
@@ -681,4 +595,5 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
         dofs = tuple(spec_over.get("dofs", base.dofs))
         if "dofs" not in spec_over and axial is not None and axial() > 0.0 and "axial" not in dofs:
             spec_over["dofs"] = dofs + ("axial",)
-    return dataclasses.replace(base, **spec_over, pattern=pattern)
+    _refuse_edge_only(base, spec_over)
+    return dataclasses.replace(base, **spec_over, **_parts(base, spec_over, nested_over), pattern=pattern)

@@ -1,24 +1,18 @@
-"""Sand (Fig 10b): the beam buried in a bed of free spherical grains, or in granular resistive forces.
+"""``medium="sand"`` (Fig 10b, DEM): the beam buried in a bed of free spherical grains.
 
-``medium="sand"`` (DEM): a box (floor and four walls) holding free spheres of ``grain_radius``; every contact -- grain
-on grain, grain on beam, grain on floor or wall -- is MuJoCo's soft contact with one friction coefficient
-(``grain_friction``, the paper's 0.3 "for every contact") and one ``solref`` (``contact_timeconst``, the paper's
-"uniform normal parameters").  No grain-level shortcuts: the grains are MuJoCo bodies.
+A box (floor and four walls) holds free spheres of ``grain_radius`` (:class:`~beamloco.envs.modes.config.SandConfig`);
+every contact -- grain on grain, grain on beam, grain on floor or wall -- is MuJoCo's soft contact with one friction
+coefficient (``grain_friction``, the paper's 0.3 "for every contact") and one ``solref`` (``contact_timeconst``, the
+paper's "uniform normal parameters").  No grain-level shortcuts: the grains are MuJoCo bodies.
 
 The bed is settled once and cached (:func:`settled_grains`): grains dropped from a jittered lattice around a static
 stand-in for the straight beam settle under gravity, those above the target surface are scraped off, the rest settle
 again.  The env's grain bodies are *built at* the cached positions, so ``mj_resetData`` restores the settled bed and
 an episode starts without settling.  The cache key is every input of the settling (bed, grains, beam section,
-contact, timestep); beds shipped with the package live in ``assets/sandbed/``, others are settled on first use into
-``$BEAMLOCO_CACHE`` (default ``~/.cache/beamloco``) -- ``python scripts/sand_bed.py --settle`` rebuilds the shipped
-ones.
-
-``medium="rft"``: no grains; granular resistive force theory (:mod:`beamloco.envs.reference_sand`, Maladen et al.
-2009's form, the same law as the independent reference) acts on each segment.  The force is rate independent (like
-Coulomb friction), so a force held over a control step would chatter; instead it enters MuJoCo as two ``damper``
-actuators per segment (along and across the segment, through a site at its centre) whose damping ``c = |f| / |v|``
-is updated once per control step from the current velocity (the secant of the RFT law) and integrated implicitly by
-the ``discrete`` integrator.  The bed carries the beam's weight (gravity compensation; the law is horizontal).
+contact); beds shipped with the package live in ``assets/sandbed/``, others are settled on first use into
+``$BEAMLOCO_CACHE`` (default ``~/.cache/beamloco``) -- ``beamloco study sand-bed --settle`` rebuilds the shipped
+ones.  The bed's geometry (:func:`bed_surface`, :func:`bed_extent`) is also the RFT medium's
+(:mod:`beamloco.envs.media.rft`).
 """
 
 from __future__ import annotations
@@ -29,17 +23,15 @@ import json
 import os
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import mujoco
 import numpy as np
 
-from beamloco.envs.media import segment_velocities
+from beamloco.envs.media.base import Medium
 from beamloco.envs.modes import ModeSpec
-from beamloco.envs.reference_sand import GranularRFT, rft_damping
-
-if TYPE_CHECKING:
-    from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.options import configure_options
+from beamloco.envs.parts import add_floor
 
 BED_VERSION = 5
 """Bumped when the settling procedure changes (part of the cache key)."""
@@ -59,34 +51,26 @@ GRAIN_RGBA = (0.85, 0.72, 0.45, 0.35)
 # ------------------------------------------------------------------------------------------------ geometry
 def nominal_beam_height(spec: ModeSpec) -> float:
     """Height (m) of the beam's centre line with ``bed_below`` of sand under its bottom face (floor at z = 0)."""
-    return spec.bed_below + spec.height / 2
-
-
-def beam_rest_height(spec: ModeSpec) -> float:
-    """Height (m) of the beam's centre line at reset: in a DEM bed where it came to rest when the bed settled
-    around it (a few mm below nominal: its weight presses into the soft grain contacts), else nominal."""
-    if spec.medium == "sand":
-        return float(settled_bed(spec)["beam_z"])
-    return nominal_beam_height(spec)
+    return spec.sand.bed_below + spec.height / 2
 
 
 def bed_surface(spec: ModeSpec) -> float:
     """Height (m) of the (levelled) sand surface: ``burial_depth`` of sand over the beam's top face."""
-    return spec.bed_below + spec.height + spec.burial_depth
+    return spec.sand.bed_below + spec.height + spec.sand.burial_depth
 
 
 def bed_extent(spec: ModeSpec) -> tuple[float, float, float, float]:
     """``(x0, x1, y0, y1)`` (m): the bed's inner walls; centred on ``bed_center_x`` along the beam's axis."""
-    half_l, half_w = spec.bed_length / 2, spec.bed_width / 2
-    return spec.bed_center_x - half_l, spec.bed_center_x + half_l, -half_w, half_w
+    half_l, half_w = spec.sand.bed_length / 2, spec.sand.bed_width / 2
+    return spec.sand.bed_center_x - half_l, spec.sand.bed_center_x + half_l, -half_w, half_w
 
 
 def _lattice(spec: ModeSpec, rng: np.random.Generator, top: float) -> np.ndarray:
     """Initial grains ``(n, 4)``: centres (m) on a jittered cubic lattice filling the bed up to ``top``, outside the
     straight beam, and radii (m) spread uniformly by +-``grain_size_spread`` (a monodisperse lattice drops into
     columns and crystallises)."""
-    r = spec.grain_radius
-    r_max = r * (1.0 + spec.grain_size_spread)
+    r = spec.sand.grain_radius
+    r_max = r * (1.0 + spec.sand.grain_size_spread)
     a = 2.0 * r_max * LATTICE_GAP
     x0, x1, y0, y1 = bed_extent(spec)
     xs = np.arange(x0 + r_max * 1.05, x1 - r_max * 1.05 + 1e-9, a)
@@ -100,17 +84,15 @@ def _lattice(spec: ModeSpec, rng: np.random.Generator, top: float) -> np.ndarray
         np.abs(p[:, 2] - zc) < spec.height / 2 + clear
     )
     p = p[~inside]
-    radii = r * (1.0 + spec.grain_size_spread * rng.uniform(-1.0, 1.0, len(p)))
+    radii = r * (1.0 + spec.sand.grain_size_spread * rng.uniform(-1.0, 1.0, len(p)))
     return np.column_stack([p, radii])
 
 
 def add_bed_box(mj: mujoco.MjSpec, spec: ModeSpec, visible_walls: bool = True) -> None:
     """Floor and four walls of the bed (colliding with grains and beam)."""
-    from beamloco.envs.scenes import add_floor
-
     add_floor(mj)
     x0, x1, y0, y1 = bed_extent(spec)
-    t, hz = 0.02, bed_surface(spec) + 2 * spec.grain_radius
+    t, hz = 0.02, bed_surface(spec) + 2 * spec.sand.grain_radius
     rgba = [0.55, 0.5, 0.45, 0.25 if visible_walls else 0.0]
     for name, pos, size in (
         ("wall_x0", [x0 - t, 0.5 * (y0 + y1), hz / 2], [t, (y1 - y0) / 2 + 2 * t, hz / 2]),
@@ -125,12 +107,12 @@ def add_bed_box(mj: mujoco.MjSpec, spec: ModeSpec, visible_walls: bool = True) -
 def add_grains(mj: mujoco.MjSpec, spec: ModeSpec, grains: np.ndarray) -> None:
     """One free body with one sphere geom per grain (``grains``: ``(n, 4)`` centre and radius, m), built at its
     centre (its qpos0), friction ``grain_friction``."""
-    mu = spec.grain_friction
+    mu = spec.sand.grain_friction
     for i, (x, y, z, r) in enumerate(grains):
         body = mj.worldbody.add_body(name=f"grain{i}", pos=[float(x), float(y), float(z)])
         body.add_freejoint(name=f"grain{i}")
         body.add_geom(name=f"grain{i}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[float(r), 0.0, 0.0],
-                      density=spec.grain_density, friction=[mu, 0.0, 0.0], condim=3, rgba=list(GRAIN_RGBA))
+                      density=spec.sand.grain_density, friction=[mu, 0.0, 0.0], condim=3, rgba=list(GRAIN_RGBA))
     # arena: the 1709-grain bed swimming used 13 MB for its contacts (data.maxuse_arena; ~2.4 contacts and 7.6
     # constraint rows per grain, sparse Jacobian): 20 kB per grain is a 5x margin; MuJoCo's broadphase asks for about
     # n^2 bytes (131 MB for the ~11000 grains dropped into a 0.9 m wide bed)
@@ -138,30 +120,14 @@ def add_grains(mj: mujoco.MjSpec, spec: ModeSpec, grains: np.ndarray) -> None:
     mj.memory = int(32e6 + 2e4 * n + 1.5 * n * n)
 
 
-def add_sand(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
-    """The scene of ``medium="sand"`` (box + settled grains) or ``"rft"`` (a translucent view of the bed only)."""
-    if spec.medium == "sand":
-        add_bed_box(mj, spec)
-        add_grains(mj, spec, settled_grains(spec))
-        return
-    x0, x1, y0, y1 = bed_extent(spec)
-    from beamloco.envs.scenes import add_floor
-
-    add_floor(mj, collide=False)  # the floor is only a view here: nothing collides
-    s = bed_surface(spec)
-    mj.worldbody.add_geom(name="sand_view", type=mujoco.mjtGeom.mjGEOM_BOX,
-                          pos=[0.5 * (x0 + x1), 0.0, s / 2], size=[(x1 - x0) / 2, (y1 - y0) / 2, s / 2],
-                          rgba=list(GRAIN_RGBA[:3]) + [0.2], contype=0, conaffinity=0)
-
-
 # ------------------------------------------------------------------------------------------------ settling
 def bed_key(spec: ModeSpec) -> dict[str, Any]:
     """Every input of the settled state (the cache key): the physical bed, not the run's numerics (the bed is
     settled with its own, :func:`_settle_model`), so one settled bed serves every timestep and solver setting."""
-    keys = ("grain_radius", "grain_size_spread", "grain_density", "grain_friction", "burial_depth", "bed_below",
-            "bed_length", "bed_width", "bed_center_x", "length", "height", "width", "friction", "contact_timeconst",
-            "bed_seed")
-    return {"version": BED_VERSION, **{k: getattr(spec, k) for k in keys}}
+    bed = ("grain_radius", "grain_size_spread", "grain_density", "grain_friction", "burial_depth", "bed_below",
+           "bed_length", "bed_width", "bed_center_x", "bed_seed")
+    beam = ("length", "height", "width", "friction", "contact_timeconst")
+    return {"version": BED_VERSION, **{k: getattr(spec.sand, k) for k in bed}, **{k: getattr(spec, k) for k in beam}}
 
 
 def _key_name(spec: ModeSpec) -> str:
@@ -169,7 +135,7 @@ def _key_name(spec: ModeSpec) -> str:
     return f"sandbed_{digest}.npz"
 
 
-SHIPPED = Path(__file__).resolve().parents[1] / "assets" / "sandbed"
+SHIPPED = Path(__file__).resolve().parents[2] / "assets" / "sandbed"
 """Settled beds shipped with the package (the registered defaults)."""
 
 
@@ -179,8 +145,6 @@ def cache_dir() -> Path:
 
 def _settle_model(spec: ModeSpec, grains: np.ndarray) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The bed with a static box in place of the straight beam, for settling."""
-    from beamloco.envs.beam import configure_options
-
     mj = mujoco.MjSpec()
     # the settling's own numerics, independent of the run's: dt = contact_timeconst / 2.5, 20 CG iterations
     configure_options(mj, dataclasses.replace(spec, timestep=spec.contact_timeconst / 2.5, integrator="implicitfast",
@@ -225,10 +189,10 @@ def settle_bed(spec: ModeSpec, verbose: bool = False) -> dict[str, Any]:
     """Settle a fresh bed for ``spec``: drop (1 s of free fall), calm, scrape the grains whose centre lies above the
     surface, calm again.  Returns the grains (``(n, 4)``: centre and radius, m) and what it took."""
     t0 = time.perf_counter()
-    rng = np.random.default_rng(spec.bed_seed)
+    rng = np.random.default_rng(spec.sand.bed_seed)
     surface = bed_surface(spec)
     # a cubic lattice at 2.04 largest radii (solid fraction ~0.4) packs to ~0.58 when dropped: fill 1.5x as high
-    start = _lattice(spec, rng, surface * 1.5 + 2 * spec.grain_radius)
+    start = _lattice(spec, rng, surface * 1.5 + 2 * spec.sand.grain_radius)
     m, d = _settle_model(spec, start)
     mujoco.mj_step(m, d, nstep=int(round(1.0 / m.opt.timestep)))
     t1 = 1.0 + _calm(m, d, SETTLE_MAX_SECONDS)
@@ -266,7 +230,7 @@ def settled_bed(spec: ModeSpec) -> dict[str, Any]:
             return _LOADED[name]
     res = settle_bed(spec)
     if len(res["grains"]) == 0:
-        raise ValueError(f"empty bed: no grain fits (grain_radius={spec.grain_radius:g} m, bed {bed_key(spec)})")
+        raise ValueError(f"empty bed: no grain fits (grain_radius={spec.sand.grain_radius:g} m, bed {bed_key(spec)})")
     save_bed(cache_dir() / name, spec, res)
     _LOADED[name] = {"grains": res["grains"], "beam_z": res["beam_z"]}
     return _LOADED[name]
@@ -290,49 +254,18 @@ def save_bed(path: Path, spec: ModeSpec, res: dict[str, Any]) -> Path:
     return path
 
 
-# ------------------------------------------------------------------------------------------------ RFT medium
-def add_rft_dampers(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
-    """``medium="rft"``: a site at every segment's centre and two damper actuators on it (local x: along the beam,
-    local y: across), after the beam's own actuators; their control is the damping (N s/m), set per control step."""
-    for i in range(spec.n_segments):
-        mj.body(f"seg{i}").add_site(name=f"rft{i}", pos=[0.0, 0.0, 0.0])
-    for axis, gear in (("t", [1.0, 0, 0, 0, 0, 0]), ("n", [0, 1.0, 0, 0, 0, 0])):
-        for i in range(spec.n_segments):
-            act = mj.add_actuator(name=f"rft_{axis}{i}", target=f"rft{i}", trntype=mujoco.mjtTrn.mjTRN_SITE)
-            act.set_to_damper(kv=1.0)
-            act.gear = gear
-            act.ctrllimited = False
+# ------------------------------------------------------------------------------------------------ the medium
+class Sand(Medium):
+    """``medium="sand"``: the box and the settled grains (:func:`settled_grains`); MuJoCo contact is the whole model
+    between steps, and ``mj_resetData`` restores the settled bed."""
 
+    name = "sand"
 
-class GranularForces:
-    """Sets the rft dampers once per control step: ``c_t, c_n`` such that ``-(c_t v_t t + c_n v_n n)`` is the RFT
-    force (:func:`beamloco.envs.reference_sand.rft_damping`) at each segment's current velocity, depth (surface minus
-    centre height) and side area ``h ds``."""
+    def add_scene(self, mj: mujoco.MjSpec, spec: ModeSpec) -> None:
+        add_bed_box(mj, spec)
+        add_grains(mj, spec, settled_grains(spec))
 
-    def __init__(self, env: BeamEnv) -> None:
-        spec, m = env.mode, env.model
-        self._bodies = env._seg_body
-        first = m.actuator(f"rft_t0").id
-        n = spec.n_segments
-        self._ct = env.data.ctrl[first : first + n]
-        self._cn = env.data.ctrl[first + n : first + 2 * n]
-        self._model = GranularRFT.from_material(grain_density=spec.grain_density, packing=spec.rft_packing,
-                                                friction=spec.grain_friction)
-        self._area = spec.height * env.layout.ds
-        self._surface = bed_surface(spec)
-        self._v_eps = spec.rft_v_eps
-
-    def reset(self, env: BeamEnv) -> None:
-        self._ct[:] = 0.0
-        self._cn[:] = 0.0
-
-    def before_step(self, env: BeamEnv) -> None:
-        d = env.data
-        tangent = d.xmat[self._bodies][:, [0, 3, 6]]  # local x axis (first column of each xmat)
-        v = segment_velocities(env, self._bodies)
-        depth = self._surface - d.xpos[self._bodies, 2]
-        self._ct[:], self._cn[:] = rft_damping(tangent, v, depth, self._area, self._model, self._v_eps)
-
-
-def sand_hook(env: BeamEnv) -> Any:
-    return GranularForces(env) if env.mode.medium == "rft" else None
+    def rest_height(self, spec: ModeSpec) -> float:
+        """Where the beam came to rest when the bed settled around it (a few mm below nominal: its weight presses
+        into the soft grain contacts)."""
+        return float(settled_bed(spec)["beam_z"])

@@ -1,0 +1,261 @@
+"""The nested parts of a mode's configuration: what only some modes have (a medium, a structure, a sled, edge feet).
+
+A :class:`~beamloco.envs.modes.spec.ModeSpec` holds one of these configs for each part it has and ``None`` for the
+rest, so a setting of a part lives in that part's config, its unit and range beside it (:func:`bounded`), and a
+mode without the part has no such setting: ``gymnasium.make("beamloco/Crawl-v0", fluid_density=500)`` is refused
+(:func:`beamloco.envs.modes.spec.make_spec`) instead of ignored.  The flat keywords of ``gymnasium.make`` are the
+configs' field names, unique across all of them and the spec.
+
+All quantities are SI (m, kg, s, Pa, rad) unless a field says otherwise.  Imports no MuJoCo.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+from beamloco.actuation import check_range
+
+
+def bounded(default: Any, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False,
+            integer: bool = False) -> Any:
+    """A dataclass field whose value (unless None) must lie in ``[lo, hi]`` (``lo_open`` / ``hi_open``: the bound
+    excluded), and be an ``int`` if ``integer``: the range sits beside the field and :func:`check_fields` checks
+    it."""
+    return dataclasses.field(default=default, metadata={"range": (lo, hi, lo_open, hi_open), "integer": integer})
+
+
+def choice(default: str, *choices: str) -> Any:
+    """A dataclass field that must be one of ``choices``."""
+    return dataclasses.field(default=default, metadata={"choices": choices})
+
+
+def flag(default: bool) -> Any:
+    """A dataclass field that must be True or False."""
+    return dataclasses.field(default=default, metadata={"boolean": True})
+
+
+def check_fields(obj: Any) -> None:
+    """Check every :func:`bounded` / :func:`choice` / :func:`flag` field of the dataclass ``obj``: a ValueError naming
+    the field and its value otherwise."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        meta = f.metadata
+        if value is None and "range" in meta:
+            continue
+        if meta.get("integer") and (not isinstance(value, int) or isinstance(value, bool)):
+            raise ValueError(f"{f.name}={value!r} must be an integer")
+        if "range" in meta:
+            check_range(f.name, value, *meta["range"])
+        if "choices" in meta and value not in meta["choices"]:
+            raise ValueError(f"{f.name}={value!r} must be one of {meta['choices']}")
+        if meta.get("boolean") and not isinstance(value, bool):
+            raise ValueError(f"{f.name}={value!r} must be True or False")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class WaterConfig:
+    """The water of ``medium="water"`` (Fig 10a): MuJoCo's ellipsoid fluid model on one massless slice per segment,
+    the beam neutrally buoyant in deep water or floating at the surface."""
+
+    fluid_density: float = bounded(998.0, 0.0, 1e5, lo_open=True)
+    """Fluid density (kg/m^3); water at 20 C."""
+    fluid_viscosity: float = bounded(0.89e-3, 0.0, 1e3)
+    """MuJoCo ``option viscosity`` (Pa s).  The engine's Stokes term is ``6 pi r beta v`` with no density factor, so
+    it takes the dynamic viscosity: 0.89e-3 Pa s for water at 25 C (its manual's "0.89e-4 m^2/s kinematic" would be
+    100x water's 0.89e-6 m^2/s).  At Re ~ 1e5 this term is negligible beside the quadratic ones."""
+    fluid_coef: tuple[float, float, float, float, float] = (0.5, 0.25, 1.5, 1.0, 1.0)
+    """MuJoCo ``fluidcoef`` of every slice (blunt drag, slender drag, angular drag, Kutta lift, Magnus lift;
+    MuJoCo's defaults), dimensionless."""
+    fluid_shape: str = choice("slice", "slice", "box")
+    """``"slice"``: MuJoCo's ellipsoid model on one slice geom per segment (``fluid_slice``); ``"box"``: MuJoCo's
+    inertia model on each segment's equivalent inertia box (the box itself), for comparison."""
+    fluid_slice: float = bounded(0.4, 0.0, 10.0, lo_open=True)
+    """Lateral semi-axis of each segment's fluid ellipsoid as a fraction of its half length ``ds / 2`` (its other
+    semi-axes are ``ds / 2`` along the beam and ``h / 2`` vertically).  The ellipsoid model treats every geom as an
+    isolated body, so a slice must keep one aspect ratio whatever N is, or the forces per unit length change with
+    the segmentation (``beamloco study swim-fluid``)."""
+    immersion: str = choice("submerged", "submerged", "surface")
+    """``"submerged"``: the beam is neutrally buoyant in deep water (buoyancy = weight, through MuJoCo's gravity
+    compensation; no free surface).  ``"surface"``: it floats at the free surface z = 0 under a depth-dependent
+    buoyancy ``rho_f g A ds phi(z)`` per segment (``phi`` = immersed fraction of the section), its fluid
+    coefficients scaled by ``phi``, with heave damping (``heave_damping``); needs ``density < fluid_density`` (the
+    paper's half immersion: ``density = fluid_density / 2``)."""
+    heave_damping: float = bounded(1.0, 0.0, 100.0)
+    """``immersion="surface"``: damping ratio of each segment's heave on its buoyancy spring (1 = critical),
+    standing for the wave radiation the fluid model lacks."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "fluid_coef", tuple(float(c) for c in self.fluid_coef))
+        check_fields(self)
+        if len(self.fluid_coef) != 5 or not all(math.isfinite(c) and c >= 0 for c in self.fluid_coef):
+            raise ValueError(f"fluid_coef={self.fluid_coef!r} must be 5 finite non-negative numbers (MuJoCo fluidcoef)")
+        if self.immersion == "surface" and self.fluid_shape != "slice":
+            raise ValueError("immersion='surface' scales the slices' fluid coefficients: it needs fluid_shape='slice'")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SandConfig:
+    """The sand bed of ``medium="sand"`` (free spherical grains in MuJoCo contact, Fig 10b) and ``medium="rft"``
+    (the same bed as granular resistive forces): its grains and its extent."""
+
+    grain_radius: float = bounded(0.02, 0.0, 1.0, lo_open=True)
+    """Radius of the free spherical grains (m); the paper's DEM used ~2 cm "to save computational cost".  Must be
+    smaller than the beam's section."""
+    grain_size_spread: float = bounded(0.1, 0.0, 0.5)
+    """Grain radii are uniform in ``grain_radius (1 +- grain_size_spread)`` (the paper: "radius ~2 cm"); a
+    monodisperse bed crystallises.  Dimensionless."""
+    grain_density: float = bounded(2500.0, 0.0, 1e5, lo_open=True)
+    """Grain density (kg/m^3); the paper gives none: glass, as the beads of the sand-swimming experiments the paper
+    cites (Maladen et al. 2009)."""
+    grain_friction: float = bounded(0.3, 0.0, 10.0)
+    """Friction of every grain contact (grain-grain, grain-beam), the paper's 0.3."""
+    burial_depth: float = bounded(0.05, 0.0, 10.0)
+    """Sand over the beam's top face (m); the paper: "buried ... at the depth of about its height (h)"."""
+    bed_below: float = bounded(0.05, 0.0, 10.0)
+    """Sand under the beam's bottom face, down to the floor of the bed (m): one layer of the largest grains (``sand``
+    needs at least ``2.1 grain_radius (1 + grain_size_spread)``)."""
+    bed_length: float = bounded(3.1, 0.0, 100.0, lo_open=True)
+    """Inner length of the bed along the beam's axis (m): the region the beam sweeps in an episode plus a margin
+    (``beamloco study sand-bed``)."""
+    bed_width: float = bounded(1.1, 0.0, 100.0, lo_open=True)
+    """Inner width of the bed across the beam (m): the widest affordable bed of 2 cm grains; narrower beds swim
+    faster (the walls), ``beamloco study sand-bed``."""
+    bed_center_x: float = bounded(-0.4, -100.0, 100.0)
+    """x of the bed's centre (m); the beam (centred at 0) swims toward its tail, -x."""
+    bed_seed: int = bounded(0, -2**63, 2**63 - 1, integer=True)
+    """``medium="sand"``: seed of the grains' initial lattice jitter (a different seed settles a different bed)."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+    @property
+    def largest_grain(self) -> float:
+        """Radius (m) of the largest grain, ``grain_radius (1 + grain_size_spread)``."""
+        return self.grain_radius * (1 + self.grain_size_spread)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class RFTConfig:
+    """``medium="rft"``: granular resistive force theory (:mod:`beamloco.laws.rft`, Maladen et al. 2009's form) on
+    each segment in the bed of :class:`SandConfig`, instead of grains."""
+
+    rft_packing: float = bounded(0.6, 0.0, 1.0, lo_open=True, hi_open=True)
+    """Solid fraction of the sand in the RFT force scale (the settled DEM bed's, ``beamloco study sand-bed``)."""
+    rft_v_eps: float = bounded(0.01, 1e-6, 10.0)
+    """Speed (m/s) below which the RFT force fades to zero (regularisation of the rate-independent law; the gait's
+    segments move at ~0.3 m/s)."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class StructureConfig:
+    """A structure the beam climbs (Figs 7d, 8c): two parallel walls, a pillar or a pipe, exactly one of them."""
+
+    walls_gap: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Distance (m) between the faces of two parallel vertical walls standing either side of the tail end, normal
+    to the world x axis (the plane of a pitch-plane wave of an upright beam, so its crests press on them); None =
+    no walls.  Must exceed ``height``, the beam's thickness across the gap."""
+    pillar_radius: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Radius (m) of a vertical pillar standing on the floor at x = y = 0 (Fig 8c); the beam starts coiled round it
+    (see :func:`beamloco.envs.helix.coiled_start`).  None = no pillar."""
+    pipe_radius: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Inner radius (m) of a vertical pipe standing on the floor round x = y = 0 (Fig 8c), built of ``pipe_pieces``
+    flat boxes (a pipe is concave, which a single convex geom cannot be): the radius of the circle inscribed in
+    their inner faces.  The beam starts coiled inside it.  None = no pipe."""
+    wall_friction: float = bounded(0.8, 0.0, 10.0)
+    """Coulomb friction of the beam on the walls, the pillar or the pipe (their geom priority makes theirs the one
+    that acts)."""
+    head_down: bool = flag(False)
+    """A coiled start (pillar or pipe) with the head at the bottom and the tail at the top (False: tail at the
+    bottom)."""
+    pipe_pieces: int = bounded(32, 6, 100000, integer=True)
+    """Number of flat boxes round the pipe's circumference (>= 6: a polygon close to the circle)."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        given = [k for k in ("walls_gap", "pillar_radius", "pipe_radius") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(f"walls (walls_gap), a pillar (pillar_radius) and a pipe (pipe_radius) exclude each other: "
+                             f"a structure is exactly one of them, got {given or 'none'}")
+
+    @property
+    def coiled(self) -> bool:
+        """True for a pillar or a pipe: the beam starts coiled round the vertical axis."""
+        return self.walls_gap is None
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SledConfig:
+    """A second, parallel beam joined to the first by one cross-link: the "sled" of Figs 5c-h."""
+
+    beam2_length: float = bounded(dataclasses.MISSING, 0.0, 100.0, lo_open=True)
+    """Length (m) of the second beam, lying parallel to the first on its right (-y) side.  It has the first beam's
+    section, material, friction layout and segment length, and is joined to it by one rigid cross-link (see
+    ``link_station``)."""
+    beam2_spacing: float = bounded(0.15, 0.0, 10.0, lo_open=True)
+    """Lateral distance (m) between the two beams' centre lines; must exceed ``width`` (no overlap)."""
+    beam2_load: float = bounded(1.0, -10.0, 10.0)
+    """Loading of the second beam relative to the first, dimensionless: its actuators get the first beam's command
+    (at the same s/L) scaled so that its central angles are ``beam2_load`` times the first beam's (theta_Lower /
+    theta_Upper of Fig 5; 0 leaves it passive)."""
+    link_station: float = bounded(0.5, 0.0, 1.0)
+    """Where the cross-link joins the beams, as s/L on each beam (0 = tails, 0.5 = middles, 1 = heads).  The link
+    is rigid except for a hinge about the common lateral axis, so each beam bends to its own arch while the two stay
+    parallel and transmit yaw, roll, lift and thrust to each other."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class EdgeFeet:
+    """``contact="edges"``: each segment's soft foot carrying the two edge contact spheres (the Poisson contact)."""
+
+    foot_sink: float = bounded(0.003, 1e-5, 0.05)
+    """Static sink (m) of each segment's foot under its own weight (local contact compliance of the soft body);
+    sets the foot spring ``k = m_segment g / foot_sink``, critically damped."""
+    foot_roll_sink: float | None = bounded(2e-5, 1e-7, 0.05)
+    """Vertical movement (m) of an edge when the whole weight of its segment moves onto it; sets a stiff, critically
+    damped roll hinge on each foot, ``k = m_segment g d^2 / (4 foot_roll_sink)``.  When both edges are level
+    (nu = 0, or a straight segment) it makes each foot's load split determinate (every foot carries an equal share
+    of the beam's roll moment) instead of leaving it to the contact solver (which put most of it on the outer
+    edge).  2e-5 m is the order of the elastomer's own indentation under its weight, rho g h^2 / E = 2.7e-5 m at
+    E = 1e6 Pa, and far below the Poisson offsets (0.375 mm at Tmax = 0.05, nu = 0.3), so a protruding edge still
+    carries its segment alone.  nu = -0.3 hardly depends on it, nu = 0 strongly (``beamloco study
+    slither-validate``).  None = no roll hinge (rigid foot)."""
+    foot_roll_damping: float = bounded(1.0, 0.0, 100.0)
+    """Damping ratio of the feet's roll hinges (1 = critical).  Since the lowered edges collide the turn and spin
+    rates hardly depend on it (nor on rigid feet); the level-edge load split of nu = 0 still does (``beamloco study
+    slither-siblings --part roll``)."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+PARTS: dict[str, type] = {
+    "water": WaterConfig,
+    "sand": SandConfig,
+    "rft": RFTConfig,
+    "structure": StructureConfig,
+    "sled": SledConfig,
+    "feet": EdgeFeet,
+}
+"""The nested configs, by the name of the :class:`~beamloco.envs.modes.spec.ModeSpec` field that holds each."""
+
+PART_WHAT: dict[str, str] = {
+    "water": "the water of medium='water'",
+    "sand": "the sand bed of medium='sand' or 'rft'",
+    "rft": "the granular resistive forces of medium='rft'",
+    "structure": "the walls, pillar or pipe a climbing mode climbs",
+    "sled": "the sled's second beam",
+    "feet": "the edge feet of contact='edges'",
+}
+"""What each part is, for error messages."""
+
+MEDIUM_PARTS: dict[str, tuple[str, ...]] = {"ground": (), "water": ("water",), "sand": ("sand",),
+                                            "rft": ("sand", "rft")}
+"""The configs each medium needs (a medium's defaults fill one that is missing)."""
