@@ -40,7 +40,7 @@ from tqdm import tqdm
 import beamloco
 from beamloco import versions as versions_mod
 from beamloco.envs import render, view
-from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys
+from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
 from beamloco.envs.runner import RunResult, run_paper_gait
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_RENDER = 0, 1, 2, 3
@@ -422,7 +422,7 @@ def cmd_list(args: argparse.Namespace) -> int:
               + ("; ".join(c.describe() for c in spec.checks) or "-"))
         if args.verbose:
             for key in override_keys(spec.name):
-                value = getattr(spec, key) if hasattr(spec, key) else getattr(spec.pattern, key)
+                value = setting(spec, key)
                 print(f"{'':<{width}}    {key} = {_fmt(value)}")
     return EXIT_OK
 

@@ -684,13 +684,13 @@ def slither_reference(
 def spec_reference(spec, **kwargs) -> dict:
     """:func:`slither_reference` of an environment's mode spec (any object with the :class:`~beamloco.envs.modes.
     ModeSpec` fields it reads: ``pattern`` (a travelling wave), ``poisson``, ``length``, ``height``, ``width``,
-    ``period``, ``disabled``, ``foot_sink``); ``kwargs`` are passed on (``load``, ``n_s``, ...).  Duck-typed, so this
+    ``period``, ``disabled``, ``feet.foot_sink``); ``kwargs`` are passed on (``load``, ``n_s``, ...).  Duck-typed, so this
     module imports nothing of the environment."""
     p = spec.pattern
     return slither_reference(amplitude=p.amplitude, n_waves=p.n_waves, poisson=spec.poisson, length=spec.length,
                              height=spec.height, width=spec.width, alpha=p.alpha, period=spec.period,
                              direction=p.direction, opposed=p.opposed, disabled=spec.disabled or None,
-                             **{"foot_sink": spec.foot_sink, **kwargs})
+                             **{"foot_sink": spec.feet.foot_sink, **kwargs})
 
 
 def eq_speed(*, amplitude: float, n_waves: float, poisson: float, length: float, height: float, period: float) -> float:

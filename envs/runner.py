@@ -10,8 +10,10 @@ from typing import Any, Callable
 import numpy as np
 
 from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.constants import AIRBORNE_CLEARANCE
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import ModeSpec
+from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
 
 
 @dataclasses.dataclass
@@ -103,113 +105,102 @@ def run_policy(
     settle_step = min(int(round(spec.settle_cycles * spec.period / spec.control_dt)), n_steps)
     act = (policy or paper_gait)(env)
     obs, _ = env.reset(seed=seed)
-    traj = [env.com().copy()]
-    heading = env.heading()
-    turned = 0.0
-    max_height = env.com()[2]
-    max_clearance = -math.inf
-    x_settle = env.com()[0]
-    com_settle = env.com().copy()
-    turned_settle = 0.0
-    mean_dir = np.zeros(2)
+    trace = _Trace(env)
     warnings: list[str] = []
     wall = 0.0
-    tracker = MotionTracker(env)
-    reward_sum = 0.0
     if on_frame:
         on_frame(env)
     for k in range(n_steps):
         t0 = time.perf_counter()
         obs, reward, _, truncated, info = env.step(act(obs))
-        reward_sum += reward
         wall += time.perf_counter() - t0
-        com = env.com()
-        traj.append(com.copy())
-        h = env.heading()
-        turned += (h - heading + math.pi) % (2 * math.pi) - math.pi
-        heading = h
-        max_height = max(max_height, com[2])
-        max_clearance = max(max_clearance, env.lowest_point())
-        tracker.update(env)
-        if k + 1 == settle_step:
-            x_settle = com[0]
-            com_settle = com.copy()
-            turned_settle = turned
-        if k + 1 > settle_step:
-            mean_dir += (math.cos(h), math.sin(h))
+        trace.update(env, reward, settled=k + 1 == settle_step, steady=k + 1 > settle_step)
         if on_frame and (k + 1) % frame_every == 0:
             on_frame(env)
         if truncated:
             warnings = list(info.get("physics_warning", ["truncated"]))
             break
     m = env.measurements()
-    steady_cycles = max(m["cycles"] - spec.settle_cycles, 1e-12)
-    steady = float(env.com()[0] - x_settle)
-    along = mean_dir / max(float(np.linalg.norm(mean_dir)), 1e-300)
-    steady_heading = float((env.com() - com_settle)[:2] @ along)
-    steady_left = float((env.com() - com_settle)[:2] @ np.array([-along[1], along[0]]))
-    metrics = {
-        "displacement": steady,
-        "efficiency": abs(steady) / steady_cycles / spec.length,
-        "speed": steady / (steady_cycles * spec.period),
-        "speed_heading": steady_heading / (steady_cycles * spec.period),
-        "total_displacement": m["displacement"],
-        "heading_change": turned,
-        "steady_turn_rate": (turned - turned_settle) / steady_cycles,
-        "drift": float(np.linalg.norm((env.com() - com_settle)[:2])) / steady_cycles / spec.length,
-        "climb": float(env.com()[2] - com_settle[2]) / steady_cycles,
-        "rise": float(env.com()[2] - traj[0][2]),
-        "lateral_speed": steady_left / (steady_cycles * spec.period),
-        "lateral_to_forward": _ratio(abs(steady_left), abs(steady_heading)),
-        "max_height": float(max_height),
-        "max_clearance": float(max_clearance),
-        "lateral": m["lateral"],
-        "cycles": m["cycles"],
-        "reward": reward_sum,
-    }
-    metrics.update(tracker.metrics(turned, m["cycles"]))
+    metrics = trace.metrics(env, m)
     env.close()
     if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
         intact = run_policy(dataclasses.replace(spec, disabled=()), policy, action_mode=action_mode, cycles=cycles,
                             seed=seed)
         metrics["speed_kept"] = _ratio(metrics["speed_heading"], intact.metrics["speed_heading"])
         metrics["intact_speed_heading"] = intact.metrics["speed_heading"]
-    return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(traj))
+    return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(trace.traj))
+
+
+class _Trace:
+    """What :func:`run_policy` accumulates step by step: the centre of mass's path, the unwrapped heading, the
+    highest centre of mass and lowest point, the state at the end of the settling time and the mean heading after
+    it, the return, and the body motion (:class:`MotionTracker`)."""
+
+    def __init__(self, env: BeamEnv) -> None:
+        self.traj = [env.com().copy()]
+        self.heading = env.heading()
+        self.turned = 0.0
+        self.max_height = env.com()[2]
+        self.max_clearance = -math.inf
+        self.x_settle = env.com()[0]
+        self.com_settle = env.com().copy()
+        self.turned_settle = 0.0
+        self.mean_dir = np.zeros(2)
+        self.reward = 0.0
+        self.tracker = MotionTracker(env)
+
+    def update(self, env: BeamEnv, reward: float, settled: bool, steady: bool) -> None:
+        """After one env step: ``settled`` on the step that ends the settling time, ``steady`` on every one after."""
+        self.reward += reward
+        com = env.com()
+        self.traj.append(com.copy())
+        h = env.heading()
+        self.turned += (h - self.heading + math.pi) % (2 * math.pi) - math.pi
+        self.heading = h
+        self.max_height = max(self.max_height, com[2])
+        self.max_clearance = max(self.max_clearance, env.lowest_point())
+        self.tracker.update(env)
+        if settled:
+            self.x_settle = com[0]
+            self.com_settle = com.copy()
+            self.turned_settle = self.turned
+        if steady:
+            self.mean_dir += (math.cos(h), math.sin(h))
+
+    def metrics(self, env: BeamEnv, m: dict[str, Any]) -> dict[str, float]:
+        """The run's metrics (:func:`run_policy` names them) from the trace and the env's final measurements ``m``."""
+        spec = env.mode
+        steady_cycles = max(m["cycles"] - spec.settle_cycles, 1e-12)
+        steady = float(env.com()[0] - self.x_settle)
+        along = self.mean_dir / max(float(np.linalg.norm(self.mean_dir)), 1e-300)
+        moved = (env.com() - self.com_settle)[:2]
+        steady_heading = float(moved @ along)
+        steady_left = float(moved @ np.array([-along[1], along[0]]))
+        metrics = {
+            "displacement": steady,
+            "efficiency": abs(steady) / steady_cycles / spec.length,
+            "speed": steady / (steady_cycles * spec.period),
+            "speed_heading": steady_heading / (steady_cycles * spec.period),
+            "total_displacement": m["displacement"],
+            "heading_change": self.turned,
+            "steady_turn_rate": (self.turned - self.turned_settle) / steady_cycles,
+            "drift": float(np.linalg.norm(moved)) / steady_cycles / spec.length,
+            "climb": float(env.com()[2] - self.com_settle[2]) / steady_cycles,
+            "rise": float(env.com()[2] - self.traj[0][2]),
+            "lateral_speed": steady_left / (steady_cycles * spec.period),
+            "lateral_to_forward": _ratio(abs(steady_left), abs(steady_heading)),
+            "max_height": float(self.max_height),
+            "max_clearance": float(self.max_clearance),
+            "lateral": m["lateral"],
+            "cycles": m["cycles"],
+            "reward": self.reward,
+        }
+        metrics.update(self.tracker.metrics(self.turned, m["cycles"]))
+        return metrics
 
 
 def _ratio(a: float, b: float) -> float:
     return a / b if b != 0.0 else math.nan
-
-
-_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
-AIRBORNE_CLEARANCE = 1e-3
-"""Clearance (m) above which a body without scene contact counts as airborne: the soft contact lets a crawling beam
-lose contact for single steps at micrometre heights, which is not leaving the ground."""
-
-
-def _quat_rotvec(q: np.ndarray) -> np.ndarray:
-    """Rotation vectors (axis * angle, rad) of unit quaternions ``(n, 4)`` (w, x, y, z), angles in [0, pi]."""
-    q = np.where(q[:, :1] < 0.0, -q, q)
-    v = q[:, 1:]
-    norm = np.linalg.norm(v, axis=1)
-    angle = 2.0 * np.arctan2(norm, q[:, 0])
-    scale = np.where(norm > 1e-12, angle / np.maximum(norm, 1e-300), 2.0)
-    return v * scale[:, None]
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of quaternion arrays ``(n, 4)``."""
-    w1, x1, y1, z1 = a.T
-    w2, x2, y2, z2 = b.T
-    return np.stack(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ],
-        axis=1,
-    )
 
 
 class MotionTracker:
@@ -266,7 +257,7 @@ class MotionTracker:
     def update(self, env: BeamEnv) -> None:
         quat = env.segment_quaternions()
         # world-frame rotation of each segment over the step: q_now * conj(q_before)
-        step = _quat_rotvec(_quat_mul(quat, self._quat * _CONJ)).mean(axis=0)
+        step = quat_rotvec(quat_mul(quat, self._quat * CONJ)).mean(axis=0)
         self._quat = quat
         psi = self._yaw0 + self.yaw
         self.flip += float(step @ np.array([-math.sin(psi), math.cos(psi), 0.0]))

@@ -100,7 +100,8 @@ def test_mode_names_are_case_insensitive_and_accept_gym_ids():
         ["reproduce", "--modes", "Crawl", "NoSuchMode", "--no-video"],
         ["run", "Crawl", "--set", "no_such_key=1"],
         ["reproduce", "--modes", "Crawl", "--no-video", "--set", "no_such_key=1"],
-        ["run", "Crawl", "--set", "poisson=0.7"],
+        ["run", "Slither", "--set", "poisson=0.7"],
+        ["run", "Crawl", "--set", "poisson=0.1"],
         ["run", "Crawl", "--set", "n_segments=many"],
         ["run", "Crawl", "--set", "poisson"],
         ["run", "Crawl", "--width", "33"],
@@ -117,6 +118,8 @@ def test_bad_input_is_one_line_and_exit_code_2(argv, capsys, tmp_path):
     line = _one_line_error(capsys)
     if "poisson=0.7" in argv:
         assert "poisson" in line and "0.5" in line
+    if "poisson=0.1" in argv:  # Crawl has body contact: Poisson's ratio does not act there
+        assert "poisson=0.1 does not apply to mode 'Crawl'" in line and "Slither" in line
     if any("no_such_key" in a for a in argv):
         assert "no_such_key" in line
     if "NoSuchMode" in argv:

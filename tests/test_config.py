@@ -10,7 +10,7 @@ import gymnasium
 import pytest
 
 import beamloco  # noqa: F401  (registers the ids)
-from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys
+from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
 from beamloco.envs.modes.config import PARTS, EdgeFeet, SandConfig, StructureConfig, WaterConfig
 from beamloco.envs.modes.spec import EDGE_ONLY, NESTED_KEYS, modes_with
 
@@ -90,13 +90,7 @@ def test_override_keys_list_only_what_applies() -> None:
     for name in MODES:  # every listed key is accepted as it is
         spec = MODES[name]
         for key in override_keys(name):
-            if key in NESTED_KEYS:
-                value = getattr(getattr(spec, NESTED_KEYS[key]), key)
-            elif hasattr(spec, key):
-                value = getattr(spec, key)
-            else:
-                value = getattr(spec.pattern, key)
-            assert make_spec(name, **{key: value}) == spec, (name, key)
+            assert make_spec(name, **{key: setting(spec, key)}) == spec, (name, key)
 
 
 @pytest.mark.parametrize("part, bad, match", [

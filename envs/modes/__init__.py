@@ -8,7 +8,9 @@ between walls, Fig 7), :mod:`.sec323` (helix rolling: on the ground, round a pil
 (swimming in water and in sand, Fig 10) and :mod:`.damage` (tolerance to a damaged stretch, Fig 12).  Importing this package registers them in that order.
 """
 
-from beamloco.envs.modes.spec import DOFS, MODES, Check, ModeSpec, add, end_segments, make_spec, override_keys
+from beamloco.envs.modes.spec import (
+    DOFS, MODES, Check, ModeSpec, add, end_segments, make_spec, override_keys, setting,
+)
 from beamloco.envs.modes import sec2, sec31, sec32, sec322, sec323, sec324, media, damage  # noqa: F401  (registers the modes, in this order)
 
-__all__ = ["DOFS", "MODES", "Check", "ModeSpec", "add", "end_segments", "make_spec", "override_keys"]
+__all__ = ["DOFS", "MODES", "Check", "ModeSpec", "add", "end_segments", "make_spec", "override_keys", "setting"]

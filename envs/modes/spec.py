@@ -597,3 +597,14 @@ def make_spec(name: str | ModeSpec, **overrides: Any) -> ModeSpec:
             spec_over["dofs"] = dofs + ("axial",)
     _refuse_edge_only(base, spec_over)
     return dataclasses.replace(base, **spec_over, **_parts(base, spec_over, nested_over), pattern=pattern)
+
+
+def setting(spec: ModeSpec, key: str) -> Any:
+    """The value of flat keyword ``key`` (one of :func:`override_keys`) in ``spec``: a setting, a nested config's
+    field or a pattern field."""
+    if key in NESTED_KEYS:
+        part = getattr(spec, NESTED_KEYS[key])
+        if part is None:
+            raise ValueError(f"mode {spec.name!r} has no {PART_WHAT[NESTED_KEYS[key]]} ({key})")
+        return getattr(part, key)
+    return getattr(spec, key) if key in _spec_keys() else getattr(spec.pattern, key)
