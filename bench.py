@@ -58,7 +58,7 @@ MAX_RELATIVE_COST = 8.0
 
 # ------------------------------------------------------------------------------------------------ per-mode choices
 def _slither_formula(spec: ModeSpec) -> float:
-    from beamloco.envs.reference import eq_speed
+    from beamloco.references.slither import eq_speed
 
     p = spec.pattern
     return eq_speed(
@@ -104,7 +104,7 @@ class BenchMode:
 
 def _swim_reference(spec: ModeSpec) -> float:
     """Swimming speed (m/s along +x) of the numpy resistive-force reference with the mode's fluid and geometry."""
-    from beamloco.envs.reference_swim import swim_reference
+    from beamloco.references.swim import swim_reference
 
     r = swim_reference(amplitude=spec.pattern.amplitude, n_waves=spec.pattern.n_waves, length=spec.length,
                        height=spec.height, width=spec.width, period=spec.period, body_density=spec.density,
@@ -117,7 +117,7 @@ def _sibling_reference(metric: str) -> Callable[[ModeSpec], float]:
     """``metric`` (``turn_rate``, rad per cycle, or ``V_heading``, m/s) of the quasi-static reference for a spec."""
 
     def formula(spec: ModeSpec) -> float:
-        from beamloco.envs.reference import spec_reference
+        from beamloco.references.slither import spec_reference
 
         return float(spec_reference(spec)[metric])
 
@@ -144,23 +144,23 @@ SLITHER_VARIANTS: tuple[dict[str, Any], ...] = (
 
 
 def _wheel_reference(spec: ModeSpec) -> float:
-    """Wheel: no-slip distance per cycle / L of the steady wave rolling on its troughs (envs/reference_wheel.py)."""
-    from beamloco.envs.reference_wheel import wheel_no_slip
+    """Wheel: no-slip distance per cycle / L of the steady wave rolling on its troughs (references/wheel.py)."""
+    from beamloco.references.wheel import wheel_no_slip
 
     return abs(wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, width=spec.width)["speed"])
 
 
 def _ring_reference(spec: ModeSpec) -> float:
-    """RingWheel: no-slip (tank-track) distance per cycle / L (envs/reference_wheel.py)."""
-    from beamloco.envs.reference_wheel import ring_contact_analytic
+    """RingWheel: no-slip (tank-track) distance per cycle / L (references/wheel.py)."""
+    from beamloco.references.wheel import ring_contact_analytic
 
     p = spec.pattern
     return ring_contact_analytic(p.amplitude, p.alpha, p.n_waves, length=spec.length, height=spec.height)["distance"]
 
 
 def _wall_reference(spec: ModeSpec) -> float:
-    """WallClimb: no-slip climb per cycle (m) of the wave squeezed to the gap (envs/reference_wheel.py)."""
-    from beamloco.envs.reference_wheel import wall_climb_no_slip
+    """WallClimb: no-slip climb per cycle (m) of the wave squeezed to the gap (references/wheel.py)."""
+    from beamloco.references.wheel import wall_climb_no_slip
 
     r = wall_climb_no_slip(spec.pattern, gap=spec.walls_gap, length=spec.length, height=spec.height,
                            width=spec.width)
@@ -169,8 +169,8 @@ def _wall_reference(spec: ModeSpec) -> float:
 
 def _squirm_reference(spec: ModeSpec) -> float:
     """Squirm: quasi-static distance per cycle / L when the thickened (nu < 0) region sticks, T, or when the rest
-    sticks (nu > 0), T delta / L (envs/reference_square.py): the Poisson sign picks the part that carries the beam."""
-    from beamloco.envs.reference_square import squirm_closed_form
+    sticks (nu > 0), T delta / L (references/square.py): the Poisson sign picks the part that carries the beam."""
+    from beamloco.references.square import squirm_closed_form
 
     r = squirm_closed_form(spec.pattern.amplitude, spec.pattern.region, share_model="constant")
     return abs(r["region_sticks"] if spec.poisson < 0 else r["outside_sticks"])
@@ -178,8 +178,8 @@ def _squirm_reference(spec: ModeSpec) -> float:
 
 def _turnover_reference(spec: ModeSpec) -> float:
     """SquareTurnOver: quasi-static distance per cycle / L of the shape-changing body pivoting on its supports, two
-    cycles (an upright and an upside-down one; envs/reference_square.py)."""
-    from beamloco.envs.reference_square import turnover_quasi_static
+    cycles (an upright and an upside-down one; references/square.py)."""
+    from beamloco.references.square import turnover_quasi_static
 
     p = spec.pattern
     r = turnover_quasi_static(p.amplitude, p.region, n_cycles=2, length=spec.length, height=spec.height)
@@ -188,8 +188,8 @@ def _turnover_reference(spec: ModeSpec) -> float:
 
 def _creep_reference(spec: ModeSpec) -> float:
     """Creep: the bump's excess length (arc - chord) per L, carried once along the beam per cycle while the flat
-    parts stick (envs/reference_square.py)."""
-    from beamloco.envs.reference_square import creep_bump
+    parts stick (references/square.py)."""
+    from beamloco.references.square import creep_bump
 
     p = spec.pattern
     return creep_bump(p.amplitude, p.region, length=spec.length, height=spec.height)["excess"] / spec.length
@@ -197,8 +197,8 @@ def _creep_reference(spec: ModeSpec) -> float:
 
 def _helix_roll_reference(spec: ModeSpec) -> float:
     """HelixRoll: no-slip forward speed (m/s) of the helix rolling on its lowest line, h/2 below the centre line
-    (envs/reference_helix.py)."""
-    from beamloco.envs.reference_helix import helix_roll_no_slip
+    (references/helix.py)."""
+    from beamloco.references.helix import helix_roll_no_slip
 
     p = spec.pattern
     r = helix_roll_no_slip(p.amplitude, p.n_waves, direction=p.direction, length=spec.length, height=spec.height)
@@ -207,8 +207,8 @@ def _helix_roll_reference(spec: ModeSpec) -> float:
 
 def _climb_reference(spec: ModeSpec) -> float:
     """PillarClimb / PipeClimb: no-slip climb per cycle (m) of the helix coaxial with the cylinder, touching it h/2
-    from the centre line (envs/reference_helix.py), counted up the cylinder."""
-    from beamloco.envs.reference_helix import climb_no_slip
+    from the centre line (references/helix.py), counted up the cylinder."""
+    from beamloco.references.helix import climb_no_slip
 
     p = spec.pattern
     where = "pillar" if spec.pillar_radius is not None else "pipe"
@@ -224,7 +224,7 @@ def _climbing(note: str) -> BenchMode:
         cycles=3.0,
         formula=_climb_reference,
         formula_label="no formula in the paper; column: the no-slip climb of the helix coaxial with the cylinder "
-        "(envs/reference_helix.py)",
+        "(references/helix.py)",
         note=note,
     )
 
@@ -236,7 +236,7 @@ def _turning(note: str) -> BenchMode:
         unit="rad/cycle",
         cycles=3.0,
         formula=_sibling_reference("turn_rate"),
-        formula_label="no formula in the paper; column: the quasi-static reference (envs/reference.py)",
+        formula_label="no formula in the paper; column: the quasi-static reference (references/slither.py)",
         note=note,
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
     )
@@ -271,7 +271,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         metric="speed_kept",
         cycles=3.0,
         formula=_kept_reference,
-        formula_label="no formula in the paper; column: the quasi-static reference's speed kept (envs/reference.py)",
+        formula_label="no formula in the paper; column: the quasi-static reference's speed kept (references/slither.py)",
         note="speed along the mean heading over cycles 1-3, damaged / intact twin at the same setting",
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
     ),
@@ -279,14 +279,14 @@ BENCH_MODES: dict[str, BenchMode] = {
         metric="efficiency",
         cycles=3.0,
         formula=_wheel_reference,
-        formula_label="no formula in the paper; column: the no-slip reference (envs/reference_wheel.py)",
+        formula_label="no formula in the paper; column: the no-slip reference (references/wheel.py)",
         note="distance per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
     ),
     "RingWheel": BenchMode(
         metric="efficiency",
         cycles=3.0,
         formula=_ring_reference,
-        formula_label="no formula in the paper; column: the no-slip (tank-track) reference (envs/reference_wheel.py)",
+        formula_label="no formula in the paper; column: the no-slip (tank-track) reference (references/wheel.py)",
         note="distance rolled per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
     ),
     "WallClimb": BenchMode(
@@ -294,7 +294,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         unit="m/cycle",
         cycles=3.0,
         formula=_wall_reference,
-        formula_label="no formula in the paper; column: the no-slip climb of the squeezed wave (envs/reference_wheel.py)",
+        formula_label="no formula in the paper; column: the no-slip climb of the squeezed wave (references/wheel.py)",
         note="rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)",
     ),
     "SquareTurnOver": BenchMode(
@@ -302,7 +302,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         cycles=3.0,
         formula=_turnover_reference,
         formula_label="no formula in the paper; column: the quasi-static reference, an end-over-end flip about an "
-        "end that never slides (envs/reference_square.py)",
+        "end that never slides (references/square.py)",
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded; the beam turns over once per cycle)",
     ),
     "Squirm": BenchMode(
@@ -313,14 +313,14 @@ BENCH_MODES: dict[str, BenchMode] = {
         probes=({}, {"poisson": 0.3}),
         formula=_squirm_reference,
         formula_label="no formula in the paper; column: the quasi-static reference with the thickened region "
-        "sticking, T (envs/reference_square.py)",
+        "sticking, T (references/square.py)",
     ),
     "Creep": BenchMode(
         metric="efficiency",
         cycles=3.0,
         formula=_creep_reference,
         formula_label="no formula in the paper; column: the bump's excess length / L, rug-ruck kinematics "
-        "(envs/reference_square.py)",
+        "(references/square.py)",
         note="distance per cycle / L over cycles 1-3 (1 cycle discarded)",
     ),
     "HelixRoll": BenchMode(
@@ -329,7 +329,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         cycles=3.0,
         formula=_helix_roll_reference,
         formula_label="no formula in the paper; column: the no-slip rolling helix's forward speed "
-        "(envs/reference_helix.py)",
+        "(references/helix.py)",
         note="steady speed along the mean heading over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
     ),
     "PillarClimb": _climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded; the episode)"),
@@ -339,7 +339,7 @@ BENCH_MODES: dict[str, BenchMode] = {
         unit="m/s",
         cycles=3.0,
         formula=_swim_reference,
-        formula_label="no formula in the paper; column: the numpy resistive-force reference (envs/reference_swim.py)",
+        formula_label="no formula in the paper; column: the numpy resistive-force reference (references/swim.py)",
         note="steady speed along +x over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded; negative: toward the tail)",
     ),
     "Crawl": BenchMode(

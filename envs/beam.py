@@ -364,7 +364,7 @@ def _add_beam_joints(
     A joint that bends in both planes (pitch and yaw hinges in sequence) turns its child by R_y(a) R_z(b), which is
     the material rotation exp(a y + b z) up to a twist ab / 2 about the axis.  Along a helix (Fig 8) that twist has
     the same sign over half a wavelength and builds into a travelling wobble of the frames (the radius of an N = 40
-    helix then spans 62-96 mm instead of 77, envs/reference_helix.py), so every other joint takes the two hinges in the
+    helix then spans 62-96 mm instead of 77, references/helix.py), so every other joint takes the two hinges in the
     opposite order, R_z(b) R_y(a), whose twist is -ab / 2: neighbours cancel to third order.
     """
     ds = lay.ds

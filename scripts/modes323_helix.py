@@ -2,7 +2,7 @@
 choices the paper leaves open change them.
 
 Every MuJoCo row is the mode's paper gait at its registered numerics unless the row says otherwise; per-cycle
-figures are measured after the settling cycle.  The references are :mod:`beamloco.envs.reference_helix` (the
+figures are measured after the settling cycle.  The references are :mod:`beamloco.references.helix` (the
 prescribed helix rolling on the ground, or climbing a coaxial cylinder, without slip where it touches), sharing
 nothing with MuJoCo but the actuation pattern.
 
@@ -31,7 +31,7 @@ import numpy as np
 
 from beamloco.bench import parts_report
 from beamloco.envs.modes import make_spec
-from beamloco.envs.reference_helix import climb_no_slip, helix_roll_no_slip
+from beamloco.references.helix import climb_no_slip, helix_roll_no_slip
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "modes323_helix.md"

@@ -4,7 +4,7 @@ choices the paper leaves open change them.
 Every MuJoCo row is the mode's paper gait at its registered numerics unless the row says otherwise, measured after
 the settling cycle: distance per cycle / L (+ = toward the head, the wave's direction) and for SquareTurnOver the
 rotation about the lateral axis per cycle (rad, - = toward the tail).  The references are
-:mod:`beamloco.envs.reference_square` (quasi-static Coulomb kinematics of the prescribed shapes), sharing nothing with
+:mod:`beamloco.references.square` (quasi-static Coulomb kinematics of the prescribed shapes), sharing nothing with
 MuJoCo but the actuation pattern.
 
 Parts (``--part``, repeatable; default all):

@@ -2,7 +2,7 @@
 paper leaves open change them.
 
 Every MuJoCo row is the mode's paper gait at its registered numerics unless the row says otherwise, measured after
-the settling cycle.  The reference is :mod:`beamloco.envs.reference_wheel` (the prescribed shape rolling without
+the settling cycle.  The reference is :mod:`beamloco.references.wheel` (the prescribed shape rolling without
 slip on its contacts, which lie h/2 below the centre line on turning sections), sharing nothing with MuJoCo but the
 actuation pattern.
 
@@ -30,7 +30,7 @@ from typing import Any
 
 from beamloco.bench import parts_report
 from beamloco.envs.modes import make_spec
-from beamloco.envs.reference_wheel import (
+from beamloco.references.wheel import (
     ring_contact_analytic,
     wall_climb_no_slip,
     wheel_no_slip,
@@ -162,7 +162,7 @@ def main(argv: list[str] | None = None) -> str:
             "# Wheeling (Fig 7): MuJoCo against the no-slip reference",
             "",
             f"Paper gaits at the registered numerics, {cycles:g} periods per run, the first discarded; reference: "
-            "`beamloco.envs.reference_wheel`.",
+            "`beamloco.references.wheel`.",
             "",
         ]
 

@@ -6,7 +6,7 @@ Parts (``--part``, default: all but ``settle``):
   (RMS joint curvature / commanded, after the first cycle) and the speed.  The rule that sets SandSwim's E (the same
   as section 3.1's for weight): the softest E on the ladder at which the wave forms to >= 90 %.
 * ``reference``: body lengths per cycle and wave efficiency eta_w = |V| / c (c = L / (n P)) of the DEM bed (default),
-  the RFT medium and the independent quasi-static RFT reference (:mod:`beamloco.envs.reference_sand`) at
+  the RFT medium and the independent quasi-static RFT reference (:mod:`beamloco.references.sand`) at
   T_max = 0.1 / 0.2 / 0.3 (DEM at 0.2 only), beside the sandfish and robot figures of Maladen et al.
 * ``ladder``: DEM speed against grain radius (3 / 2.5 / 2 cm), solver iterations, dt and N; the default is the
   cheapest within 5 % of the finest affordable bed.
@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> str:
             text.append(_row(f"E = {e:g} Pa", r))
         text.append("")
     if "reference" in parts:
-        from beamloco.envs.reference_sand import sand_swim_reference
+        from beamloco.references.sand import sand_swim_reference
 
         spec = MODES["SandSwim"]
         text += ["## DEM, RFT medium and the independent RFT reference", "",

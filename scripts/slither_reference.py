@@ -1,6 +1,6 @@
 """Table of the quasi-static reference slithering speed against the paper's Eq (1)/(2).
 
-Runs :func:`beamloco.envs.reference.slither_reference` for Tmax in {0.05, 0.1, 0.2} x nu in {-0.3, 0, +0.3} with two
+Runs :func:`beamloco.references.slither.slither_reference` for Tmax in {0.05, 0.1, 0.2} x nu in {-0.3, 0, +0.3} with two
 waves on L = 2 m, h = d = 0.05 m, P = 4 s, prints a Markdown table and writes it to ``results/slither_reference.md``.
 
 Usage: ``/work/venv/bin/python scripts/slither_reference.py``
@@ -12,7 +12,7 @@ import pathlib
 import time
 
 from beamloco.bench import write_report
-from beamloco.envs.reference import eq_speed, slither_reference
+from beamloco.references.slither import eq_speed, slither_reference
 
 AMPLITUDES = (0.05, 0.1, 0.2)
 POISSON = (-0.3, 0.0, 0.3)
@@ -43,7 +43,7 @@ def main() -> str:
             "n = 2 waves, L = 2 m, h = d = 0.05 m, P = 4 s, alpha = 1; c = L / (n P) = 0.25 m/s; + = toward the head "
             "(with the wave).",
             "Model: prescribed shape, one Poisson contact edge per point, isotropic Coulomb friction, force and torque "
-            "balance at each instant (`beamloco.envs.reference`, default resolution).",
+            "balance at each instant (`beamloco.references.slither`, default resolution).",
             "Eq (1)/(2) read with the wavelength L/n in place of L and kappa0 = 2 Tmax / h; 0 for nu = 0.",
             "'mean heading': displacement per period along the time-mean heading (phase independent); "
             "'initial axis': along the body axis at t = 0.",

@@ -5,7 +5,7 @@ Every MuJoCo row is the mode's paper gait at its registered numerics, measured a
 turn rate (rad per cycle, + = counter-clockwise), the turn radius (m: centre-of-mass path per radian of heading,
 both sampled once per cycle), the speed along the mean heading over the wave speed c = L / (n P), the centre-of-mass
 drift per cycle over L, and for a damaged beam the speed kept (damaged / intact).  The reference is
-:func:`beamloco.envs.reference.slither_reference` (prescribed shape with its axial strain, Poisson contact edge,
+:func:`beamloco.references.slither.slither_reference` (prescribed shape with its axial strain, Poisson contact edge,
 Coulomb friction, force and torque balance), which shares nothing with MuJoCo but the actuation patterns.
 
 Parts (``--part``, repeatable; default all):
@@ -44,7 +44,7 @@ import numpy as np
 
 from beamloco.bench import write_report
 from beamloco.envs.modes import MODES, make_spec
-from beamloco.envs.reference import slither_reference, spec_reference
+from beamloco.references.slither import slither_reference, spec_reference
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "slither_siblings.md"
@@ -81,7 +81,7 @@ def mujoco_row(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
 
 def reference_row(mode: str, load: str = "uniform", flat_contact: str = "centre", **overrides: Any) -> dict[str, Any]:
     """The quasi-static reference of the spec ``mode`` with ``overrides`` (``load="winkler"``: weight shared by foot
-    springs of the MuJoCo model's static sink, see :mod:`beamloco.envs.reference`; ``flat_contact="edges"``: both
+    springs of the MuJoCo model's static sink, see :mod:`beamloco.references.slither`; ``flat_contact="edges"``: both
     edges loaded at nu = 0, as the MuJoCo feet)."""
     return spec_reference(make_spec(mode, **overrides), load=load, flat_contact=flat_contact)
 
@@ -90,7 +90,7 @@ def self_clearance(mode: str, n_t: int = 40, **overrides: Any) -> float:
     """Smallest distance (m) between the prescribed centre lines of two parts of the beam more than 3 widths apart
     along it, over one period, minus the width: < 0 means the prescribed shape crosses itself, which the reference
     (no self-contact) allows and MuJoCo's body (self-contact) does not."""
-    from beamloco.envs.reference import body_shape
+    from beamloco.references.slither import body_shape
 
     spec = make_spec(mode, **overrides)
     worst = math.inf
@@ -271,7 +271,7 @@ def main(argv: list[str] | None = None) -> str:
         "# Slither's siblings: MuJoCo against the quasi-static reference",
         "",
         f"Paper gaits at the registered numerics, {args.cycles:g} periods per run, the first discarded; reference: "
-        "`beamloco.envs.reference.slither_reference`.  + turn rate = counter-clockwise seen from above.",
+        "`beamloco.references.slither.slither_reference`.  + turn rate = counter-clockwise seen from above.",
         "",
     ]
     data: dict[str, Any] = {}

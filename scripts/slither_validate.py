@@ -3,7 +3,7 @@
 For Tmax in {0.05, 0.1, 0.2} x nu in {-0.3, 0, +0.3} (two waves, L = 2 m, P = 4 s) it runs the paper gait for three
 periods (one settling) at the default settings and at a converged constraint solve (Newton, up to 20 iterations),
 and prints the speed along the mean heading as V / c (c = L / (n P)) beside the reference
-(:func:`beamloco.envs.reference.slither_reference`) and the paper's Eq (1)/(2).  At nu = 0 the MuJoCo beam touches
+(:func:`beamloco.references.slither.slither_reference`) and the paper's Eq (1)/(2).  At nu = 0 the MuJoCo beam touches
 the ground with both edges of every segment, so the matching reference is ``flat_contact="edges"`` (both edges equally
 loaded); the centre-line reference is printed beside it.  A last column repeats the default run with a rigid foot
 (``foot_roll_sink=None``: no roll hinge), the model before the roll hinge came in.  A second table shows how the
@@ -23,7 +23,7 @@ import pathlib
 import time
 
 from beamloco.bench import write_report
-from beamloco.envs.reference import eq_speed, slither_reference
+from beamloco.references.slither import eq_speed, slither_reference
 from beamloco.envs.runner import run_paper_gait
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "slither_validation.md"
@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> str:
             "# Slither: MuJoCo against the quasi-static reference (V / c along the mean heading)",
             "",
             "Default: N = 20, dt = 1 ms, CG at most 20 iterations; converged: Newton, up to 20 iterations.  Two waves,",
-            "L = 2 m, h = d = 0.05 m, P = 4 s, mu = 0.3, 3 periods (1 settling).  Reference: `envs/reference.py`",
+            "L = 2 m, h = d = 0.05 m, P = 4 s, mu = 0.3, 3 periods (1 settling).  Reference: `references/slither.py`",
             "(both edges equally loaded at nu = 0).",
             "",
             *rows,

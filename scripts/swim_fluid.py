@@ -7,7 +7,7 @@ Parts (``--part``, default all):
   (``fluid_slice`` 0.4 and 0.2 of ds/2).  Why the slices: see :func:`beamloco.envs.beam.add_fluid_slice`.
 * ``terms``: the default Swim with one term of the ellipsoid model switched off at a time (blunt drag, slender drag,
   angular drag, Kutta lift, Magnus lift through ``fluid_coef``; added mass by zeroing ``model.geom_fluid[:, 6:12]``).
-* ``reference``: MuJoCo against the independent numpy references (:mod:`beamloco.envs.reference_swim`) at
+* ``reference``: MuJoCo against the independent numpy references (:mod:`beamloco.references.swim`) at
   T_max = 0.1 / 0.2 / 0.3: the resistive-force model with the same ellipsoid terms on the prescribed shape (with the
   body's inertia) and Lighthill's elongated-body theory (reactive thrust only), with the tail amplitude.
 * ``amplitude``: T_max = 0.1 / 0.2 / 0.3 at N = 20 and 80, ``period``: P = 2 / 4 / 8 s,
@@ -98,7 +98,7 @@ def main(argv: list[str] | None = None) -> str:
                   "toward the tail, opposite to the wave (tail -> head).", ""], {}
     if "reference" in parts:
         from beamloco.envs.modes import MODES
-        from beamloco.envs.reference_swim import lighthill_speed, swim_reference
+        from beamloco.references.swim import lighthill_speed, swim_reference
 
         spec = MODES["Swim"]
         geo = dict(n_waves=spec.pattern.n_waves, length=spec.length, height=spec.height, width=spec.width,

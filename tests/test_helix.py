@@ -122,7 +122,7 @@ def test_helix_roll_rolls_and_moves_forward_and_sideways():
     """The paper's outcome: it rolls (its sections turn about the axis, one turn per cycle) and moves forward and
     laterally; the speeds within 30 % of the no-slip rolling helix of the numpy reference (square section: the
     contact between the face, h/2, and the corner, the half diagonal, below the centre line)."""
-    from beamloco.envs.reference_helix import helix_roll_no_slip
+    from beamloco.references.helix import helix_roll_no_slip
 
     r = _run("HelixRoll")
     m, spec = r.metrics, r.spec

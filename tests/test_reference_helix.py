@@ -1,4 +1,4 @@
-"""Tests of the MuJoCo-free reference for the helical modes of Fig 8 (:mod:`beamloco.envs.reference_helix`): the
+"""Tests of the MuJoCo-free reference for the helical modes of Fig 8 (:mod:`beamloco.references.helix`): the
 helix geometry of the pattern and its measurement, rolling on flat ground (closed form against a quasi-static Coulomb
 chain) and the climbs around a pillar and inside a pipe (closed form against the chain's kinematics, squeeze budget).
 Numpy only, a few seconds."""
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import surface_to_curvature
-from beamloco.envs.reference_helix import (
+from beamloco.references.helix import (
     _axis_rotation,
     chain_envelope,
     _coulomb_planar,

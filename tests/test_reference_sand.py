@@ -1,4 +1,4 @@
-"""Tests of the granular RFT sand-swimming reference :mod:`beamloco.envs.reference_sand` (numpy only, fast)."""
+"""Tests of the granular RFT sand-swimming reference :mod:`beamloco.references.sand` (numpy only, fast)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from beamloco.envs.reference_sand import (
+from beamloco.references.sand import (
     GranularRFT,
     _element_forces,
     amplitude_over_wavelength,
@@ -169,7 +169,7 @@ def test_converged_in_n_s_and_n_t(beam):
 def test_public_force_law_balances_at_the_solution(beam):
     """rft_forces on the solved velocity gives zero net force and torque (the balance uses the same law)."""
     from beamloco.actuation import TravellingWave
-    from beamloco.envs.reference import body_shape
+    from beamloco.references.slither import body_shape
 
     wave = TravellingWave(amplitude=0.2, n_waves=2.0, plane="yaw")
     sh = body_shape(wave, 0.0, poisson=0.0, length=2.0, height=0.05, width=0.05, period=4.0, n_s=401)
@@ -238,7 +238,7 @@ def test_bad_inputs_raise_naming_the_value(build, name):
 
 def test_damping_form_reproduces_the_force_law():
     """rft_damping (the form the rft medium feeds MuJoCo's dampers) gives back rft_forces, and stays finite at 0."""
-    from beamloco.envs.reference_sand import GranularRFT, rft_damping, rft_forces
+    from beamloco.references.sand import GranularRFT, rft_damping, rft_forces
 
     rng = np.random.default_rng(1)
     model = GranularRFT.glass_beads_3mm()

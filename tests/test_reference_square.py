@@ -1,4 +1,4 @@
-"""Tests of the square-wave quasi-static reference :mod:`beamloco.envs.reference_square` (numpy only, fast)."""
+"""Tests of the square-wave quasi-static reference :mod:`beamloco.references.square` (numpy only, fast)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import SquareWave
-from beamloco.envs.reference_square import (
+from beamloco.references.square import (
     CORNER_GAIN,
     beam_on_rigid_ground,
     coulomb_translation,

@@ -1,4 +1,4 @@
-"""Tests of the MuJoCo-free swimming reference :mod:`beamloco.envs.reference_swim` (numpy; one optional check
+"""Tests of the MuJoCo-free swimming reference :mod:`beamloco.references.swim` (numpy; one optional check
 of the element forces against MuJoCo's engine)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from beamloco.envs.reference_swim import (
+from beamloco.references.swim import (
     TERMS, element, element_forces, lighthill_speed, lighthill_thrust, swim_reference,
 )
 

@@ -1,4 +1,4 @@
-"""Tests of the MuJoCo-free reference for the out-of-plane wave (:mod:`beamloco.envs.reference_wheel`): the wheel
+"""Tests of the MuJoCo-free reference for the out-of-plane wave (:mod:`beamloco.references.wheel`): the wheel
 (Fig 7b) in closed form and as a finite quasi-static chain, the Poisson offset, the ring (Fig 7c) and the climb between
 two walls (Fig 7d).  Numpy only, a few seconds."""
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.reference_wheel import (
+from beamloco.references.wheel import (
     _support_loads,
     _weighted_median,
     bessel_j0,

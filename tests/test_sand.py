@@ -9,7 +9,7 @@ import pytest
 import beamloco  # noqa: F401  (registers the envs)
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.modes import MODES
-from beamloco.envs.reference_sand import sand_swim_reference
+from beamloco.references.sand import sand_swim_reference
 from beamloco.envs.runner import run_paper_gait
 
 RFT = dict(medium="rft")
@@ -34,7 +34,7 @@ def test_rft_swims_opposite_to_the_wave_and_fast():
 
 def test_rft_against_the_numpy_reference():
     """MuJoCo with the RFT forces against the quasi-static reference on the prescribed shape (same force law,
-    envs/reference_sand.py): within 20 % (measured ~10 %: the simulated beam forms 98 % of the commanded wave)."""
+    references/sand.py): within 20 % (measured ~10 %: the simulated beam forms 98 % of the commanded wave)."""
     spec = MODES["SandSwim"]
     ref = sand_swim_reference(amplitude=0.2, n_waves=2.0, length=spec.length, height=spec.height, width=spec.width,
                               period=spec.period, n_t=100, n_s=201)

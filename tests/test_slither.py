@@ -4,7 +4,7 @@ import functools
 
 import pytest
 
-from beamloco.envs.reference import eq_speed, slither_reference
+from beamloco.references.slither import eq_speed, slither_reference
 from beamloco.envs.runner import run_paper_gait
 
 CYCLES = 3.0  # 1 settling cycle (ramp) + 2 measured

@@ -1,11 +1,11 @@
 """SlitherTurn, Spin and SlitherDamaged (Fig 6c-e, Fig 12): the paper's outcomes, and MuJoCo against the quasi-static
-reference (``envs/reference.py``) within the stated tolerances."""
+reference (``references/slither.py``) within the stated tolerances."""
 
 import dataclasses
 
 import pytest
 
-from beamloco.envs.reference import spec_reference as _reference
+from beamloco.references.slither import spec_reference as _reference
 from beamloco.envs.runner import run_paper_gait
 
 

@@ -95,9 +95,9 @@ def test_reward_is_progress_toward_the_tail():
 
 def test_against_the_numpy_reference():
     """The independent resistive-force reference (same ellipsoid terms on the prescribed shape, with the body's
-    inertia; envs/reference_swim.py) swims at the same speed: default Swim within 10 % at T_max = 0.2 (measured 3 %,
+    inertia; references/swim.py) swims at the same speed: default Swim within 10 % at T_max = 0.2 (measured 3 %,
     scripts/swim_fluid.py part 'reference'; the issue's bound is 25 %)."""
-    from beamloco.envs.reference_swim import swim_reference
+    from beamloco.references.swim import swim_reference
 
     spec = beamloco.MODES["Swim"]
     ref = swim_reference(amplitude=0.2, n_waves=2.0, length=spec.length, height=spec.height, width=spec.width,

@@ -9,7 +9,7 @@ import pytest
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import make_spec
-from beamloco.envs.reference_wheel import ring_contact_analytic, wheel_no_slip
+from beamloco.references.wheel import ring_contact_analytic, wheel_no_slip
 from beamloco.envs.runner import run_paper_gait
 
 
@@ -37,7 +37,7 @@ def test_wheel_speed_does_not_depend_on_poisson(wheel_speeds):
 
 @pytest.mark.parametrize("overrides", [{}, {"n_segments": 20}, {"period": 4.0}])
 def test_wheel_within_10_percent_of_the_no_slip_reference(overrides):
-    """The troughs roll without slip (envs/reference_wheel.py): MuJoCo within 10 % over N and the period (measured
+    """The troughs roll without slip (references/wheel.py): MuJoCo within 10 % over N and the period (measured
     0-1 %; at P = 1 s the beam's inertia costs 4 %: results/modes32_wheel.md)."""
     r = run_paper_gait("Wheel", cycles=3.0, **overrides)
     spec = r.spec
@@ -96,7 +96,7 @@ def test_ring_rolls_without_much_slip():
 @pytest.mark.parametrize("n_segments", [20, 40])
 def test_ring_within_10_percent_of_the_tank_track_reference(n_segments):
     """In the frame where its shape is steady the material circulates; no slip of the outer face where it touches
-    gives the distance per cycle (envs/reference_wheel.py, ring_contact_analytic): measured 1-7 % above it."""
+    gives the distance per cycle (references/wheel.py, ring_contact_analytic): measured 1-7 % above it."""
     r = run_paper_gait("RingWheel", cycles=3.0, n_segments=n_segments)
     p, spec = r.spec.pattern, r.spec
     ref = ring_contact_analytic(p.amplitude, p.alpha, p.n_waves, length=spec.length, height=spec.height)["distance"]

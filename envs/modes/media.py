@@ -48,7 +48,7 @@ add(
         " immersion='surface', density=499, and swims at the same speed).  Material and period as Slither (E = 1e6"
         " Pa, P = 4 s: the speed in body lengths per cycle is the same at P = 2-8 s).  Measured: 0.22 body lengths"
         " per cycle toward the tail (V / c = 0.43), within 3 % of the independent resistive-force reference"
-        " (envs/reference_swim.py) and 3x Lighthill's reactive thrust alone; below real anguilliform swimmers"
+        " (references/swim.py) and 3x Lighthill's reactive thrust alone; below real anguilliform swimmers"
         " (0.26-0.5) with an eel-like tail amplitude (0.084 L); heading drift < 0.1 deg per cycle"
         " (results/swim_fluid.md).",
     )

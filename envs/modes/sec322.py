@@ -6,7 +6,7 @@ friction 0.4 (no low-friction end: the wave needs none) and body contact: the be
 bottom face at the troughs of its wave, where the section has turned, and every point of that face can touch, so the
 Poisson edge model of the in-plane modes is not needed.  Its Poisson thickening enters here only as a change of the
 contact's distance below the centre line, of order nu kappa h^2 / 8 (0.8 mm on h / 2 = 25 mm at T_max = 0.2): the
-numpy reference puts the speed's spread over nu = -0.3 .. 0.3 at a few per cent (envs/reference_wheel.py), below
+numpy reference puts the speed's spread over nu = -0.3 .. 0.3 at a few per cent (references/wheel.py), below
 the issue's 10 %, and MuJoCo's body contact has none.  The wave is the paper's slithering field
 ``T_max sin 2 pi (t_bar - 2 s_bar)`` on the top and bottom faces (two waves along the beam, Sec 3.2.2).
 Choices where the paper gives none (period, wall gap and friction, start pose) and what they do: README and
@@ -67,12 +67,12 @@ add(
         checks=(
             Check("displacement", ">", 0.0, paper="pushed along like wheels (the paper states no direction)"),
             Check("efficiency", ">", 0.02,
-                  paper="no figure in the paper; the no-slip reference: envs/reference_wheel.py"),
+                  paper="no figure in the paper; the no-slip reference: references/wheel.py"),
         ),
         paper_result="moves like wheels; the Poisson ratio no longer affects speed or direction",
         notes=_MATERIAL
         + " It moves with the wave (toward the head): no slip of the bottom face at the troughs, which lies h/2 below "
-        "the centre line on a turning section, carries the wave's frame forward (envs/reference_wheel.py).",
+        "the centre line on a turning section, carries the wave's frame forward (references/wheel.py).",
     )
 )
 
@@ -93,7 +93,7 @@ add(
         notes=_MATERIAL
         + " The ring starts with segment 0 on top heading +x; the wave runs clockwise (seen from +y), i.e. toward "
         "-x along the bottom, and the ring rolls that way, like a tank track: in the frame where its shape is steady "
-        "the material circulates and does not slip where it touches (envs/reference_wheel.py).",
+        "the material circulates and does not slip where it touches (references/wheel.py).",
     )
 )
 

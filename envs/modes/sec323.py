@@ -101,7 +101,7 @@ add(
         # coil, closed by its actuators to the T = 0.12 helix (corners 7.6 mm from the axis), grips it by 2.4 mm; from
         # 12 mm on (up to 14 mm, the widest the coil can start round: opened to its widest helix, radius 1 / (2 k) =
         # 53 mm, its corners reach 17 mm from the axis) its lower end peels off and the beam falls within 3-4 cycles,
-        # although the numpy squeeze budget (envs/reference_helix.py) grows with the radius
+        # although the numpy squeeze budget (references/helix.py) grows with the radius
         # (scripts/modes323_helix.py --part climb)
         pillar_radius=0.010,
         wall_friction=_SLITHER.friction,  # the paper's one friction coefficient of section 3.2
@@ -129,7 +129,7 @@ add(
         figure="Fig 8c",
         description="climbing inside a vertical pipe: the beam coiled in it, the helical wave travelling up",
         # 86.5 mm: 3 mm inside the free T = 0.24 helix's outer corners (89.7 mm from the axis at N = 40): squeezed
-        # enough to carry the weight several times over (envs/reference_helix.py squeeze) and little enough to leave
+        # enough to carry the weight several times over (references/helix.py squeeze) and little enough to leave
         # the helix near its actuated shape; the climb against the radius: scripts/modes323_helix.py --part climb
         pipe_radius=0.0865,
         wall_friction=_SLITHER.friction,

@@ -6,7 +6,7 @@ E = 1e7 Pa, tau = 0.01 s) with uniform friction 0.4.  The square wave switches e
 actuators follow through their first-order response (``activation_time``), 0.1 s here (P / 40, the order of a
 pneumatic or dielectric actuator's response): at Crawl's 0.02 s a 0.24 strain step accelerates the beam's parts
 faster than friction can hold them (6 mm in 20 ms, ~15 m/s^2 against mu g = 4 m/s^2), and the steps' impulses add a
-motion the quasi-static references (envs/reference_square.py) do not have.  All three modes keep their direction
+motion the quasi-static references (references/square.py) do not have.  All three modes keep their direction
 over 0.02-0.2 s; the table is scripts/modes32_square.py --part activation (README "Square waves").
 """
 
@@ -90,7 +90,7 @@ add(
         checks=(
             Check("displacement", ">", 0.0, paper="nu = -0.3: moves in the direction of the travelling wave"),
             Check("efficiency", ">", 0.01,
-                  paper="no figure in the paper; the quasi-static reference: envs/reference_square.py"),
+                  paper="no figure in the paper; the quasi-static reference: references/square.py"),
         ),
         paper_result="nu = -0.3 squirms with the wave; nu > 0 against it",
         notes=_MATERIAL
@@ -119,6 +119,6 @@ add(
         paper_result="creeps forward like some worms",
         notes=_MATERIAL
         + " The bump's excess length (arc minus chord) is carried along the beam each period, so the flat parts "
-        "that stick on the ground step forward by it (envs/reference_square.py).",
+        "that stick on the ground step forward by it (references/square.py).",
     )
 )

@@ -1,4 +1,4 @@
-"""Tests of the independent quasi-static slithering model :mod:`beamloco.envs.reference` (numpy only, fast)."""
+"""Tests of the independent quasi-static slithering model :mod:`beamloco.references.slither` (numpy only, fast)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.reference import _balance, body_shape, eq_speed, slither_reference, solve_rigid_velocity
+from beamloco.references.slither import _balance, body_shape, eq_speed, slither_reference, solve_rigid_velocity
 
 GEOM = dict(length=2.0, height=0.05, width=0.05, period=4.0)
 

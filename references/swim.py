@@ -1,6 +1,6 @@
 r"""An independent, MuJoCo-free numpy reference for the beam swimming in water (paper Sec 3.2.5, Fig 10a).
 
-Two models of the same prescribed, inextensible body-frame shape (:func:`beamloco.envs.reference.body_shape` with
+Two models of the same prescribed, inextensible body-frame shape (:func:`beamloco.references.slither.body_shape` with
 ``poisson = 0``: the centre line; the travelling wave of :class:`beamloco.actuation.TravellingWave`,
 ``kappa = -2 T_max / d sin 2 pi (t/P - n s/L)``, travels tail -> head at ``c = L / (n P)`` along the arc length):
 
@@ -126,7 +126,7 @@ import math
 import numpy as np
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.reference import body_shape
+from beamloco.references.slither import body_shape
 
 __all__ = ["TERMS", "EllipsoidElement", "element", "element_forces", "lighthill_thrust", "lighthill_speed",
            "swim_reference"]

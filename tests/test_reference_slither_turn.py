@@ -1,5 +1,5 @@
 """Tests of the differential (turning), opposed (spinning) and damaged variants of the quasi-static slithering
-reference :mod:`beamloco.envs.reference`, and of its optional Winkler load model (numpy only, fast)."""
+reference :mod:`beamloco.references.slither`, and of its optional Winkler load model (numpy only, fast)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.reference import body_shape, slither_reference, turn_summary, winkler_load
+from beamloco.references.slither import body_shape, slither_reference, turn_summary, winkler_load
 
 GEOM = dict(length=2.0, height=0.05, width=0.05, period=4.0)
 COARSE = dict(n_s=201, n_t=100)

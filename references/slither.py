@@ -118,7 +118,7 @@ a unique solution, found by Newton's method with an analytic Jacobian and a back
 
 ``eps = eps_rel * L / P`` (m/s), default ``eps_rel = 1e-4``.  It only smooths the Coulomb cone near ``v = 0``; the
 speed converges linearly as ``eps -> 0`` (at Tmax = 0.2, n = 2: V/c changes by ~1e-3 relative from eps_rel = 1e-2
-to 1e-3 and by ~1e-5 from 1e-3 to 1e-4; tested in ``tests/test_reference.py``).
+to 1e-3 and by ~1e-5 from 1e-3 to 1e-4; tested in ``tests/test_reference_slither.py``).
 
 Time integration
 ----------------

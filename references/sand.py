@@ -1,8 +1,8 @@
 r"""An independent, MuJoCo-free granular resistive force theory (RFT) model of sand-swimming (paper Sec 3.2.5, Fig 10b),
 in numpy only.
 
-It is the sand counterpart of :mod:`beamloco.envs.reference` (slithering on a floor): the same prescribed kinematics
-(:func:`beamloco.envs.reference.body_shape`, the travelling wave of :class:`beamloco.actuation.TravellingWave`), the
+It is the sand counterpart of :mod:`beamloco.references.slither` (slithering on a floor): the same prescribed kinematics
+(:func:`beamloco.references.slither.body_shape`, the travelling wave of :class:`beamloco.actuation.TravellingWave`), the
 same body frame and the same quasi-static force / torque balance, with Coulomb floor friction replaced by the
 horizontal granular RFT of Maladen, Ding, Li & Goldman (Science 325:314, 2009).  All quantities are SI.
 
@@ -70,7 +70,7 @@ Coefficients (what is documented, what is estimated)
 Kinematics and balance
 ----------------------
 The body-frame shape ``r(s, t)`` (centre of mass at 0, mean tangent along x) and its deformation velocity
-``r_dot`` come from :func:`~beamloco.envs.reference.body_shape` with ``poisson = 0`` and ``flat_contact = "centre"``
+``r_dot`` come from :func:`~beamloco.references.slither.body_shape` with ``poisson = 0`` and ``flat_contact = "centre"``
 (the whole buried side of the beam resists, not an edge).  The element at ``s`` moves at
 ``v = (V_x, V_y) + Omega z x r + r_dot`` for the rigid body-frame velocity ``u = (V_x, V_y, Omega)``; its area is
 ``A = h ds`` (side face of height h; ``width`` only enters the curvature ``kappa = 2 T_max / d``), its depth ``z``.
@@ -90,7 +90,7 @@ residual
 
 The regularisation is ``eps = eps_rel L / P`` (m/s), so all velocities scale with 1/P and ``V / c`` is independent of
 the period (rate independence).  Time integration over one period and the heading-based (phase-independent) values
-are as in :func:`~beamloco.envs.reference.slither_reference`.
+are as in :func:`~beamloco.references.slither.slither_reference`.
 
 Wave speed and efficiency
 -------------------------
@@ -119,7 +119,7 @@ import math
 import numpy as np
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.reference import Shape, body_shape, period_motion
+from beamloco.references.slither import Shape, body_shape, period_motion
 
 __all__ = [
     "GranularRFT",
@@ -347,7 +347,7 @@ def rft_forces(tangent, velocity, depth, area, model: GranularRFT, v_eps: float 
 
 # ------------------------------------------------------------------------------------------------ kinematics
 def _shape_from_angle(s, weights, theta, theta_dot, kappa) -> Shape:
-    """Body-frame :class:`~beamloco.envs.reference.Shape` (centre line, no edge offset) from the tangent angle
+    """Body-frame :class:`~beamloco.references.slither.Shape` (centre line, no edge offset) from the tangent angle
     ``theta(s)`` and its time rate at fixed s, made mean-free (``<theta> = 0``, ``<r> = 0``) as in ``body_shape``."""
     length = s[-1] - s[0]
     ds = s[1] - s[0]
@@ -616,7 +616,7 @@ def sand_swim_reference(
 
     Returns a dict with ``V`` (m/s, mean speed along the initial body axis, + = toward the head), ``V_lateral``,
     ``omega``, ``c = L / (n P)``, ``V_over_c``, ``heading``, ``V_heading``, ``V_heading_lateral``,
-    ``V_heading_over_c`` (as in :func:`~beamloco.envs.reference.slither_reference`), ``eta_w = |V_heading| / c``,
+    ``V_heading_over_c`` (as in :func:`~beamloco.references.slither.slither_reference`), ``eta_w = |V_heading| / c``,
     ``eta_x = |V_heading| P / lambda_x`` (Maladen's definition), ``body_lengths_per_cycle = |V_heading| P / L``,
     ``A_over_lambda`` and ``lambda_x`` of the shape at t = 0, ``t``, ``u`` (n_t x 3), ``pose``, ``max_residual``
     (dimensionless), ``newton_iterations``, ``eps`` (m/s).

@@ -1,0 +1,1 @@
+"""Independent, MuJoCo-free references in numpy, one module per family of locomotion modes."""
