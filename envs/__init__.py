@@ -1,1 +1,1 @@
-"""Environments: mode registry, beam builder, scenes, the one BeamEnv class, the slithering reference."""
+"""Environments: mode registry, beam builder, scenes, the one BeamEnv class."""

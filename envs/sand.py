@@ -13,7 +13,7 @@ contact, timestep); beds shipped with the package live in ``assets/sandbed/``, o
 ``$BEAMLOCO_CACHE`` (default ``~/.cache/beamloco``) -- ``python scripts/sand_bed.py --settle`` rebuilds the shipped
 ones.
 
-``medium="rft"``: no grains; granular resistive force theory (:mod:`beamloco.references.sand`, Maladen et al.
+``medium="rft"``: no grains; granular resistive force theory (:mod:`beamloco.laws.rft`, Maladen et al.
 2009's form, the same law as the independent reference) acts on each segment.  The force is rate independent (like
 Coulomb friction), so a force held over a control step would chatter; instead it enters MuJoCo as two ``damper``
 actuators per segment (along and across the segment, through a site at its centre) whose damping ``c = |f| / |v|``
@@ -36,7 +36,7 @@ import numpy as np
 
 from beamloco.envs.media import segment_velocities
 from beamloco.envs.modes import ModeSpec
-from beamloco.references.sand import GranularRFT, rft_damping
+from beamloco.laws.rft import GranularRFT, rft_damping
 
 if TYPE_CHECKING:
     from beamloco.envs.beam_env import BeamEnv
@@ -306,7 +306,7 @@ def add_rft_dampers(mj: mujoco.MjSpec, spec: ModeSpec) -> None:
 
 class GranularForces:
     """Sets the rft dampers once per control step: ``c_t, c_n`` such that ``-(c_t v_t t + c_n v_n n)`` is the RFT
-    force (:func:`beamloco.references.sand.rft_damping`) at each segment's current velocity, depth (surface minus
+    force (:func:`beamloco.laws.rft.rft_damping`) at each segment's current velocity, depth (surface minus
     centre height) and side area ``h ds``."""
 
     def __init__(self, env: BeamEnv) -> None:

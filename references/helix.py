@@ -111,12 +111,13 @@ Square sections (the MuJoCo boxes) roll on their corners like square wheels: a l
 ``2 pi h / sqrt 2`` (``a = h / sqrt 2``), against ``pi h`` for a round section (:func:`section_offsets`).
 :func:`helix_roll_quasi_static` resolves this: the chain's centre line with the section of every segment a prism
 (``section_vertices = 4``: the boxes; more: a round section) spinning about its own axis; at each instant the rigid
-shape is settled on the ground by exact tipping about its lowest points (the 3-D version of ``reference_wheel.settle``:
-rotate about the support vertex or edge nearest to the centre of mass, toward it, until the next point touches, until
-the support polygon contains the centre of mass), loads by statics (three supports) or a Winkler bed (more), and the
-horizontal step (translation and yaw) by the quasi-static Coulomb balance on the previous supports (the minimum of
-the dissipation ``sum N_i |slip_i|``, solved exactly: one support sticks, or all slip).  As in ``reference_wheel`` the
-balance is homogeneous in ``mu`` (uniform friction): the motion does not depend on ``mu``.  The roll selection is
+shape is settled on the ground by exact tipping about its lowest points (the 3-D version of
+:func:`beamloco.references.wheel.settle`: rotate about the support vertex or edge nearest to the centre of mass, toward
+it, until the next point touches, until the support polygon contains the centre of mass), loads by statics (three
+supports) or a Winkler bed (more), and the horizontal step (translation and yaw) by the quasi-static Coulomb balance on
+the previous supports (the minimum of the dissipation ``sum N_i |slip_i|``, solved exactly: one support sticks, or all
+slip).  As in :mod:`beamloco.references.wheel` the balance is homogeneous in ``mu`` (uniform friction): the motion
+does not depend on ``mu``.  The roll selection is
 delicate: the 5 mm lever ``rho`` against anything that makes the lowest points of the turns uneven and *travelling*.
 The sequential-hinge wobble (cm) is such a thing: it drags the centre line round its axis a full turn per cycle.
 
@@ -196,6 +197,8 @@ import math
 
 import numpy as np
 
+from beamloco.references._common import check_direction, check_nonnegative, check_positive, convex_hull_ccw
+
 __all__ = [
     "BEAM",
     "HelixParameters",
@@ -231,27 +234,9 @@ COMPOSITIONS = ("exp", "hinges")
 
 
 # ------------------------------------------------------------------------------------------------- checks
-def _check_positive(name: str, value) -> float:
-    if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}={value!r} must be a finite positive number")
-    return float(value)
-
-
-def _check_nonnegative(name: str, value) -> float:
-    if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value) and value >= 0):
-        raise ValueError(f"{name}={value!r} must be a finite number >= 0")
-    return float(value)
-
-
-def _check_direction(direction) -> int:
-    if direction not in (1, -1):
-        raise ValueError(f"direction={direction!r} must be +1 (wave tail -> head) or -1 (head -> tail)")
-    return int(direction)
-
-
 def _check_square(height: float, width: float) -> None:
-    _check_positive("height", height)
-    _check_positive("width", width)
+    check_positive("height", height)
+    check_positive("width", width)
     if abs(height - width) > 1e-12 * max(height, width):
         raise ValueError(f"height={height!r} and width={width!r} must be equal: only a square section turns the "
                          "pattern into a circular helix (constant curvature)")
@@ -266,7 +251,7 @@ def _amplitude_profile(s_bar: np.ndarray, amplitude: float, head_amplitude, head
 def _head_fraction(n_waves: float, head_amplitude, head_fraction) -> float | None:
     if head_amplitude is None:
         return None
-    _check_nonnegative("head_amplitude", head_amplitude)
+    check_nonnegative("head_amplitude", head_amplitude)
     frac = 0.5 / n_waves if head_fraction is None else head_fraction
     if not (0.0 < frac < 1.0):
         raise ValueError(f"head_fraction={head_fraction!r} must lie in (0, 1)")
@@ -281,9 +266,9 @@ def helix_face_strains(s_bar, t_bar: float, *, amplitude: float = 0.2, n_waves: 
     negative, ``phi = 2 pi (t_bar - direction n s_bar)``.  ``amplitude`` T (dimensionless face strain);
     ``head_amplitude`` replaces it on the last ``head_fraction`` of the length (default: half a wavelength,
     ``1 / (2 n)``), as the PillarClimb head."""
-    _check_nonnegative("amplitude", amplitude)
-    _check_positive("n_waves", n_waves)
-    direction = _check_direction(direction)
+    check_nonnegative("amplitude", amplitude)
+    check_positive("n_waves", n_waves)
+    direction = check_direction(direction)
     frac = _head_fraction(n_waves, head_amplitude, head_fraction)
     s_bar = np.atleast_1d(np.asarray(s_bar, dtype=float))
     T = _amplitude_profile(s_bar, amplitude, head_amplitude, frac)
@@ -299,8 +284,8 @@ def helix_curvatures(s_bar, t_bar: float, *, amplitude: float = 0.2, n_waves: fl
     """``(kappa_pitch, kappa_yaw)`` (1/m per material length) of the helix pattern: ``(eps_top - eps_bottom) / h =
     -(2T/h) cos phi`` and ``(eps_right - eps_left) / d = -(2T/d) sin phi`` (section ``height`` h, ``width`` d in m;
     other arguments as :func:`helix_face_strains`)."""
-    _check_positive("height", height)
-    _check_positive("width", width)
+    check_positive("height", height)
+    check_positive("width", width)
     f = helix_face_strains(s_bar, t_bar, amplitude=amplitude, n_waves=n_waves, direction=direction,
                            head_amplitude=head_amplitude, head_fraction=head_fraction)
     return (f[0] - f[1]) / height, (f[3] - f[2]) / width
@@ -347,7 +332,7 @@ class HelixParameters:
 def helix_parameters(kappa: float, k: float, length: float | None = None) -> HelixParameters:
     """Radius, pitch, handedness and turns of the helix of curvature ``kappa`` (1/m, > 0) and signed torsion ``k``
     (1/m; the pattern gives ``-direction 2 pi n / L``) over ``length`` (m, optional)."""
-    kappa = _check_positive("kappa", kappa)
+    kappa = check_positive("kappa", kappa)
     if not (isinstance(k, (int, float, np.integer, np.floating)) and math.isfinite(k)):
         raise ValueError(f"k={k!r} must be a finite number (the signed torsion, 1/m)")
     k = float(k)
@@ -355,7 +340,7 @@ def helix_parameters(kappa: float, k: float, length: float | None = None) -> Hel
     R, b = kappa / s2, k / s2
     turns = None
     if length is not None:
-        turns = _check_positive("length", length) * math.sqrt(s2) / (2 * math.pi)
+        turns = check_positive("length", length) * math.sqrt(s2) / (2 * math.pi)
     hand = "right" if k > 0 else "left" if k < 0 else "planar"
     return HelixParameters(curvature=kappa, torsion=k, radius=R, pitch_per_radian=b, pitch=2 * math.pi * abs(b),
                            arc_per_turn=2 * math.pi / math.sqrt(s2), handedness=hand,
@@ -367,10 +352,10 @@ def pattern_helix(amplitude: float = 0.2, n_waves: float = 2.0, *, direction: in
     """The continuum helix of the pattern: ``kappa = 2 T / h``, ``tau = -direction 2 pi n / L`` (square section,
     ``height == width``; m)."""
     _check_square(height, width)
-    _check_positive("amplitude", amplitude)
-    _check_positive("n_waves", n_waves)
-    direction = _check_direction(direction)
-    length = _check_positive("length", length)
+    check_positive("amplitude", amplitude)
+    check_positive("n_waves", n_waves)
+    direction = check_direction(direction)
+    length = check_positive("length", length)
     return helix_parameters(2 * amplitude / height, -direction * 2 * math.pi * n_waves / length, length)
 
 
@@ -455,7 +440,7 @@ def centre_line(*, length: float = 2.0, n_segments: int = 40, amplitude: float =
     ``"hinges"`` (``R_y(kappa_pitch ds)`` then ``R_z(kappa_yaw ds)``, or the other ``order``, or
     ``order="alternate"``: pitch-yaw at even joints, yaw-pitch at odd ones, which cancels the second-order twist
     between neighbours).  Returns a :class:`Chain`."""
-    length = _check_positive("length", length)
+    length = check_positive("length", length)
     if not (isinstance(n_segments, (int, np.integer)) and n_segments >= 2):
         raise ValueError(f"n_segments={n_segments!r} must be an integer >= 2")
     if composition not in COMPOSITIONS:
@@ -631,7 +616,7 @@ def frame_curvature_torsion(rotations, ds: float) -> FrameMeasure:
     Rs = np.asarray(rotations, dtype=float)
     if Rs.ndim != 3 or Rs.shape[1:] != (3, 3) or Rs.shape[0] < 3:
         raise ValueError(f"rotations of shape {Rs.shape} must be (N >= 3, 3, 3)")
-    ds = _check_positive("ds", ds)
+    ds = check_positive("ds", ds)
     w = np.array([_log_so3(Rs[j].T @ Rs[j + 1]) for j in range(Rs.shape[0] - 1)])
     kp, ky = w[:, 1] / ds, w[:, 2] / ds
     twist = w[:, 0] / ds
@@ -672,7 +657,7 @@ def helix_roll_no_slip(amplitude: float = 0.2, n_waves: float = 2.0, *, directio
     ``contact_offset`` a (m; default h/2, a round section) below the centre line sticks.  ``amplitude`` T, ``n_waves``
     n, ``direction``, ``length`` L, ``height`` h = ``width`` d (m)."""
     hx = pattern_helix(amplitude, n_waves, direction=direction, length=length, height=height, width=width)
-    a = height / 2 if contact_offset is None else _check_positive("contact_offset", contact_offset)
+    a = height / 2 if contact_offset is None else check_positive("contact_offset", contact_offset)
     kappa, k = hx.curvature, abs(hx.torsion)
     root = math.hypot(kappa, k)
     lam = length / n_waves
@@ -724,9 +709,9 @@ def climb_no_slip(where: str = "pillar", *, amplitude: float = 0.12, n_waves: fl
     ``-D 2 pi n / L``); default the actuated ``2 T / h``.  ``contact_offset`` a (m), default h/2."""
     sgn = _check_where(where)
     hx0 = pattern_helix(amplitude, n_waves, direction=direction, length=length, height=height, width=width)
-    kappa = hx0.curvature if curvature is None else _check_positive("curvature", curvature)
+    kappa = hx0.curvature if curvature is None else check_positive("curvature", curvature)
     hx = helix_parameters(kappa, hx0.torsion, length)
-    a = height / 2 if contact_offset is None else _check_positive("contact_offset", contact_offset)
+    a = height / 2 if contact_offset is None else check_positive("contact_offset", contact_offset)
     a_s = sgn * a
     r_c = hx.radius - a_s
     if r_c <= 0:
@@ -793,7 +778,7 @@ def climb_chain_kinematics(where: str = "pillar", *, amplitude: float = 0.12, n_
     m per cycle: 0 for a helix), ``contact_radius`` (m) and the spin measured from two chains (``spin_measured``, rad
     per cycle, a check of the rigid-centre-line picture)."""
     sgn = _check_where(where)
-    a = height / 2 if contact_offset is None else _check_positive("contact_offset", contact_offset)
+    a = height / 2 if contact_offset is None else check_positive("contact_offset", contact_offset)
     kw = dict(length=length, n_segments=n_segments, amplitude=amplitude, n_waves=n_waves, direction=direction,
               height=height, width=width)
     ch = centre_line(**kw)
@@ -963,16 +948,16 @@ def squeeze(radius: float, where: str = "pillar", *, amplitude: float = 0.12, n_
     ``torsion="locked"`` (|tau'| = k) or ``"free"`` (Ritz with the alignment penalty).  A stretch whose free helix
     clears the cylinder does not touch it (no force)."""
     sgn = _check_where(where)
-    radius = _check_positive("radius", radius)
+    radius = check_positive("radius", radius)
     _check_square(height, width)
     if torsion not in ("locked", "free"):
         raise ValueError(f"torsion={torsion!r} must be 'locked' or 'free'")
-    young = _check_positive("young", young)
-    density = _check_positive("density", density)
-    friction = _check_positive("friction", friction)
-    _check_positive("amplitude", amplitude)
-    length = _check_positive("length", length)
-    a = height / 2 if contact_offset is None else _check_positive("contact_offset", contact_offset)
+    young = check_positive("young", young)
+    density = check_positive("density", density)
+    friction = check_positive("friction", friction)
+    check_positive("amplitude", amplitude)
+    length = check_positive("length", length)
+    a = height / 2 if contact_offset is None else check_positive("contact_offset", contact_offset)
     Rc = radius + a if sgn > 0 else radius - a
     if Rc <= 0:
         raise ValueError(f"radius={radius!r} m: the pipe is narrower than the beam (its inner radius must exceed the "
@@ -1037,7 +1022,7 @@ def recommend_radius(where: str = "pillar", *, margin: float = 2.0, amplitude: f
     ``limit`` (pillar: the widest locked helix's inner radius, m; pipe: the contact offset) and the :class:`Squeeze`
     at ``radius`` (``squeeze``)."""
     _check_where(where)
-    margin = _check_positive("margin", margin)
+    margin = check_positive("margin", margin)
     height = kw.get("height", 0.05)
     length = kw.get("length", 2.0)
     a = kw.get("contact_offset") or height / 2
@@ -1110,35 +1095,11 @@ def _prism_points(Rs: np.ndarray, C: np.ndarray, ds: float, pattern: dict, m: in
     return pts.reshape(-1, 3)
 
 
-def _hull2d(pts: np.ndarray) -> np.ndarray:
-    """Indices of the 2-D convex hull of ``pts`` (k, 2), counter-clockwise (monotone chain; collinear points
-    dropped)."""
-    order = np.lexsort((pts[:, 1], pts[:, 0]))
-    if order.size <= 2:
-        return order
-
-    def cross(o, a, b):
-        return (pts[a, 0] - pts[o, 0]) * (pts[b, 1] - pts[o, 1]) - (pts[a, 1] - pts[o, 1]) * (pts[b, 0] - pts[o, 0])
-
-    scale = float(np.ptp(pts, axis=0).max()) or 1.0
-    eps = 1e-14 * scale * scale
-    lower, upper = [], []
-    for i in order:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], i) <= eps:
-            lower.pop()
-        lower.append(int(i))
-    for i in order[::-1]:
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], i) <= eps:
-            upper.pop()
-        upper.append(int(i))
-    hull = lower[:-1] + upper[:-1]
-    return np.array(hull if hull else [int(order[0])])
-
-
 def _support_query(xy: np.ndarray, g: np.ndarray, tol: float):
     """Where the point ``g`` (2,) lies relative to the convex hull of the supports ``xy`` (k, 2): ``("inside",)``,
     or the nearest hull feature ``("vertex", i)`` / ``("edge", i, j)`` (indices into ``xy``)."""
-    hull = _hull2d(xy)
+    scale = float(np.ptp(xy, axis=0).max()) or 1.0
+    hull = convex_hull_ccw(xy, tol=1e-14 * scale * scale)  # collinear within round-off of the supports' extent
     if hull.size >= 3:
         P = xy[hull]
         E = np.roll(P, -1, axis=0) - P
@@ -1424,8 +1385,8 @@ def helix_roll_quasi_static(*, amplitude: float = 0.2, n_waves: float = 2.0, dir
         raise ValueError(f"n_steps={n_steps!r} must be an integer >= 8")
     if not (isinstance(n_cycles, (int, np.integer)) and n_cycles >= 1):
         raise ValueError(f"n_cycles={n_cycles!r} must be an integer >= 1")
-    friction = _check_positive("friction", friction)
-    density = _check_positive("density", density)
+    friction = check_positive("friction", friction)
+    density = check_positive("density", density)
     pattern = dict(length=length, n_segments=n_segments, amplitude=amplitude, n_waves=n_waves,
                    direction=direction, height=height, width=width, composition=composition, order=order)
     m = int(section_vertices)

@@ -1,71 +1,16 @@
 r"""An independent, MuJoCo-free granular resistive force theory (RFT) model of sand-swimming (paper Sec 3.2.5, Fig 10b),
 in numpy only.
 
-It is the sand counterpart of :mod:`beamloco.references.slither` (slithering on a floor): the same prescribed kinematics
-(:func:`beamloco.references.slither.body_shape`, the travelling wave of :class:`beamloco.actuation.TravellingWave`), the
-same body frame and the same quasi-static force / torque balance, with Coulomb floor friction replaced by the
-horizontal granular RFT of Maladen, Ding, Li & Goldman (Science 325:314, 2009).  All quantities are SI.
+It is the sand counterpart of :mod:`beamloco.references.slither` (slithering on a floor): the same prescribed
+kinematics (:func:`beamloco.references.slither.body_shape`, the travelling wave of
+:class:`beamloco.actuation.TravellingWave`), the same body frame and the same quasi-static force / torque balance,
+with Coulomb floor friction replaced by the horizontal granular RFT of Maladen, Ding, Li & Goldman (Science 325:314,
+2009).  All quantities are SI.
 
-Force law (horizontal plane, rate independent)
-----------------------------------------------
-An element of the buried body, with unit tangent ``t`` (horizontal), in-plane normal ``n = z x t``, projected side
-area ``A`` (m^2) at depth ``z > 0`` below the free surface, moving horizontally at ``v`` with
-``v_t = v . t = |v| cos psi``, ``v_n = v . n = |v| sin psi``, feels the resistive force
-
-.. math::  f = -z A \left[ \sigma_\parallel(\psi)\, \mathrm{sgn}(v_t)\, t + \sigma_\perp(\psi)\, \mathrm{sgn}(v_n)\, n
-           \right] g_\epsilon(|v|), \qquad
-           \sigma_\perp = C_S \sin\beta, \quad \tan\beta = \cot\gamma_0 \sin\psi, \qquad
-           \sigma_\parallel = C_F \cos\psi + C_L (1 - \sin\psi),
-
-with ``psi in [0, pi/2]`` the angle between the velocity and the body axis.  These are the empirical forms that
-Maladen et al. (2009) fitted to the drag on a rod in 3 mm glass beads; written here per unit area and per unit depth
-(``C_S, C_F, C_L`` in N/m^3), because granular drag in the frictional ("quasi-static") regime is proportional to the
-lithostatic pressure ``~ rho g z`` and to the intruder's area, and does not depend on speed (Maladen 2009; Li, Zhang &
-Goldman, Science 339:1408, 2013).  With the signs written out (``c = v_t / |v|``, ``s = v_n / |v|`` signed,
-``k = cot gamma0``, ``|v|_eps = sqrt(|v|^2 + eps^2)``) the law is smooth away from ``v = 0``:
-
-.. math::  f_t = -z A\, \frac{C_F v_t + C_L\,\mathrm{sgn}(v_t)(|v| - |v_n|)}{|v|_\epsilon}, \qquad
-           f_n = -z A\, C_S\, \frac{k\, v_n}{|v|_\epsilon}\, \frac{|v|}{\sqrt{|v|^2 + k^2 v_n^2}} .
-
-The only regularisation is ``g_eps = |v| / |v|_eps`` (the force goes continuously to 0 at ``v = 0``, like the
-regularised Coulomb cone of the slithering reference); ``sgn(v_t) sigma_par`` and ``sgn(v_n) sigma_perp`` are already
-continuous (``sigma_par(90 deg) = 0``, ``sigma_perp(0) = 0``).  ``f . v < 0`` for ``v != 0`` whenever
-``C_S > 0``, ``C_F > 0`` and ``C_F + min(C_L, 0) > 0`` (checked by :class:`GranularRFT`).  Vertical (lift) forces are
-not modelled (``f_z = 0``): the horizontal-plane RFT has no documented vertical part, and the reference is planar.
-
-Coefficients (what is documented, what is estimated)
-----------------------------------------------------
-* **Form**: Maladen et al. 2009 (above); the same form is used by Maladen et al. 2011 (J R Soc Interface 8:1332),
-  Ding et al. 2012 (PLoS Comput Biol 8:e1002810), Hatton et al. 2013 (PRL 110:078101), Peng, Pak & Elfring
-  (arXiv:1511.01925).
-* **Magnitude** (documented): Li, Zhang & Goldman 2013 give the granular stress per unit depth on a plate as
-  ``zeta x alpha_generic(beta, gamma)`` with the generic Fourier fit ``C11 = -0.124, C01 = 0.253, C-11 = 0.007,
-  D10 = 0.088`` (x part) and ``zeta = 0.214 N/cm^3`` for closely packed 3 mm glass spheres.  A vertical plate moving
-  horizontally normal to itself (``beta = pi/2, gamma = 0``; the side face of the buried beam) gets
-  ``alpha_x = -C11 + C01 - C-11 = 0.370``, i.e. ``sigma_perp(90 deg) = 0.370 x 0.214 N/cm^3 = 7.92e4 N/m^3``.
-  This fixes ``C_S cos gamma0`` (``= sigma_perp(90 deg)``).  Loosely packed beads: Li et al. list ``zeta`` for loose /
-  close packing of 0.3 mm glass (0.194 / 0.371) and poppy seeds (0.248 / 0.488), a ratio 0.52 and 0.51; 3 mm loose
-  packing is not listed, and ``zeta_LP = 0.52 zeta_CP`` is used (estimate).
-* **Shape** (NOT retrieved, calibrated): the numerical values of Maladen's fits (``C_S, C_F, C_L, gamma0`` for
-  loosely / closely packed beads, their Fig 3 / supplement) could not be found in the sources available to this
-  project.  Only three shape numbers matter for the speed (a common factor cancels): ``gamma0``, ``C_L / C_F`` and the
-  drag anisotropy ``sigma_perp(90 deg) / sigma_par(0)``.  :meth:`GranularRFT.glass_beads_3mm` uses anisotropy 2.5
-  (granular drag is more anisotropic than the slender-body viscous value 2; Maladen 2009, Zhang & Goldman 2014),
-  ``C_L / C_F = 0.2`` and ``gamma0 = 0.4 rad`` (``sigma_perp`` at 83 % of its plateau by ``psi = 30 deg``: the steep
-  rise of the measured curve), chosen so that this RFT reproduces the two published *RFT results* of Maladen et al.
-  2009 / 2011 for a sandfish-like single-period sine (:func:`sandfish_reference`): wave efficiency ``eta ~ 0.5`` at
-  ``A / lambda = 0.2`` (0.49 here) and, at fixed amplitude, the largest speed near ``A / lambda ~ 0.2`` (a broad
-  maximum at 0.175-0.2 here).  The speed does not depend on the magnitude (``zeta``, packing, depth), so the
-  packing-independence of the sandfish's ``eta`` that Maladen observed is built in.  Sensitivity (sandfish ``eta`` at
-  A / lambda = 0.2, the other two fixed): anisotropy 2 -> 0.38, 3 -> 0.58; ``gamma0`` 0.2 -> 0.64, 0.6 -> 0.41;
-  ``C_L / C_F`` 0 -> 0.47, 0.5 -> 0.51.
-* **The paper's DEM sand** (grains of radius 2 cm, contact friction 0.3; density not stated, 2500 kg/m^3 glass-like
-  and packing 0.6 assumed): :meth:`GranularRFT.from_material` scales the magnitude by the lithostatic gradient
-  ``rho_grain phi g`` and by the Rankine passive-pressure factor ``K_p(mu) = (1 + sin atan mu) / (1 - sin atan mu)``
-  relative to a reference friction ``mu_ref = 0.3`` at which it reproduces the 3 mm glass value, i.e.
-  ``sigma_perp(90 deg) = 5.21 rho_grain phi g K_p(mu) / K_p(0.3)`` (5.21 = 7.92e4 / (2500 x 0.62 x 9.81)).  This is an
-  order-of-magnitude estimate (factor ~2); grains of 2 cm on a 5 cm beam are far outside the continuum limit where
-  RFT is validated, so the magnitude is for scaling MuJoCo forces, not a prediction of the DEM.
+The force law and its coefficients (what is documented, what is calibrated) are :mod:`beamloco.laws.rft`, the module
+the environment's ``medium="rft"`` applies too: the law is published and checked on its own there, and this reference
+checks everything the environment adds to it (MuJoCo's dampers and implicit integration, the segments' contact with
+the bed's surface, the beam's dynamics) by integrating the same law quasi-statically with no MuJoCo.
 
 Kinematics and balance
 ----------------------
@@ -113,17 +58,16 @@ changes none of these numbers (uniform depth cancels).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 
 from beamloco.actuation import TravellingWave
+from beamloco.laws.rft import GranularRFT, element_forces
+from beamloco.references._common import check_direction, check_int, check_positive, cumtrapz
 from beamloco.references.slither import Shape, body_shape, period_motion
 
 __all__ = [
-    "GranularRFT",
-    "rft_forces",
     "sine_shape",
     "wave_geometry",
     "amplitude_over_wavelength",
@@ -131,218 +75,6 @@ __all__ = [
     "sand_swim_reference",
     "sandfish_reference",
 ]
-
-G = 9.81
-"""Gravitational acceleration (m/s^2)."""
-ZETA_GLASS_3MM_CP = 0.214e6
-"""Li, Zhang & Goldman 2013 RFT scale factor for closely packed 3 mm glass spheres, 0.214 N/cm^3, in N/m^3."""
-ALPHA_X_SIDE = 0.370
-"""Li et al. 2013 generic ``alpha_x(beta = pi/2, gamma = 0) = -C11 + C01 - C-11``: a vertical plate moving sideways."""
-LOOSE_OVER_CLOSE = 0.52
-"""``zeta_LP / zeta_CP`` of 0.3 mm glass spheres in Li et al. 2013 (0.194 / 0.371); used for 3 mm beads (estimate)."""
-GLASS_LITHOSTATIC = 2500.0 * 0.62 * G
-"""``rho_grain phi g`` (N/m^3) of closely packed glass beads (2500 kg/m^3, phi = 0.62)."""
-
-
-def _number(value) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
-
-
-def _check_positive(name: str, value: float) -> None:
-    if not (_number(value) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}={value!r} must be a finite positive number")
-
-
-def _check_int(name: str, value: int, lo: int) -> None:
-    if not (isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= lo):
-        raise ValueError(f"{name}={value!r} must be an integer >= {lo}")
-
-
-def _cumtrapz(y: np.ndarray, ds: float) -> np.ndarray:
-    """Cumulative trapezoidal integral along the last axis, starting at 0."""
-    out = np.zeros_like(y)
-    out[..., 1:] = np.cumsum(0.5 * ds * (y[..., 1:] + y[..., :-1]), axis=-1)
-    return out
-
-
-def _rankine(friction: float) -> float:
-    """Rankine passive earth-pressure coefficient ``(1 + sin phi) / (1 - sin phi)``, ``phi = atan(friction)``."""
-    sin_phi = math.sin(math.atan(friction))
-    return (1.0 + sin_phi) / (1.0 - sin_phi)
-
-
-@dataclasses.dataclass(frozen=True)
-class GranularRFT:
-    """Horizontal granular RFT coefficients (Maladen et al. 2009 form), per unit projected area and unit depth.
-
-    The stress on an element at depth z is ``z * sigma(psi)`` (Pa) with ``sigma_perp = c_s sin beta``,
-    ``tan beta = cot(gamma0) sin psi`` and ``sigma_par = c_f cos psi + c_l (1 - sin psi)`` (N/m^3).
-    """
-
-    c_s: float
-    """C_S (N/m^3): perpendicular stress per depth; ``sigma_perp(90 deg) = c_s cos gamma0``."""
-    c_f: float
-    """C_F (N/m^3): parallel stress per depth, cos psi part; ``sigma_par(0) = c_f + c_l``."""
-    c_l: float
-    """C_L (N/m^3): parallel stress per depth, (1 - sin psi) part (may be negative down to -c_f)."""
-    gamma0: float
-    """gamma_0 (rad) in (0, pi/2): small gamma0 = perpendicular stress saturating at small psi."""
-
-    def __post_init__(self) -> None:
-        _check_positive("c_s", self.c_s)
-        _check_positive("c_f", self.c_f)
-        if not (_number(self.c_l) and math.isfinite(self.c_l)):
-            raise ValueError(f"c_l={self.c_l!r} must be a finite number")
-        if not self.c_f + min(self.c_l, 0.0) > 0:
-            raise ValueError(f"c_l={self.c_l!r} must be > -c_f = {-self.c_f!r} (else the drag can push the body)")
-        if not (_number(self.gamma0) and 0.0 < self.gamma0 < 0.5 * math.pi):
-            raise ValueError(f"gamma0={self.gamma0!r} must be in (0, pi/2) rad")
-
-    @property
-    def k(self) -> float:
-        """``cot gamma0`` (dimensionless)."""
-        return 1.0 / math.tan(self.gamma0)
-
-    @property
-    def anisotropy(self) -> float:
-        """``sigma_perp(90 deg) / sigma_par(0 deg)``."""
-        return self.c_s * math.cos(self.gamma0) / (self.c_f + self.c_l)
-
-    def stresses(self, psi) -> tuple[np.ndarray, np.ndarray]:
-        """``(sigma_perp, sigma_par)`` (N/m^3, i.e. Pa per m of depth) at angle(s) ``psi`` in [0, pi/2] (rad)."""
-        psi = np.asarray(psi, dtype=float)
-        if np.any(~np.isfinite(psi)) or np.any(psi < 0) or np.any(psi > 0.5 * math.pi + 1e-12):
-            raise ValueError(f"psi={psi!r} must lie in [0, pi/2] rad")
-        sp = np.sin(psi)
-        perp = self.c_s * self.k * sp / np.sqrt(1.0 + (self.k * sp) ** 2)  # sin(atan(x)) = x / sqrt(1 + x^2)
-        par = self.c_f * np.cos(psi) + self.c_l * (1.0 - sp)
-        return perp, par
-
-    def scaled(self, factor: float) -> "GranularRFT":
-        """The same force law with every stress coefficient multiplied by ``factor`` (> 0)."""
-        _check_positive("factor", factor)
-        return dataclasses.replace(self, c_s=self.c_s * factor, c_f=self.c_f * factor, c_l=self.c_l * factor)
-
-    @classmethod
-    def from_shape(cls, *, perp_90: float, anisotropy: float, cl_over_cf: float, gamma0: float) -> "GranularRFT":
-        """Coefficients from ``sigma_perp(90 deg) = perp_90`` (N/m^3), ``anisotropy = sigma_perp(90) / sigma_par(0)``,
-        ``c_l / c_f`` and ``gamma0`` (rad)."""
-        _check_positive("perp_90", perp_90)
-        _check_positive("anisotropy", anisotropy)
-        if not (_number(cl_over_cf) and math.isfinite(cl_over_cf) and cl_over_cf > -1.0):
-            raise ValueError(f"cl_over_cf={cl_over_cf!r} must be a finite number > -1")
-        if not (_number(gamma0) and 0.0 < gamma0 < 0.5 * math.pi):
-            raise ValueError(f"gamma0={gamma0!r} must be in (0, pi/2) rad")
-        par_0 = perp_90 / anisotropy
-        c_f = par_0 / (1.0 + cl_over_cf)
-        return cls(c_s=perp_90 / math.cos(gamma0), c_f=c_f, c_l=cl_over_cf * c_f, gamma0=gamma0)
-
-    @classmethod
-    def glass_beads_3mm(cls, packing: str = "close") -> "GranularRFT":
-        """3 mm glass beads, ``packing = "close"`` (phi ~ 0.62) or ``"loose"`` (phi ~ 0.58).
-
-        Magnitude from Li et al. 2013 (``sigma_perp(90) = 0.370 zeta``, ``zeta_CP = 0.214 N/cm^3``, loose = 0.52 x
-        close); shape (anisotropy 2.5, ``c_l / c_f = 0.2``, ``gamma0 = 0.4``) calibrated on Maladen's RFT results, see
-        the module docstring.
-        """
-        if packing not in ("close", "loose"):
-            raise ValueError(f"packing={packing!r} must be 'close' or 'loose'")
-        scale = 1.0 if packing == "close" else LOOSE_OVER_CLOSE
-        return cls.from_shape(perp_90=ALPHA_X_SIDE * ZETA_GLASS_3MM_CP * scale, anisotropy=2.5, cl_over_cf=0.2,
-                              gamma0=0.4)
-
-    @classmethod
-    def from_material(cls, *, grain_density: float = 2500.0, packing: float = 0.6, friction: float = 0.3,
-                      g: float = G) -> "GranularRFT":
-        """Estimate for another dry granular medium (default: the paper's DEM sand, contact friction 0.3, assumed
-        glass-like density 2500 kg/m^3 and packing 0.6): the 3 mm glass shape, magnitude scaled by the lithostatic
-        gradient ``grain_density packing g`` and by ``K_p(friction) / K_p(0.3)`` (Rankine passive coefficient).
-        An order-of-magnitude estimate (module docstring)."""
-        _check_positive("grain_density", grain_density)
-        _check_positive("g", g)
-        if not (_number(packing) and 0.0 < packing < 1.0):
-            raise ValueError(f"packing={packing!r} must be in (0, 1)")
-        _check_positive("friction", friction)
-        ref = cls.glass_beads_3mm("close")
-        factor = grain_density * packing * g / GLASS_LITHOSTATIC * _rankine(friction) / _rankine(0.3)
-        return ref.scaled(factor)
-
-
-def _element_forces(vt, vn, weight, model: GranularRFT, eps: float, jacobian: bool = False):
-    """Tangential / normal force components (N) for tangential / normal velocities ``vt, vn`` (m/s) and weights
-    ``weight = z A`` (m^3, 0 out of the sand); with ``jacobian``, also ``d(ft, fn) / d(vt, vn)`` (4 arrays)."""
-    k = model.k
-    rho2 = vt * vt + vn * vn
-    rho = np.sqrt(rho2)
-    q = np.sqrt(rho2 + eps * eps)
-    dd = np.sqrt(rho2 + (k * vn) ** 2)
-    dsafe = np.where(dd > 0, dd, 1.0)
-    sgn_t = np.sign(vt)
-    abs_n = np.abs(vn)
-    num_t = model.c_f * vt + model.c_l * sgn_t * (rho - abs_n)
-    h = vn * rho / dsafe  # sgn(vn) |v| sin(beta) / (k ...) scaled: f_n = -w c_s k h / q
-    ft = -weight * num_t / q
-    fn = -weight * (model.c_s * k) * h / q
-    if not jacobian:
-        return ft, fn
-    rsafe = np.where(rho > 0, rho, 1.0)
-    q3 = q * q * q
-    dnt_dt = model.c_f + model.c_l * np.abs(vt) / rsafe
-    dnt_dn = model.c_l * sgn_t * (vn / rsafe - np.sign(vn))
-    d3 = dsafe ** 3
-    dh_dt = k * k * vt * vn ** 3 / (rsafe * d3)
-    dh_dn = rho / dsafe - k * k * vn * vn * vt * vt / (rsafe * d3)
-    jtt = -weight * (dnt_dt / q - num_t * vt / q3)
-    jtn = -weight * (dnt_dn / q - num_t * vn / q3)
-    cs_k = model.c_s * k
-    jnt = -weight * cs_k * (dh_dt / q - h * vt / q3)
-    jnn = -weight * cs_k * (dh_dn / q - h * vn / q3)
-    return ft, fn, (jtt, jtn, jnt, jnn)
-
-
-def rft_forces(tangent, velocity, depth, area, model: GranularRFT, v_eps: float = 1e-6) -> np.ndarray:
-    """Granular RFT force (N) on each of n elements; vectorised, no Python loop over elements.
-
-    ``tangent`` and ``velocity``: arrays ``(n, 2)`` or ``(n, 3)`` (m/s) in the same frame; with 3 components only the
-    horizontal (x, y) parts are used and the returned vertical force is 0.  The tangent need not be normalised (its
-    horizontal projection is; a vertical tangent is treated as an element that resists every horizontal motion as
-    ``psi = 90 deg``).  ``depth`` ``(n,)`` or scalar (m below the free surface, ``<= 0``: out of the sand, no force);
-    ``area`` ``(n,)`` or scalar (m^2, projected side area of the element); ``v_eps`` (m/s, > 0) the speed below which
-    the force fades smoothly to 0 (``f ~ |v| / sqrt(|v|^2 + v_eps^2)``).  Returns an array shaped like ``velocity``.
-    """
-    _check_positive("v_eps", v_eps)
-    vel = np.asarray(velocity, dtype=float)
-    tan = np.asarray(tangent, dtype=float)
-    if vel.ndim != 2 or vel.shape[1] not in (2, 3):
-        raise ValueError(f"velocity must have shape (n, 2) or (n, 3), got {vel.shape}")
-    if tan.shape != vel.shape:
-        raise ValueError(f"tangent shape {tan.shape} must equal velocity shape {vel.shape}")
-    n = vel.shape[0]
-    depth = np.broadcast_to(np.asarray(depth, dtype=float), (n,))
-    area = np.broadcast_to(np.asarray(area, dtype=float), (n,))
-    if np.any(~np.isfinite(depth)):
-        raise ValueError("depth must be finite")
-    if np.any(~np.isfinite(area)) or np.any(area < 0):
-        raise ValueError("area must be finite and >= 0")
-    vx, vy = vel[:, 0], vel[:, 1]
-    tx, ty = tan[:, 0], tan[:, 1]
-    tnorm = np.hypot(tx, ty)
-    flat = tnorm > 1e-12 * (1.0 + np.abs(tan).max(axis=1))
-    inv = np.where(flat, 1.0 / np.where(flat, tnorm, 1.0), 0.0)
-    tx, ty = tx * inv, ty * inv
-    if not np.all(flat):  # vertical element: take t normal to v, so that psi = 90 deg
-        speed = np.hypot(vx, vy)
-        sinv = np.where(speed > 0, 1.0 / np.where(speed > 0, speed, 1.0), 0.0)
-        tx = np.where(flat, tx, -vy * sinv)
-        ty = np.where(flat, ty, vx * sinv)
-    vt = vx * tx + vy * ty
-    vn = vy * tx - vx * ty  # n = z x t = (-ty, tx)
-    weight = np.where(depth > 0, depth, 0.0) * area
-    ft, fn = _element_forces(vt, vn, weight, model, v_eps)
-    out = np.zeros_like(vel)
-    out[:, 0] = ft * tx - fn * ty
-    out[:, 1] = ft * ty + fn * tx
-    return out
 
 
 # ------------------------------------------------------------------------------------------------ kinematics
@@ -355,9 +87,9 @@ def _shape_from_angle(s, weights, theta, theta_dot, kappa) -> Shape:
     theta_dot = theta_dot - weights @ theta_dot / length
     tangent = np.array([np.cos(theta), np.sin(theta)])
     normal = np.array([-tangent[1], tangent[0]])
-    r = _cumtrapz(tangent, ds)
+    r = cumtrapz(tangent, ds)
     r -= (r @ weights)[:, None] / length
-    r_dot = _cumtrapz(theta_dot * normal, ds)
+    r_dot = cumtrapz(theta_dot * normal, ds)
     r_dot -= (r_dot @ weights)[:, None] / length
     zero = np.zeros_like(s)
     return Shape(s=s, weights=weights, kappa=kappa, theta=theta, r=r, edge=zero, p=r, p_dot=r_dot)
@@ -372,7 +104,7 @@ def _sine_table(a_over_lambda: float, n_table: int = 4096):
     ak = 2.0 * math.pi * a_over_lambda
     slope = ak * np.cos(2.0 * math.pi * x)
     speed = np.sqrt(1.0 + slope * slope)
-    sigma = _cumtrapz(speed, x[1] - x[0])
+    sigma = cumtrapz(speed, x[1] - x[0])
     # Simpson-like refinement of the total is not needed at n_table = 4096 (relative error ~1e-8 for a smooth integrand)
     theta = np.arctan(slope)
     kappa = -ak * 2.0 * math.pi * np.sin(2.0 * math.pi * x) / speed**3
@@ -387,13 +119,12 @@ def sine_shape(t_bar: float, *, amplitude_over_wavelength: float, n_waves: float
 
     The tangent angle is ``theta(s, t) = Theta(s - direction c t)`` with ``Theta`` the sine's tangent angle against
     its own arc length, so the body keeps the exact sine shape at every instant (Maladen et al. 2009 kinematics)."""
-    _check_positive("amplitude_over_wavelength", amplitude_over_wavelength)
-    _check_positive("n_waves", n_waves)
-    _check_positive("length", length)
-    _check_positive("period", period)
-    _check_int("n_s", n_s, 16)
-    if direction not in (1, -1):
-        raise ValueError(f"direction={direction!r} must be +1 or -1")
+    check_positive("amplitude_over_wavelength", amplitude_over_wavelength)
+    check_positive("n_waves", n_waves)
+    check_positive("length", length)
+    check_positive("period", period)
+    check_int("n_s", n_s, 16)
+    check_direction(direction)
     sigma, theta_tab, kappa_tab, arc = _sine_table(amplitude_over_wavelength) if _table is None else _table
     s = np.linspace(0.0, length, n_s)
     ds = s[1] - s[0]
@@ -412,7 +143,7 @@ def sine_shape(t_bar: float, *, amplitude_over_wavelength: float, n_waves: float
 def wave_geometry(shape: Shape, n_waves: float) -> dict:
     """Lateral amplitude and wavelengths of one body-frame shape: ``A = (max y - min y) / 2`` (m), the wavelength
     projected on the body axis ``lambda_x = (x_head - x_tail) / n`` and along the body ``lambda_arc = L / n`` (m)."""
-    _check_positive("n_waves", n_waves)
+    check_positive("n_waves", n_waves)
     x, y = shape.r
     amp = 0.5 * (y.max() - y.min())
     lam_x = (x[-1] - x[0]) / n_waves
@@ -430,10 +161,10 @@ def amplitude_over_wavelength(*, amplitude: float, n_waves: float = 2.0, length:
     """Peak lateral amplitude / projected wavelength ``A / lambda_x`` of the paper's beam under the travelling wave
     (``T_max = amplitude``), the mean over ``n_phase`` phases of one period (constant to ~1e-3 for integer n; see
     :func:`wave_geometry`).  ``full=True`` returns the dict of the phase-averaged geometry instead."""
-    _check_int("n_s", n_s, 16)
-    _check_int("n_phase", n_phase, 1)
+    check_int("n_s", n_s, 16)
+    check_int("n_phase", n_phase, 1)
     for name, value in (("length", length), ("height", height), ("width", width), ("n_waves", n_waves)):
-        _check_positive(name, value)
+        check_positive(name, value)
     wave = _beam_wave(amplitude, n_waves)
     rows = [wave_geometry(body_shape(wave, k / n_phase, poisson=0.0, length=length, height=height, width=width,
                                      period=1.0, n_s=n_s, flat_contact="centre"), n_waves) for k in range(n_phase)]
@@ -450,7 +181,7 @@ def _sand_balance(u, shape: Shape, weight, model: GranularRFT, eps: float, jacob
     tx, ty = np.cos(shape.theta), np.sin(shape.theta)
     vt = vx * tx + vy * ty
     vn = vy * tx - vx * ty
-    out = _element_forces(vt, vn, weight, model, eps, jacobian)
+    out = element_forces(vt, vn, weight, model, eps, jacobian)
     ft, fn = out[0], out[1]
     fx = ft * tx - fn * ty
     fy = ft * ty + fn * tx
@@ -623,9 +354,9 @@ def sand_swim_reference(
     """
     for name, value in (("length", length), ("height", height), ("width", width), ("period", period),
                         ("n_waves", n_waves), ("eps_rel", eps_rel)):
-        _check_positive(name, value)
-    _check_int("n_s", n_s, 16)
-    _check_int("n_t", n_t, 8)
+        check_positive(name, value)
+    check_int("n_s", n_s, 16)
+    check_int("n_t", n_t, 8)
     model = GranularRFT.glass_beads_3mm() if model is None else model
     if not isinstance(model, GranularRFT):
         raise ValueError(f"model={model!r} must be a GranularRFT")
@@ -664,9 +395,9 @@ def sandfish_reference(
     for name, value in (("amplitude_over_wavelength", amplitude_over_wavelength), ("length", length),
                         ("height", height), ("period", period), ("n_waves", n_waves), ("eps_rel", eps_rel),
                         ("depth", depth)):
-        _check_positive(name, value)
-    _check_int("n_s", n_s, 16)
-    _check_int("n_t", n_t, 8)
+        check_positive(name, value)
+    check_int("n_s", n_s, 16)
+    check_int("n_t", n_t, 8)
     model = GranularRFT.glass_beads_3mm() if model is None else model
     table = _sine_table(amplitude_over_wavelength)
     eps = eps_rel * length / period
@@ -679,37 +410,3 @@ def sandfish_reference(
         return depth * height * shape.weights
 
     return _swim(shapes, weight, model, eps, period, n_t, length / n_waves, n_waves)
-
-
-def rft_damping(tangent, velocity, depth, area, model: GranularRFT, v_eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
-    """The RFT force of :func:`rft_forces` written as an anisotropic damping: ``(c_t, c_n)`` (N s/m, each ``(n,)``,
-    >= 0) with ``f = -(c_t v_t t + c_n v_n n)``, ``v_t = v . t``, ``v_n = v . n``, ``n = z x t`` (horizontal parts).
-
-    The secant of the rate-independent law at the current velocity, finite at ``v = 0``: from the smooth forms in
-    the module docstring, ``c_t = z A [C_F + C_L |v_t| / (|v| + |v_n|)] / |v|_eps`` (since ``|v| - |v_n| =
-    v_t^2 / (|v| + |v_n|)``) and ``c_n = z A C_S k |v| / (sqrt(|v|^2 + k^2 v_n^2) |v|_eps)`` (-> ``z A C_S k / (v_eps
-    sqrt(1 + k^2 sin^2 psi))`` as ``v -> 0`` along psi; at exactly ``v = 0`` its psi = 0 limit, ``z A C_S k / v_eps``).
-    A simulation that holds ``c`` over a time step and integrates the damping implicitly (MuJoCo ``damper``
-    actuators) applies the RFT force without the chatter of a force held constant.  Tangents are taken horizontal and
-    normalised (assumed not vertical)."""
-    _check_positive("v_eps", v_eps)
-    vel = np.asarray(velocity, dtype=float)
-    tan = np.asarray(tangent, dtype=float)
-    n = vel.shape[0]
-    tx, ty = tan[:, 0], tan[:, 1]
-    inv = 1.0 / np.maximum(np.hypot(tx, ty), 1e-12)
-    tx, ty = tx * inv, ty * inv
-    vt = vel[:, 0] * tx + vel[:, 1] * ty
-    vn = vel[:, 1] * tx - vel[:, 0] * ty
-    depth = np.broadcast_to(np.asarray(depth, dtype=float), (n,))
-    weight = np.where(depth > 0, depth, 0.0) * np.broadcast_to(np.asarray(area, dtype=float), (n,))
-    k = model.k
-    speed = np.hypot(vt, vn)
-    q = np.sqrt(speed * speed + v_eps * v_eps)
-    abs_n = np.abs(vn)
-    c_t = weight * (model.c_f + model.c_l * np.abs(vt) / np.maximum(speed + abs_n, 1e-300)) / q
-    c_t = np.where(speed > 0, c_t, weight * (model.c_f + model.c_l) / q)
-    dd = np.sqrt(speed * speed + (k * vn) ** 2)
-    ratio = np.where(dd > 0, speed / np.where(dd > 0, dd, 1.0), 1.0)
-    c_n = weight * model.c_s * k * ratio / q
-    return c_t, c_n

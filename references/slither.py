@@ -160,6 +160,7 @@ import math
 import numpy as np
 
 from beamloco.actuation import TravellingWave, disabled_ranges, excitation_mask, surface_to_curvature
+from beamloco.references._common import check_positive
 
 __all__ = ["Shape", "body_shape", "integrate_pose", "period_motion", "solve_rigid_velocity", "slither_reference",
            "spec_reference",
@@ -176,11 +177,6 @@ peak."""
 EDGE_TIES = ("sign", "split")
 
 
-def _check_positive(name: str, value: float) -> None:
-    if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}={value!r} must be a finite positive number")
-
-
 def _check_poisson(poisson: float) -> None:
     if not (isinstance(poisson, (int, float, np.integer, np.floating)) and -1.0 < poisson < 0.5):
         raise ValueError(f"poisson={poisson!r} is outside the allowed range (-1, 0.5)")
@@ -191,17 +187,10 @@ def _check_pattern(wave, name: str = "wave") -> None:
         raise ValueError(f"{name}={wave!r} must be a strain pattern with __call__(s_bar, t_bar) and rate(s_bar, t_bar)")
 
 
-def _cumtrapz(y: np.ndarray, ds: float) -> np.ndarray:
-    """Cumulative trapezoidal integral along the last axis, starting at 0."""
-    out = np.zeros_like(y)
-    out[..., 1:] = np.cumsum(0.5 * ds * (y[..., 1:] + y[..., :-1]), axis=-1)
-    return out
-
-
 def _cumtrapz2(y_left: np.ndarray, y_right: np.ndarray, ds: float) -> np.ndarray:
-    """:func:`_cumtrapz` of a field with one-sided node values: segment ``[i, i+1]`` uses ``y_right[i]`` (the limit
-    from above at node i) and ``y_left[i+1]`` (the limit from below at node i + 1).  Equal to ``_cumtrapz(y)`` when
-    ``y_left == y_right == y``."""
+    """:func:`~beamloco.references._common.cumtrapz` of a field with one-sided node values: segment ``[i, i+1]`` uses
+    ``y_right[i]`` (the limit from above at node i) and ``y_left[i+1]`` (the limit from below at node i + 1).  Equal
+    to ``cumtrapz(y, ds)`` when ``y_left == y_right == y``."""
     out = np.zeros_like(y_left)
     out[..., 1:] = np.cumsum(0.5 * ds * (y_left[..., 1:] + y_right[..., :-1]), axis=-1)
     return out
@@ -309,7 +298,7 @@ def body_shape(
     ranges = disabled_ranges(disabled)
     if load not in LOADS:
         raise ValueError(f"load={load!r} must be one of {LOADS}")
-    _check_positive("foot_sink", foot_sink)
+    check_positive("foot_sink", foot_sink)
     if edge_tie not in EDGE_TIES:
         raise ValueError(f"edge_tie={edge_tie!r} must be one of {EDGE_TIES}")
     s = np.linspace(0.0, length, n_s)
@@ -619,7 +608,7 @@ def slither_reference(
     _check_poisson(poisson)
     for name, value in (("length", length), ("height", height), ("width", width), ("period", period),
                         ("n_waves", n_waves), ("eps_rel", eps_rel), ("foot_sink", foot_sink)):
-        _check_positive(name, value)
+        check_positive(name, value)
     if not (isinstance(n_s, (int, np.integer)) and n_s >= 16):
         raise ValueError(f"n_s={n_s!r} must be an integer >= 16")
     if flat_contact not in ("edges", "centre"):
@@ -703,7 +692,7 @@ def eq_speed(*, amplitude: float, n_waves: float, poisson: float, length: float,
     """
     _check_poisson(poisson)
     for name, value in (("length", length), ("height", height), ("period", period), ("n_waves", n_waves)):
-        _check_positive(name, value)
+        check_positive(name, value)
     if poisson == 0:
         return 0.0
     lam = length / n_waves

@@ -68,6 +68,7 @@ from typing import Callable
 import numpy as np
 
 from beamloco.actuation import SquareWave, surface_to_curvature
+from beamloco.references._common import convex_hull_ccw, rotation_2d
 
 LENGTH = 1.0
 """Beam length L (m)."""
@@ -170,28 +171,6 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def convex_hull_ccw(p: np.ndarray, tol: float = 1e-12) -> list[int]:
-    """Indices of the strict convex hull of the points ``p`` (n, 2), counter-clockwise (Andrew's monotone chain;
-    points within ``tol`` (m^2, cross product) of an edge are dropped)."""
-    order = np.lexsort((p[:, 1], p[:, 0]))
-    pts = [tuple(p[i]) for i in range(len(p))]
-
-    def cross(o, a, b):
-        return (pts[a][0] - pts[o][0]) * (pts[b][1] - pts[o][1]) - (pts[a][1] - pts[o][1]) * (pts[b][0] - pts[o][0])
-
-    lower: list[int] = []
-    for i in order:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], i) <= tol:
-            lower.pop()
-        lower.append(int(i))
-    upper: list[int] = []
-    for i in order[::-1]:
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], i) <= tol:
-            upper.pop()
-        upper.append(int(i))
-    return lower[:-1] + upper[:-1]
-
-
 def self_crossing(r: np.ndarray) -> bool:
     """True if two non-adjacent segments of the polyline ``r`` (n, 2) cross (proper intersection, beyond round-off:
     orientations within ``1e-12 * size^2`` of zero count as collinear)."""
@@ -212,11 +191,6 @@ def self_crossing(r: np.ndarray) -> bool:
     d3 = orient(a[j], b[j], a[i])
     d4 = orient(a[j], b[j], b[i])
     return bool(np.any(opposite(d1, d2) & opposite(d3, d4)))
-
-
-def _rot(psi: float) -> np.ndarray:
-    c, s = math.cos(psi), math.sin(psi)
-    return np.array([[c, -s], [s, c]])
 
 
 def planar_quasi_static(pattern: SquareWave, *, n_cycles: int = 4, n_segments: int = 120,
@@ -257,7 +231,7 @@ def planar_quasi_static(pattern: SquareWave, *, n_cycles: int = 4, n_segments: i
     t_grid = np.arange(n_t + 1) / steps_per_cycle
     r, _ = square_shape(pattern, 0.0, s_bar, length=length, height=height, width=width)
     psi = 0.0
-    world = (_rot(psi) @ r.T).T
+    world = (rotation_2d(psi) @ r.T).T
     world[:, 1] -= world[:, 1].min()
     contacts = np.flatnonzero(world[:, 1] < contact_tol)
     com_hist = np.zeros((n_t + 1, 2))
@@ -291,17 +265,17 @@ def planar_quasi_static(pattern: SquareWave, *, n_cycles: int = 4, n_segments: i
             a0, b0 = new - new.mean(axis=0), old - old.mean(axis=0)
             fit = math.atan2(np.sum(a0[:, 0] * b0[:, 1] - a0[:, 1] * b0[:, 0]), np.sum(a0 * b0))
             psi_ref = psi + _wrap(fit - psi)
-        offset = old.mean(axis=0) - (_rot(psi_ref) @ new.mean(axis=0))
-        z_ref = (_rot(psi_ref) @ r[hull].T)[1]
+        offset = old.mean(axis=0) - (rotation_2d(psi_ref) @ new.mean(axis=0))
+        z_ref = (rotation_2d(psi_ref) @ r[hull].T)[1]
         pos = int(np.argmin(z_ref))
         pivot = hull[pos]
-        pivot_x = float((_rot(psi_ref) @ r[pivot] + offset)[0])
-        dx_c = float((_rot(psi_ref) @ (c - r[pivot]))[0])
+        pivot_x = float((rotation_2d(psi_ref) @ r[pivot] + offset)[0])
+        dx_c = float((rotation_2d(psi_ref) @ (c - r[pivot]))[0])
         e = pos if dx_c >= 0 else (pos - 1) % m
         cur = psi + _wrap(psi_e[e] - psi)
 
         def place(angle, node, x_node):
-            q = (_rot(angle) @ (r - r[node]).T).T
+            q = (rotation_2d(angle) @ (r - r[node]).T).T
             q[:, 0] += x_node
             return q
 
@@ -309,7 +283,7 @@ def planar_quasi_static(pattern: SquareWave, *, n_cycles: int = 4, n_segments: i
         tips = 0
         for _ in range(m + 1):
             a_i, b_i = hull[e], hull[(e + 1) % m]
-            xc = float((_rot(cur) @ (c - r[pivot]))[0]) + pivot_x
+            xc = float((rotation_2d(cur) @ (c - r[pivot]))[0]) + pivot_x
             if xc < q[a_i, 0] - 1e-12:
                 pivot, pivot_x = a_i, float(q[a_i, 0])
                 e = (e - 1) % m
@@ -925,7 +899,7 @@ def ground_frame_shape(pattern: SquareWave, t_bar: float, s_bar: np.ndarray, *, 
     pieces = square_pieces(pattern, t_bar)
     head_free = not pieces or max(hi for _, hi, _ in pieces) < 1.0
     ref = len(s_bar) - 1 if head_free else 0
-    q = (_rot(-theta[ref]) @ (r - r[ref]).T).T
+    q = (rotation_2d(-theta[ref]) @ (r - r[ref]).T).T
     mass = np.gradient(np.asarray(s_bar, float))  # origin of x at the centre of the nodes: continuous in time
     q[:, 0] -= np.sum(q[:, 0] * mass) / np.sum(mass)
     return q

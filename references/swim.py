@@ -126,6 +126,7 @@ import math
 import numpy as np
 
 from beamloco.actuation import TravellingWave
+from beamloco.references._common import check_direction, check_int, check_nonnegative, check_positive, rotation_2d
 from beamloco.references.slither import body_shape
 
 __all__ = ["TERMS", "EllipsoidElement", "element", "element_forces", "lighthill_thrust", "lighthill_speed",
@@ -138,32 +139,10 @@ DEFAULT_FLUIDCOEF = (0.5, 0.25, 1.5, 1.0, 1.0)
 
 
 # ------------------------------------------------------------------------------------------------------- checks
-def _check_positive(name: str, value) -> None:
-    if not (isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-            and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}={value!r} must be a finite positive number")
-
-
-def _check_nonnegative(name: str, value) -> None:
-    if not (isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-            and math.isfinite(value) and value >= 0):
-        raise ValueError(f"{name}={value!r} must be a finite number >= 0")
-
-
-def _check_int(name: str, value, lo: int) -> None:
-    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= lo):
-        raise ValueError(f"{name}={value!r} must be an integer >= {lo}")
-
-
 def _check_amplitude(amplitude) -> None:
     if not (isinstance(amplitude, (int, float, np.integer, np.floating)) and math.isfinite(amplitude)
             and 0 < amplitude < 1):
         raise ValueError(f"amplitude={amplitude!r} must be a number in (0, 1) (peak face strain T_max)")
-
-
-def _check_direction(direction) -> None:
-    if direction not in (1, -1) or isinstance(direction, bool):
-        raise ValueError(f"direction={direction!r} must be +1 (tail -> head) or -1")
 
 
 def _check_fluidcoef(fluidcoef) -> tuple[float, ...]:
@@ -235,8 +214,8 @@ def element(*, segment_length: float, lateral: float, vertical: float, fluid_den
     coefficients: volume, ``A_max``, angular-drag moment, virtual masses and inertia)."""
     for name, value in (("segment_length", segment_length), ("lateral", lateral), ("vertical", vertical),
                         ("fluid_density", fluid_density)):
-        _check_positive(name, value)
-    _check_nonnegative("viscosity", viscosity)
+        check_positive(name, value)
+    check_nonnegative("viscosity", viscosity)
     coef = _check_fluidcoef(fluidcoef)
     rx, ry, rz = 0.5 * segment_length, float(lateral), float(vertical)
     dims = sorted((rx, ry, rz))
@@ -322,14 +301,14 @@ def _check_terms(terms) -> tuple[str, ...]:
 
 def _element_from(length, n_segments, lateral_semi_axis, vertical_semi_axis, height, fluid_density, viscosity,
                   fluidcoef) -> EllipsoidElement:
-    _check_int("n_segments", n_segments, 2)
+    check_int("n_segments", n_segments, 2)
     seg = length / n_segments
     lat = 0.4 * 0.5 * seg if lateral_semi_axis is None else lateral_semi_axis
     ver = 0.5 * height if vertical_semi_axis is None else vertical_semi_axis
     if lateral_semi_axis is not None:
-        _check_positive("lateral_semi_axis", lateral_semi_axis)
+        check_positive("lateral_semi_axis", lateral_semi_axis)
     if vertical_semi_axis is not None:
-        _check_positive("vertical_semi_axis", vertical_semi_axis)
+        check_positive("vertical_semi_axis", vertical_semi_axis)
     return element(segment_length=seg, lateral=lat, vertical=ver, fluid_density=fluid_density,
                    viscosity=viscosity, fluidcoef=fluidcoef)
 
@@ -337,16 +316,16 @@ def _element_from(length, n_segments, lateral_semi_axis, vertical_semi_axis, hei
 def _check_geometry(length, height, width, period, n_waves):
     for name, value in (("length", length), ("height", height), ("width", width), ("period", period),
                         ("n_waves", n_waves)):
-        _check_positive(name, value)
+        check_positive(name, value)
 
 
 # --------------------------------------------------------------------------------------------------- Lighthill
 def _lighthill_kinematics(amplitude, n_waves, length, height, width, period, direction, n_t, wavelength):
     """Trailing-end amplitude (m) of the prescribed shape, wavenumber k (1/m), wave speed c_w (m/s)."""
     _check_amplitude(amplitude)
-    _check_direction(direction)
+    check_direction(direction)
     _check_geometry(length, height, width, period, n_waves)
-    _check_int("n_t", n_t, 8)
+    check_int("n_t", n_t, 8)
     if wavelength not in ("arc", "axis"):
         raise ValueError(f"wavelength={wavelength!r} must be 'arc' (lambda = L/n) or 'axis' (contracted)")
     wave = TravellingWave(amplitude=amplitude, n_waves=n_waves, plane="yaw", direction=direction)
@@ -378,7 +357,7 @@ def lighthill_thrust(speed, *, amplitude: float, n_waves: float = 2.0, length: f
     """
     if not (isinstance(speed, (int, float, np.integer, np.floating)) and math.isfinite(speed) and speed >= 0):
         raise ValueError(f"speed={speed!r} must be a finite number >= 0 (m/s)")
-    _check_positive("fluid_density", fluid_density)
+    check_positive("fluid_density", fluid_density)
     amp, k, c_w, _ = _lighthill_kinematics(amplitude, n_waves, length, height, width, period, direction, n_t,
                                            wavelength)
     m = np.pi * fluid_density * height**2 / 4.0
@@ -402,7 +381,7 @@ def lighthill_speed(*, amplitude: float, n_waves: float = 2.0, length: float = 2
     ``added_mass_per_length`` (kg/m), ``axial_drag_coefficients`` ``(a, b)``, ``omega`` (0: no heading drift in EBT),
     and ``thrust_terms`` (mean force along the motion, N: ``reactive`` > 0, drag terms < 0).
     """
-    _check_positive("fluid_density", fluid_density)
+    check_positive("fluid_density", fluid_density)
     el = _element_from(length, n_segments, lateral_semi_axis, vertical_semi_axis, height, fluid_density, viscosity,
                        fluidcoef)
     amp, k, c_w, contraction = _lighthill_kinematics(amplitude, n_waves, length, height, width, period, direction,
@@ -545,11 +524,6 @@ class _Model:
         return u
 
 
-def _rot(phi):
-    c, s = math.cos(phi), math.sin(phi)
-    return np.array([[c, -s], [s, c]])
-
-
 def swim_reference(
     *,
     amplitude: float,
@@ -597,13 +571,13 @@ def swim_reference(
       periods), ``u`` (body-frame ``V_x, V_y, Omega``), ``tail_amplitude_over_L`` (prescribed shape).
     """
     _check_amplitude(amplitude)
-    _check_direction(direction)
+    check_direction(direction)
     _check_geometry(length, height, width, period, n_waves)
-    _check_positive("body_density", body_density)
-    _check_positive("fluid_density", fluid_density)
-    _check_int("n_s", n_s, 16)
-    _check_int("n_steps", n_steps, 8)
-    _check_int("n_periods", n_periods, 2)
+    check_positive("body_density", body_density)
+    check_positive("fluid_density", fluid_density)
+    check_int("n_s", n_s, 16)
+    check_int("n_steps", n_steps, 8)
+    check_int("n_periods", n_periods, 2)
     if added_mass not in ("mujoco", "full"):
         raise ValueError(f"added_mass={added_mass!r} must be 'mujoco' or 'full'")
     if not isinstance(inertia, (bool, np.bool_)):
@@ -631,10 +605,10 @@ def swim_reference(
             loads[k] = model.loads(fr, u)
         uc = np.vstack([u_hist, u_hist[:1]])
         phi = np.concatenate([[0.0], np.cumsum(0.5 * dt * (uc[1:, 2] + uc[:-1, 2]))])
-        vw = np.array([_rot(p) @ q[:2] for p, q in zip(phi, uc)])
+        vw = np.array([rotation_2d(p) @ q[:2] for p, q in zip(phi, uc)])
         xy = np.vstack([np.zeros(2), np.cumsum(0.5 * dt * (vw[1:] + vw[:-1]), axis=0)])
         pose = np.column_stack([xy, phi])
-        world = np.einsum("kij,knj->kni", np.array([_rot(p) for p in phi[:-1]]), loads[:, :, :2])
+        world = np.einsum("kij,knj->kni", np.array([rotation_2d(p) for p in phi[:-1]]), loads[:, :, :2])
         force_mean = {t: world[:, i].mean(0) for i, t in enumerate(names)}
         last = slice(0, n_steps + 1)
         periodicity = 0.0
@@ -654,7 +628,7 @@ def swim_reference(
 
         def rhs(y, j):
             fr = frames[j % n_tab]
-            rot = _rot(y[2])
+            rot = rotation_2d(y[2])
             pb = rot.T @ y[3:5]
             u = np.linalg.solve(fr.k_mat, np.array([pb[0], pb[1], y[5]]) - fr.k_0)
             ld = model.loads(fr, u)
@@ -681,7 +655,7 @@ def swim_reference(
             pose[k], u_hist[k], loads[k], vel[k] = y[:3], u, ld, k1[:2]
             if model.full_am:
                 fr = frames[j]
-                pf_hist[k] = _rot(y[2]) @ (fr.kf_mat @ u + fr.kf_0)[:2]
+                pf_hist[k] = rotation_2d(y[2]) @ (fr.kf_mat @ u + fr.kf_0)[:2]
             if k == n_total:
                 break
             k2 = rhs(y + 0.5 * dt * k1, j + 1)[0]
@@ -691,7 +665,7 @@ def swim_reference(
         last = slice(n_total - n_steps, n_total + 1)
         prev = slice(n_total - 2 * n_steps, n_total - n_steps + 1)
         phi = pose[:, 2]
-        rots = np.array([_rot(p) for p in phi[last][:-1]])
+        rots = np.array([rotation_2d(p) for p in phi[last][:-1]])
         world = np.einsum("kij,knj->kni", rots, loads[last][:-1, :, :2])
         force_mean = {t: world[:, i].mean(0) for i, t in enumerate(names)}
         force_mean["inertia"] = -model.mass * (vel[last][-1] - vel[last][0]) / period

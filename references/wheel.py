@@ -177,6 +177,7 @@ import math
 import numpy as np
 
 from beamloco.actuation import TravellingWave, surface_to_curvature
+from beamloco.references._common import rotation_2d
 
 __all__ = [
     "bessel_j0",
@@ -426,11 +427,6 @@ def chain_shape(wave, t_bar: float, *, n_segments: int, length: float = 1.0, hei
 
 
 # --------------------------------------------------------------------------------- quasi-static placement
-def _rot(phi: float) -> np.ndarray:
-    c, s = math.cos(phi), math.sin(phi)
-    return np.array([[c, -s], [s, c]])
-
-
 def settle(points: np.ndarray, com: np.ndarray, phi: float, *, tol: float | None = None) -> tuple[float, np.ndarray]:
     """Rest orientation of a rigid body on flat ground, reached from orientation ``phi`` (rad, counter-clockwise;
     world = ``R(phi)`` body) by tipping about its lowest point toward its centre of mass ``com`` until the lowest
@@ -531,10 +527,10 @@ def quasi_static(shape_fn, *, n_steps: int, n_cycles: int, friction: str = "coul
         else:
             ch = chord_fn(sh)
             phi = -math.atan2(ch[1], ch[0])
-            zz = P @ _rot(phi).T
+            zz = P @ rotation_2d(phi).T
             size = float(np.hypot(*(P - G).T).max())
             sup = np.flatnonzero(zz[:, 1] <= zz[:, 1].min() + TIE * size)
-        R = _rot(phi)
+        R = rotation_2d(phi)
         Pw = P @ R.T
         Gw = R @ G
         Z = -Pw[:, 1].min()
@@ -663,7 +659,7 @@ def ring_rolling(wave=None, *, amplitude: float = 0.2, alpha: float = 0.5, n_wav
     kc, ec = pitch_fields(wave, np.array([s_c]), 0.0, height, width)
     K = rest + float(kc[0])
     stretch = 1 + float(ec[0]) + K * height / 2
-    t_world = _rot(phi) @ np.array([math.cos(fine["theta"][seg]), math.sin(fine["theta"][seg])])
+    t_world = rotation_2d(phi) @ np.array([math.cos(fine["theta"][seg]), math.sin(fine["theta"][seg])])
     estimate = wave.direction * stretch * t_world[0] / n
     # quasi-static chain
     N = int(n_segments)

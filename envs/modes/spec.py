@@ -211,7 +211,7 @@ class ModeSpec:
     """``"ground"``: a flat floor (Secs 2-3.1).  ``"water"``: no floor; MuJoCo's ellipsoid fluid model on one
     massless slice geom per segment (``fluid_*``, ``immersion``).  ``"sand"``: buried in a bed of free spherical
     grains, beam-grain and grain-grain contact through MuJoCo (``grain_*``, ``bed_*``).  ``"rft"``: the same sand as
-    granular resistive forces on each segment instead of grains (:mod:`beamloco.references.sand`), for speed."""
+    granular resistive forces on each segment instead of grains (:mod:`beamloco.laws.rft`), for speed."""
     fluid_density: float = 998.0
     """``medium="water"``: fluid density (kg/m^3); water at 20 C."""
     fluid_viscosity: float = 0.89e-3
