@@ -209,7 +209,7 @@ class BeamEnv(gymnasium.Env):
         self._root_dof = int(m.jnt_dofadr[root.id])
         # every actuated joint, in actuator order (first beam: each DOF tail to head; then the second beam)
         # the beam's actuators come first and drive joints; a medium may add its own after them (sand "rft": the
-        # granular resistance as dampers on the segments, envs/sand.py), which the action and observation leave out
+        # granular resistance as dampers on the segments, envs/media/rft.py), which the action and observation leave out
         joint_act = m.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT
         self.n_beam_actuators = nb = int(np.count_nonzero(joint_act))
         if not np.all(joint_act[:nb]):

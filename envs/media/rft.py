@@ -16,7 +16,7 @@ from beamloco.envs.media.base import BeamHandles, BetweenSteps, Medium, segment_
 from beamloco.envs.media.sand import GRAIN_RGBA, bed_extent, bed_surface, nominal_beam_height
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.parts import add_floor
-from beamloco.envs.reference_sand import GranularRFT, rft_damping
+from beamloco.laws.rft import GranularRFT, rft_damping
 
 
 class RFT(Medium):

@@ -48,7 +48,7 @@ add(
         " immersion='surface', density=499, and swims at the same speed).  Material and period as Slither (E = 1e6"
         " Pa, P = 4 s: the speed in body lengths per cycle is the same at P = 2-8 s).  Measured: 0.22 body lengths"
         " per cycle toward the tail (V / c = 0.43), within 3 % of the independent resistive-force reference"
-        " (envs/reference_swim.py) and 3x Lighthill's reactive thrust alone; below real anguilliform swimmers"
+        " (references/swim.py) and 3x Lighthill's reactive thrust alone; below real anguilliform swimmers"
         " (0.26-0.5) with an eel-like tail amplitude (0.084 L); heading drift < 0.1 deg per cycle"
         " (results/swim_fluid.md).",
     )
@@ -86,7 +86,7 @@ add(
             Check("efficiency", ">", 0.02, paper="swims (no figure given; eta reported beside references)"),
         ),
         paper_result="swims inside sand (buried at depth ~h; deeper gives similar results)",
-        notes="DEM through MuJoCo contact (envs/sand.py): 8650 free spheres of radius 2 cm +- 10 % (the paper's ~2 cm),"
+        notes="DEM through MuJoCo contact (envs/media/sand.py): 8650 free spheres of radius 2 cm +- 10 % (the paper's ~2 cm),"
         " glass density 2500 kg/m^3 (the paper gives none), friction 0.3 and one 10 ms contact time constant for every"
         " pair (the paper's 'uniform normal parameters'), in a 3.1 m x 1.1 m box: its length covers the 2-cycle"
         " episode's sweep plus >= 0.15 m, its width is the widest affordable (0.7 / 0.9 / 1.1 m beds swim 0.275 /"
