@@ -39,7 +39,7 @@ test: $(STAMP)
 
 # after `make reproduce`: rewrite the README's generated results table and frames (assets/frame_*.png)
 readme: $(STAMP)
-	$(BIN)/python scripts/make_readme_table.py
+	$(BIN)/beamloco readme
 
 # (re)install when .venv is missing or the lock changed: exactly the lock's releases, then beamloco itself
 $(STAMP): pyproject.toml $(LOCK)

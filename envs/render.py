@@ -27,7 +27,7 @@ from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.constants import AIRBORNE_CLEARANCE
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
-from beamloco.envs.view import DEFAULT_FPS, DEFAULT_HEIGHT, DEFAULT_WIDTH, BeamView, beam_bodies, overlay_title
+from beamloco.envs.view import DEFAULT_FPS, BeamView, beam_bodies, overlay_title
 
 @dataclasses.dataclass(frozen=True)
 class _Snapshot:
@@ -258,9 +258,8 @@ def body_turn(quats: np.ndarray) -> np.ndarray:
 
     quats = np.asarray(quats, dtype=np.float64)
     total = np.zeros((len(quats), 3))
-    conj = np.array([1.0, -1.0, -1.0, -1.0])
     for i in range(1, len(quats)):
-        step = quat_rotvec(quat_mul(quats[i], quats[i - 1] * conj)).mean(axis=0)
+        step = quat_rotvec(quat_mul(quats[i], quats[i - 1] * CONJ)).mean(axis=0)
         total[i] = total[i - 1] + step
     return np.linalg.norm(total[:, :2], axis=1)
 

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import beamloco
-from beamloco import cli
+from beamloco import cli, report, reproduce
 from beamloco.envs.modes import MODES, Check
 from beamloco.envs.runner import RunResult
 
@@ -40,7 +40,7 @@ def test_list_shows_every_registered_mode(capsys):
     out = capsys.readouterr().out
     for spec in MODES.values():
         assert spec.env_id in out and spec.figure in out and spec.description in out
-        assert cli.headline_settings(spec) in out
+        assert report.headline_settings(spec) in out
 
 
 def test_list_verbose_shows_every_override_key(capsys):
@@ -204,7 +204,7 @@ def test_a_paper_figure_not_confirmed_is_shown_with_its_reason_and_never_fails_t
         metrics[figure.metric] = 0.2 * figure.value  # far outside the paper's band
         return RunResult(spec, metrics, 0.5, cycles * spec.period, [], np.zeros((2, 3)))
 
-    monkeypatch.setattr(cli, "run_paper_gait", fake)
+    monkeypatch.setattr(reproduce, "run_paper_gait", fake)
     out = tmp_path / "results"
     assert cli.main(["reproduce", "--modes", "JumpForward", "--no-video", "--out", str(out), "--cycles", "1"]) == 0
     doc = json.loads((out / "results.json").read_text())
@@ -243,7 +243,7 @@ def test_every_paper_figure_says_why_where_it_may_not_be_confirmed():
 
 def test_a_failing_mode_is_reported_and_never_hides_the_others(tmp_path, monkeypatch, capsys):
     failing = next(iter(MODES))
-    monkeypatch.setattr(cli, "run_paper_gait", _fake_runner(failing))
+    monkeypatch.setattr(reproduce, "run_paper_gait", _fake_runner(failing))
     out = tmp_path / "results"
     code = cli.main(["reproduce", "--no-video", "--out", str(out), "--cycles", "2"])
     assert code == 1
@@ -252,17 +252,31 @@ def test_a_failing_mode_is_reported_and_never_hides_the_others(tmp_path, monkeyp
     by_name = {e["name"]: e for e in doc["modes"]}
     assert not by_name[failing]["passed"] and "simulated crash" in by_name[failing]["error"]
     assert all(e["passed"] for n, e in by_name.items() if n != failing)
-    report = (out / "REPORT.md").read_text()
+    text = (out / "REPORT.md").read_text()
     for name in MODES:
-        assert any(line.startswith(f"| {name} |") for line in report.splitlines())
-    assert "simulated crash" in report and "**FAIL**" in report
+        assert any(line.startswith(f"| {name} |") for line in text.splitlines())
+    assert "simulated crash" in text and "**FAIL**" in text
     assert "simulated crash" in capsys.readouterr().err  # the traceback is shown
 
 
 def test_reproduce_exit_code_0_when_everything_passes(tmp_path, monkeypatch):
-    monkeypatch.setattr(cli, "run_paper_gait", _fake_runner(failing=""))
+    monkeypatch.setattr(reproduce, "run_paper_gait", _fake_runner(failing=""))
     assert cli.main(["reproduce", "--no-video", "--out", str(tmp_path), "--no-progress"]) == 0
     assert json.loads((tmp_path / "results.json").read_text())["n_passed"] == len(MODES)
+
+
+def test_readme_block_is_rewritten_from_results_and_rejudged(tmp_path, monkeypatch):
+    """``beamloco readme``: the marked block of a file is replaced by the results' table, naming the versions; the
+    rest of the file is untouched; ``--rejudge`` says so in the header."""
+    monkeypatch.setattr(reproduce, "run_paper_gait", _fake_runner(failing=""))
+    out = tmp_path / "results"
+    assert cli.main(["reproduce", "--no-video", "--out", str(out), "--no-progress", "--modes", "Crawl"]) == 0
+    page = tmp_path / "page.md"
+    page.write_text(f"intro\n{report.START}\nold table\n{report.END}\noutro\n")
+    assert report.update_readme(str(out), [str(page)], frames=0, again=True) == ["page.md"]
+    text = page.read_text()
+    assert text.startswith("intro\n") and text.endswith("outro\n") and "old table" not in text
+    assert "| Crawl |" in text and "judged again" in text and "MuJoCo" in text
 
 
 def test_makefile_and_ci_use_the_two_commands():

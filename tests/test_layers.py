@@ -37,6 +37,7 @@ LAYERS: list[tuple[str, ...]] = [
     # 5: running, filming, reporting; the other interfaces
     ("beamloco.envs.runner", "beamloco.envs.render", "beamloco.dm", "beamloco.rl", "beamloco.report",
      "beamloco.gallery"),
+    ("beamloco.reproduce",),
     # 6: the command line and the studies
     ("beamloco.studies*", "beamloco.bench", "beamloco.cli", "beamloco.__main__"),
 ]

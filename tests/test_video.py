@@ -11,7 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from beamloco import cli
+from beamloco import cli, reproduce
 from beamloco.envs import render, view
 from beamloco.envs.constants import AIRBORNE_CLEARANCE
 from beamloco.envs.model import build_model
@@ -125,7 +125,7 @@ def test_no_gl_context_without_video(monkeypatch):
         raise AssertionError("a renderer was created for a run without video")
 
     monkeypatch.setattr(view, "FrameRenderer", refuse)
-    run = cli.run_mode(MODES["Crawl"], {}, cycles=0.25)
+    run = reproduce.run_mode(MODES["Crawl"], {}, cycles=0.25)
     assert run.result is not None and run.video is None and not run.keyframes
 
 
@@ -313,7 +313,7 @@ def test_frame_count_when_drawing_fails_part_way(gl, tmp_path, monkeypatch):
         return render_frame(self, *args, **kwargs)
 
     monkeypatch.setattr(view.FrameRenderer, "render", failing)
-    run = cli.run_mode(MODES["Crawl"], {}, cycles=1.0, video=path, width=64, height=48, fps=10)
+    run = reproduce.run_mode(MODES["Crawl"], {}, cycles=1.0, video=path, width=64, height=48, fps=10)
     assert run.error and "GL lost" in run.error
     assert run.video == path and run.video_frames == len(iio.imread(path)) == 5
     assert not list(tmp_path.glob(".*partial*"))

@@ -1,0 +1,488 @@
+"""Reports of a reproduce run: results.json, REPORT.md, the README's table, and the verdicts judged again.
+
+One module for everything a run's numbers become: :func:`results_document` (results.json), :func:`report_markdown`
+(REPORT.md), :func:`results_table` (the table both REPORT.md and README.md show, :func:`readme_block` for README's
+generated block) and :func:`rejudge` (the stored metrics judged by the current checks, for a change of the checks
+alone).  Each check is either the paper's qualitative outcome (pass / fail) or a paper figure (measured beside the
+paper's value, confirmed / not confirmed, never a failure; see :class:`~beamloco.envs.modes.spec.Check`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import json
+import math
+import os
+import pathlib
+import re
+from typing import Any, Sequence
+
+import imageio.v3 as iio
+import mujoco
+import numpy as np
+
+import beamloco
+from beamloco import versions
+from beamloco.envs import render, view
+from beamloco.envs.modes import MODES, ModeSpec
+from beamloco.envs.runner import RunResult
+
+# How the runner's metrics are shown: name -> (label, unit).  A metric not listed here is shown by its name.
+METRIC_LABELS: dict[str, tuple[str, str]] = {
+    "displacement": ("displacement (steady state, +x)", "m"),
+    "efficiency": ("efficiency eta (per cycle / L)", ""),
+    "speed": ("speed (steady state, +x)", "m/s"),
+    "speed_heading": ("speed along the mean heading", "m/s"),
+    "total_displacement": ("total displacement (+x)", "m"),
+    "heading_change": ("heading change", "rad"),
+    "max_height": ("max height (centre of mass)", "m"),
+    "max_clearance": ("max clearance (lowest point)", "m"),
+    "lateral": ("lateral drift (+y)", "m"),
+    "climb": ("climb per cycle (centre of mass)", "m"),
+    "rise": ("rise over the run (centre of mass)", "m"),
+    "lateral_speed": ("lateral speed (steady, left of the heading)", "m/s"),
+    "lateral_to_forward": ("|lateral| / |along the heading| (steady)", ""),
+    "cycles": ("cycles run", ""),
+}
+
+
+# The settings `list` and the report show for every mode (field, symbol, unit); the full spec is in results.json.
+HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
+    ("length", "L", "m"),
+    ("n_segments", "N", ""),
+    ("young", "E", "Pa"),
+    ("poisson", "nu", ""),
+    ("friction", "mu", ""),
+    ("tail_friction", "mu_tail", ""),
+    ("head_friction", "mu_head", ""),
+    ("period", "P", "s"),
+    ("timestep", "dt", "s"),
+    ("episode_cycles", "cycles", ""),
+    ("dofs", "dofs", ""),
+    ("contact", "contact", ""),
+    ("disabled", "damaged", "s/L"),
+    ("structure.walls_gap", "walls", "m apart"),
+    ("structure.pillar_radius", "pillar radius", "m"),
+    ("structure.pipe_radius", "pipe radius", "m"),
+)
+
+
+def format_value(value: Any) -> str:
+    if isinstance(value, bool) or value is None:
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, (tuple, list)):
+        return ",".join(format_value(v) for v in value)
+    return str(value)
+
+
+def pattern_summary(pattern: Any) -> str:
+    """``TravellingWave(amplitude=0.2, n_waves=2, plane=yaw)``: the pattern's own fields (not the beam's)."""
+    if pattern is None:
+        return "none"
+    if not dataclasses.is_dataclass(pattern):
+        return repr(pattern)
+    fields = [f"{f.name}={format_value(getattr(pattern, f.name))}" for f in dataclasses.fields(pattern)]
+    fields = [f for f in fields if not f.startswith(("height=", "length="))]
+    return f"{type(pattern).__name__}({', '.join(fields)})"
+
+
+def headline_settings(spec: ModeSpec) -> str:
+    """One line of the settings that define a mode, e.g. ``L = 1 m, N = 20, E = 1e+07 Pa, ...``."""
+    parts = []
+    for field, symbol, unit in HEADLINE_SETTINGS:
+        value = spec
+        for name in field.split("."):  # a nested config's field: "structure.walls_gap"
+            value = getattr(value, name, None)
+        if value is None or value == ():
+            continue
+        if field == "disabled":
+            value = " ".join(f"{s0:g}-{s1:g}" for s0, s1 in value)
+        if field == "length" and spec.ring:
+            parts.append(f"ring of circumference L = {format_value(value)} m")
+            continue
+        parts.append(f"{symbol} = {format_value(value)}{' ' + unit if unit else ''}")
+    return ", ".join(parts) + f"; pattern {pattern_summary(spec.pattern)}"
+
+
+def format_metric(name: str, value: float) -> str:
+    unit = METRIC_LABELS.get(name, (name, ""))[1]
+    if not isinstance(value, (int, float)) or not math.isfinite(value):
+        return str(value)
+    text = f"{value:.4g}{' ' + unit if unit else ''}"
+    if unit == "rad":
+        text += f" ({math.degrees(value):.1f} deg)"
+    return text
+
+
+def _md(text: Any) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+@dataclasses.dataclass
+class ModeRun:
+    """One mode's run in ``reproduce`` (or ``run``): the result, or the error that stopped it, and what was filmed."""
+
+    spec: ModeSpec
+    overrides: dict[str, Any]
+    cycles: float
+    result: RunResult | None = None
+    error: str | None = None
+    wall_seconds_total: float = 0.0
+    """Wall time (s) of the whole run, rendering and encoding included."""
+    video: pathlib.Path | None = None
+    video_frames: int = 0
+    keyframes: list[tuple[float, np.ndarray]] = dataclasses.field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return self.error is None and self.result is not None and self.result.passed
+
+
+def readme_link(folder: pathlib.Path) -> str:
+    """The link to this package's README.md from ``folder`` (relative where both are on one file system)."""
+    readme = pathlib.Path(beamloco.__file__).resolve().parent / "README.md"
+    try:
+        return pathlib.Path(os.path.relpath(readme, folder.resolve())).as_posix()
+    except ValueError:  # another drive (Windows)
+        return readme.as_uri()
+
+
+def summary_line(run: ModeRun) -> str:
+    """``Crawl     pass  displacement = 1.07 m (> 0), ...  (10.9x real time)``."""
+    if run.result is None:
+        return f"{run.spec.name:<10} FAIL  error: {run.error}"
+    res = run.result
+    checks = "; ".join(f"{c.metric} = {format_metric(c.metric, v)} "
+                       f"({c.verdict(v) if c.figure else 'ok' if ok else 'expected ' + c.describe()}"
+                       f"{', paper figure ' + c.describe() if c.figure else ''})"
+                       for c, v, ok in res.checks())
+    warn = f"; physics warnings: {', '.join(res.warnings)}" if res.warnings else ""
+    return (f"{run.spec.name:<10} {'pass' if run.passed else 'FAIL'}  {checks}{warn}  "
+            f"({res.real_time_factor:.3g}x real time, {run.wall_seconds_total:.1f} s wall)")
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, (np.floating, np.integer, np.bool_)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        fields = {f.name: _jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {"type": type(value).__name__, **fields}
+    return repr(value)
+
+
+def spec_settings(spec: ModeSpec) -> dict[str, Any]:
+    """Every field of the spec (the pattern with its type), for results.json; the checks are reported apart."""
+    return {f.name: _jsonable(getattr(spec, f.name)) for f in dataclasses.fields(spec) if f.name != "checks"}
+
+
+def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict[str, Any]]:
+    """The spec's checks judged on ``metrics`` (None: the run crashed), as results.json stores them."""
+    out = []
+    for check in spec.checks:
+        value = metrics.get(check.metric, math.nan) if metrics is not None else math.nan
+        out.append({
+            "metric": check.metric,
+            "op": check.op,
+            "value": check.value,
+            "tol": check.tol,
+            "expected": check.describe(),
+            "paper": check.paper,
+            "measured": value,
+            "pass": bool(metrics is not None and check.passed(value)),
+            "figure": check.figure,
+            "verdict": check.verdict(value),
+            "ratio": check.ratio(value),
+            "reason": check.reason,
+            "evidence": check.evidence,
+        })
+    return out
+
+
+def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
+    """``doc`` (results.json) with every mode's checks, pass/fail and the counts judged again by the registered
+    specs' current checks on the stored metrics: for a change of the checks alone, without re-running."""
+    doc = json.loads(json.dumps(doc))
+    for entry in doc["modes"]:
+        spec = MODES[entry["name"]]
+        ran = not entry["error"]
+        metrics = {k: (math.nan if v is None else v) for k, v in entry["metrics"].items()} if ran else None
+        entry["checks"] = _jsonable(check_entries(spec, metrics))
+        entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
+    doc["passed"] = all(e["passed"] for e in doc["modes"])
+    doc["n_passed"] = sum(e["passed"] for e in doc["modes"])
+    doc["n_figures"] = sum(c["figure"] for e in doc["modes"] for c in e["checks"])
+    doc["n_confirmed"] = sum(c["figure"] and c["pass"] for e in doc["modes"] for c in e["checks"])
+    return doc
+
+
+def mode_entry(run: ModeRun) -> dict[str, Any]:
+    spec, res = run.spec, run.result
+    checks = check_entries(spec, res.metrics if res else None)
+    return _jsonable({
+        "id": spec.env_id,
+        "name": spec.name,
+        "figure": spec.figure,
+        "description": spec.description,
+        "paper_result": spec.paper_result,
+        "passed": run.passed,
+        "error": run.error,
+        "checks": checks,
+        "metrics": res.metrics if res else {},
+        "real_time_factor": res.real_time_factor if res else None,
+        "wall_seconds": res.wall_seconds if res else None,
+        "wall_seconds_total": run.wall_seconds_total,
+        "sim_seconds": res.sim_seconds if res else None,
+        "cycles": run.cycles,
+        "warnings": res.warnings if res else [],
+        "video": run.video.name if run.video else None,
+        "video_frames": run.video_frames,
+        "frame": f"frames/{spec.name}.png" if run.keyframes else None,
+        "keyframe_times": [t for t, _ in run.keyframes],
+        "overrides": run.overrides,
+        "settings_summary": headline_settings(spec),
+        "settings": spec_settings(spec),
+    })
+
+
+def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: float, argv: list[str]) -> dict:
+    """The content of results.json."""
+    return _jsonable({
+        "generated": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "command": ["beamloco", *argv],
+        "beamloco": beamloco.__version__,
+        "mujoco": mujoco.__version__,
+        "versions": versions.versions_record(),
+        "gl_backend": view.gl_backend() if settings.get("video") else None,
+        "settings": settings,
+        "passed": all(r.passed for r in runs),
+        "n_modes": len(runs),
+        "n_passed": sum(r.passed for r in runs),
+        "n_figures": sum(c.figure for r in runs for c in r.spec.checks),
+        "n_confirmed": sum(
+            c.figure and r.result is not None and c.passed(r.result.metrics.get(c.metric, math.nan))
+            for r in runs for c in r.spec.checks
+        ),
+        "wall_seconds": wall,
+        "modes": [mode_entry(r) for r in runs],
+    })
+
+
+def _expected(check: dict[str, Any]) -> str:
+    """``"> 0"`` or ``"0.2 ± 0.1"`` from a results.json check."""
+    if check["op"] == "~":
+        return f"{check['value']:g} ± {check['tol']:g}"
+    return f"{check['op']} {check['value']:g}"
+
+
+def measured_cell(entry: dict[str, Any]) -> str:
+    """Each qualitative check as ``metric = measured (expected) ✓/✗``, separated by ``<br>``."""
+    if entry["error"]:
+        return f"error: {_md(entry['error'])}"
+    parts = []
+    for c in entry["checks"]:
+        if c.get("figure"):
+            continue
+        value = c["measured"]
+        shown = format_metric(c["metric"], value) if value is not None else "n/a"
+        parts.append(f"{c['metric']} = {shown} (expected {_md(_expected(c))}) {'✓' if c['pass'] else '✗'}")
+    parts += [f"physics warning: {_md(w)}" for w in entry["warnings"]]
+    return "<br>".join(parts) or "-"
+
+
+def _evidence_link(evidence: str, readme: str) -> str:
+    """``[measurement](<readme>#anchor); `command` `` from ``"README.md#anchor; command"``."""
+    where, _, command = (part.strip() for part in evidence.partition(";"))
+    out = []
+    if where:
+        target = readme + where[len("README.md"):] if where.startswith("README.md") else where
+        out.append(f"[measurement]({target})")
+    if command:
+        out.append(f"`{_md(command)}`")
+    return "; ".join(out)
+
+
+def figures_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
+    """Each paper figure as ``metric = measured, paper value (ratio): confirmed`` or ``**not confirmed**: reason
+    (link)``, separated by ``<br>``; ``-`` where the paper gives no figure.  ``readme`` is the link to README.md."""
+    parts = []
+    for c in entry["checks"]:
+        if not c.get("figure"):
+            continue
+        value = c["measured"]
+        shown = format_metric(c["metric"], value) if value is not None else "n/a"
+        ratio = f", {c['ratio']:.2f}x" if c.get("ratio") is not None else ""
+        cell = f"{c['metric']} = {shown}, paper {_md(_expected(c))}{ratio}: "
+        if c["pass"]:
+            cell += "confirmed"
+        else:
+            cell += "**not confirmed**"
+            if c.get("reason"):
+                cell += f": {_md(c['reason'])}"
+            if c.get("evidence"):
+                cell += f" ({_evidence_link(c['evidence'], readme)})"
+        parts.append(cell)
+    return "<br>".join(parts) or "-"
+
+
+def results_table(doc: dict[str, Any], link_prefix: str = "", readme: str = "README.md") -> str:
+    """The Markdown table of ``doc`` (results.json): mode, paper figure, paper's result, the qualitative checks
+    measured, pass/fail on them, the paper's figures measured beside the paper's (confirmed or not, never a
+    failure), real-time factor, video.  ``link_prefix`` is put before video file names (e.g. ``"results/"``),
+    ``readme`` is the link to README.md from where the table is written (``""`` inside README itself)."""
+    lines = [
+        "| Mode | Figure | Paper's result | Qualitative checks, measured | Pass/fail | Paper's figures, measured "
+        "| Real-time factor | Video |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for e in doc["modes"]:
+        rtf = f"{e['real_time_factor']:.3g}x" if e["real_time_factor"] is not None else "-"
+        video = f"[{e['video']}]({link_prefix}{e['video']})" if e["video"] else "-"
+        lines.append(
+            f"| {_md(e['name'])} | {_md(e['figure'])} | {_md(e['paper_result'] or e['description'])} | "
+            f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {figures_cell(e, readme)} | {rtf} | "
+            f"{video} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def verdict_summary(doc: dict[str, Any]) -> str:
+    """``22 of 23 modes pass; 4 of 7 paper figures confirmed``."""
+    text = f"{doc['n_passed']} of {doc['n_modes']} modes pass"
+    if doc.get("n_figures"):
+        text += f"; {doc['n_confirmed']} of {doc['n_figures']} paper figures confirmed"
+    return text
+
+
+def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "README.md") -> str:
+    """REPORT.md: the table, the contact sheet, the settings used and every metric; ``readme``: link to README.md
+    from the report's folder."""
+    s = doc["settings"]
+    lines = [
+        "# beamloco: the paper's modes, reproduced",
+        "",
+        f"Generated by `{' '.join(doc['command'])}` on {doc['generated']}. "
+        f"**{verdict_summary(doc)}**; wall time {doc['wall_seconds']:.1f} s.",
+        "",
+        f"Versions: {versions.versions_line(doc['versions'])}.",
+        "",
+        "A mode passes on the paper's qualitative outcome; the paper's figures are measured beside the paper's value "
+        "and marked confirmed or not confirmed (with the reason and the measurement behind it), never a failure. "
+        "Real-time factor = simulated time / wall time of the simulation steps (rendering excluded).",
+        "",
+        results_table(doc, readme=readme),
+    ]
+    if sheet:
+        lines += [f"![Contact sheet: frames of every mode]({sheet})", ""]
+    video = (f"videos {s['width']}x{s['height']} at {s['fps']:g} fps, {s['playback']:g}x real time, "
+             f"via MUJOCO_GL={doc['gl_backend']}") if s["video"] else "no video"
+    over = ", ".join(f"`{k}={format_value(v)}`" for k, v in s["overrides"].items()) or "none"
+    lines += [
+        "## Settings used",
+        "",
+        f"Seed {s['seed']}; {video}; overrides: {over}. Each mode runs its paper gait for the number of cycles its "
+        "spec names (unless overridden); steady-state metrics discard the first `settle_cycles`. The full spec of "
+        "every mode is in `results.json`.",
+        "",
+        "| Mode | Cycles | Simulated (s) | Wall, with video (s) | Settings |",
+        "|---|---|---|---|---|",
+    ]
+    for e in doc["modes"]:
+        sim = f"{e['sim_seconds']:.2f}" if e["sim_seconds"] is not None else "-"
+        lines.append(f"| {_md(e['name'])} | {e['cycles']:g} | {sim} | {e['wall_seconds_total']:.1f} | "
+                     f"{_md(e['settings_summary'])} |")
+    lines += ["", "## All metrics", ""]
+    for e in doc["modes"]:
+        shown = ", ".join(f"{n} = {format_metric(n, v) if v is not None else 'n/a'}" for n, v in e["metrics"].items())
+        lines.append(f"- **{_md(e['name'])}**: {shown or '-'}")
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------------------------------------ README
+ROOT = pathlib.Path(__file__).resolve().parent
+"""The repository (the package's root)."""
+START, END = "<!-- beamloco:results:start -->", "<!-- beamloco:results:end -->"
+
+
+def frames_table(doc: dict, frames: list[pathlib.Path]) -> str:
+    """A one-row Markdown table of the copied frames, headed by mode and figure."""
+    if not frames:
+        return ""
+    entries = {f"frame_{e['name'].lower()}.png": e for e in doc["modes"]}
+    heads = [f"{entries[p.name]['name']} ({entries[p.name]['figure']})" for p in frames]
+    cells = [f"![{entries[p.name]['name']}]({p.relative_to(ROOT).as_posix()})" for p in frames]
+    return (f"\n| {' | '.join(heads)} |\n|{'---|' * len(frames)}\n| {' | '.join(cells)} |\n\n"
+            f"Frames from the videos. The beam is coloured as in the paper, cyan at the tail (s = 0) to orange at "
+            f"the head (s = L); every mode is on `{doc.get('results_dir', 'results')}/contact_sheet.png`.\n")
+
+
+def _versions(doc: dict) -> str:
+    """The versions the run was made under (results from before they were kept name MuJoCo only)."""
+    return versions.versions_line(doc["versions"]) if "versions" in doc else f"MuJoCo {doc['mujoco']}"
+
+
+def readme_block(doc: dict, results_dir: str, frames: list[pathlib.Path]) -> str:
+    """README's generated block: the header line, the results table (video links into ``results_dir``), the frames."""
+    prefix = results_dir.rstrip("/") + "/"
+    return (
+        f"{START}\n"
+        f"_Generated from `{prefix}results.json` by `beamloco readme` (run `make reproduce`, then "
+        f"`make readme`): `{' '.join(doc['command'])}` on {doc['generated']}, {_versions(doc)}, "
+        f"{verdict_summary(doc)}, {doc['wall_seconds']:.0f} s wall time. A mode passes on the paper's "
+        "qualitative outcome; the paper's figures are measured beside the paper's value, confirmed or not (with the "
+        "reason and the measurement behind it), never a failure. "
+        "Real-time factor = simulated time / wall time of the simulation steps._\n\n"
+        f"{results_table(doc, link_prefix=prefix, readme='')}"
+        f"{frames_table(doc, frames)}"
+        f"{END}"
+    )
+
+
+def copy_frames(doc: dict, results: pathlib.Path, n: int) -> list[pathlib.Path]:
+    """The middle frame of the first ``n`` modes, half size, to ``assets/frame_<mode>.png`` (``results/`` is not
+    committed)."""
+    written = []
+    for entry in [e for e in doc["modes"] if e.get("frame")][:n]:
+        frame = iio.imread(results / entry["frame"])
+        path = ROOT / "assets" / f"frame_{entry['name'].lower()}.png"
+        render.write_png(path, render.downscale(frame, 2))
+        written.append(path)
+    return written
+
+
+def update_readme(results: str = "results", files: Sequence[str] = ("README.md",), frames: int = 2,
+                  again: bool = False) -> list[str]:
+    """Replace the block between :data:`START` and :data:`END` in each of ``files`` (repository paths; those without
+    the markers are left alone) with the table of ``results/results.json`` and copy its frames; ``again``: the
+    stored metrics judged by the current checks first (:func:`rejudge`).  Returns the files updated."""
+    folder = pathlib.Path(results)
+    if not folder.is_absolute():
+        folder = ROOT / folder
+    doc = json.loads((folder / "results.json").read_text())
+    if again:
+        doc = rejudge(doc)
+        doc["command"] = [*doc["command"], "(verdicts judged again on its stored metrics by the current checks: "
+                          "beamloco readme --rejudge)"]
+    doc["results_dir"] = results.rstrip("/")
+    copied = copy_frames(doc, folder, frames)
+    block = readme_block(doc, results, copied)
+    pattern = re.compile(re.escape(START) + ".*?" + re.escape(END), re.S)
+    updated = []
+    for name in files:
+        path = ROOT / name
+        if path.exists() and START in (text := path.read_text()) and END in text:
+            path.write_text(pattern.sub(lambda _: block, text))
+            updated.append(path.name)
+    return updated
