@@ -4,11 +4,10 @@
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from beamloco.actuation import BendPattern, crawl_bend
 from beamloco.envs.modes.config import SledConfig
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+from beamloco.envs.modes.spec import Check, add, family
 
 # ------------------------------------------------------------------------------------------------------------------
 # Section 3.1: modes built on the crawling beam (Figs 3-5).  Every one is the Crawl beam of the paper's Sec 3.1
@@ -39,28 +38,25 @@ _SEC31_MATERIAL = (
 )
 
 
-def _sec31(**fields: Any) -> ModeSpec:
-    """A section 3.1 mode: the common beam, material, friction and numerics above, plus ``fields``."""
-    common: dict[str, Any] = dict(
-        length=1.0,
-        height=0.05,
-        width=0.05,
-        n_segments=40,
-        young=5.0e7,
-        density=1100.0,
-        poisson=0.3,
-        damping_time=0.01,
-        friction=0.4,
-        tail_friction=0.05,
-        self_friction=0.4,
-        dofs=("pitch",),
-        contact="body",
-        timestep=0.0005,
-        frame_skip=20,
-        contact_timeconst=0.002,
-    )
-    common.update(fields)
-    return ModeSpec(**common)
+_sec31 = family(
+    "A section 3.1 mode: the common beam, material, friction and numerics above, plus ``fields``.",
+    length=1.0,
+    height=0.05,
+    width=0.05,
+    n_segments=40,
+    young=5.0e7,
+    density=1100.0,
+    poisson=0.3,
+    damping_time=0.01,
+    friction=0.4,
+    tail_friction=0.05,
+    self_friction=0.4,
+    dofs=("pitch",),
+    contact="body",
+    timestep=0.0005,
+    frame_skip=20,
+    contact_timeconst=0.002,
+)
 
 
 _PI = math.pi

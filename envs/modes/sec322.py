@@ -16,12 +16,11 @@ scripts/modes32_wheel.py (results/modes32_wheel.md).
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from beamloco.actuation import TravellingWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
 from beamloco.envs.modes.config import StructureConfig
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+from beamloco.envs.modes.spec import Check, add, family
 
 _MATERIAL = (
     "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4 everywhere; body "
@@ -29,27 +28,24 @@ _MATERIAL = (
 )
 
 
-def _wheel_beam(**fields: Any) -> ModeSpec:
-    """A section 3.2.2 mode: the Crawl beam with uniform friction, body contact and the numerics above."""
-    common: dict[str, Any] = dict(
-        **CRAWL_BEAM,
-        n_segments=40,
-        contact="body",
-        dofs=("pitch",),
-        # N = 40, dt = 2 ms: within 2.2 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
-        # (results/speed_error_wheel/speed_error.md); Wheel converges at N = 20 (overridden there)
-        timestep=0.002,
-        frame_skip=10,
-        solver="Newton",
-        # P = 2 s, Crawl's: the wheel is quasi-static from P = 2 s on (distance per cycle within 2 % of P = 4 s;
-        # P = 1 s loses 8 % to inertia), so the period sets the speed in m/s (scripts/modes32_wheel.py --part wheel)
-        period=2.0,
-        ramp_cycles=0.5,
-        episode_cycles=6.0,
-        settle_cycles=1.0,
-    )
-    common.update(fields)
-    return ModeSpec(**common)
+_wheel_beam = family(
+    "A section 3.2.2 mode: the Crawl beam with uniform friction, body contact and the numerics above.",
+    **CRAWL_BEAM,
+    n_segments=40,
+    contact="body",
+    dofs=("pitch",),
+    # N = 40, dt = 2 ms: within 2.2 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
+    # (results/speed_error_wheel/speed_error.md); Wheel converges at N = 20 (overridden there)
+    timestep=0.002,
+    frame_skip=10,
+    solver="Newton",
+    # P = 2 s, Crawl's: the wheel is quasi-static from P = 2 s on (distance per cycle within 2 % of P = 4 s;
+    # P = 1 s loses 8 % to inertia), so the period sets the speed in m/s (scripts/modes32_wheel.py --part wheel)
+    period=2.0,
+    ramp_cycles=0.5,
+    episode_cycles=6.0,
+    settle_cycles=1.0,
+)
 
 
 add(

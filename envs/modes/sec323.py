@@ -12,11 +12,10 @@ radius, friction, start pose) and what they do: README and scripts/modes323_heli
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from beamloco.actuation import HelixWave
 from beamloco.envs.modes.config import StructureConfig
-from beamloco.envs.modes.spec import MODES, Check, ModeSpec, add
+from beamloco.envs.modes.spec import MODES, Check, add, family
 
 _SLITHER = MODES["Slither"]
 
@@ -34,39 +33,33 @@ the pillar within the first cycles; at 3e7 Pa its lower end peels off as from a 
 on the wall and grips at 1e6 Pa: PipeClimb keeps the Slither beam."""
 
 
-def _helix_beam(**fields: Any) -> ModeSpec:
-    """A section 3.2.3 mode: the Slither beam bending in both planes, body contact, the numerics below."""
-    common: dict[str, Any] = dict(
-        name=fields.pop("name"),
-        figure=fields.pop("figure"),
-        description=fields.pop("description"),
-        length=_SLITHER.length,
-        height=_SLITHER.height,
-        width=_SLITHER.width,
-        young=fields.pop("young", _SLITHER.young),
-        density=_SLITHER.density,
-        poisson=_SLITHER.poisson,
-        damping_time=_SLITHER.damping_time,
-        friction=_SLITHER.friction,
-        period=_SLITHER.period,
-        dofs=("pitch", "yaw"),
-        contact="body",
-        # N = 40, dt = 1 ms: within 5 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric; at N = 20 the
-        # pillar coil does not climb and the pipe's a quarter as fast, and HelixRoll's speed (1.7 % off at N = 20) is
-        # kept at 40 for the helix's shape (results/speed_error_helix/speed_error.md)
-        n_segments=40,
-        timestep=0.001,
-        frame_skip=20,
-        # the stiffest contact 1 ms resolves (2 dt): at the default 5 ms, bang-bang random actions whip the head 44 mm
-        # into the floor and 33 mm into the pipe's wall within 3 s, at 2 ms 13-15 mm (tests/test_stability.py)
-        contact_timeconst=0.002,
-        solver="Newton",
-        ramp_cycles=0.5,
-        episode_cycles=5.0,
-        settle_cycles=1.0,
-    )
-    common.update(fields)
-    return ModeSpec(**common)
+_helix_beam = family(
+    "A section 3.2.3 mode: the Slither beam bending in both planes, body contact, the numerics below.",
+    length=_SLITHER.length,
+    height=_SLITHER.height,
+    width=_SLITHER.width,
+    young=_SLITHER.young,
+    density=_SLITHER.density,
+    poisson=_SLITHER.poisson,
+    damping_time=_SLITHER.damping_time,
+    friction=_SLITHER.friction,
+    period=_SLITHER.period,
+    dofs=("pitch", "yaw"),
+    contact="body",
+    # N = 40, dt = 1 ms: within 5 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric; at N = 20 the
+    # pillar coil does not climb and the pipe's a quarter as fast, and HelixRoll's speed (1.7 % off at N = 20) is
+    # kept at 40 for the helix's shape (results/speed_error_helix/speed_error.md)
+    n_segments=40,
+    timestep=0.001,
+    frame_skip=20,
+    # the stiffest contact 1 ms resolves (2 dt): at the default 5 ms, bang-bang random actions whip the head 44 mm
+    # into the floor and 33 mm into the pipe's wall within 3 s, at 2 ms 13-15 mm (tests/test_stability.py)
+    contact_timeconst=0.002,
+    solver="Newton",
+    ramp_cycles=0.5,
+    episode_cycles=5.0,
+    settle_cycles=1.0,
+)
 
 
 add(

@@ -13,12 +13,11 @@ over 0.02-0.2 s; the table is scripts/modes32_square.py --part activation (READM
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from beamloco.actuation import SquareWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
 from beamloco.envs.modes.config import EdgeFeet
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+from beamloco.envs.modes.spec import Check, add, family
 
 _MATERIAL = (
     "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4; actuator response "
@@ -26,25 +25,22 @@ _MATERIAL = (
 )
 
 
-def _square_beam(**fields: Any) -> ModeSpec:
-    """A section 3.2.4 mode: the Crawl beam with uniform friction, P = 4 s and the numerics above."""
-    common: dict[str, Any] = dict(
-        **CRAWL_BEAM,
-        n_segments=40,
-        contact="body",
-        dofs=("pitch",),
-        # P = 4 s: the region passes a point in P / 4 = 1 s, ten actuator response times
-        period=4.0,
-        activation_time=0.1,
-        timestep=0.0005,
-        frame_skip=40,
-        contact_timeconst=0.002,
-        solver="Newton",
-        episode_cycles=5.0,
-        settle_cycles=1.0,
-    )
-    common.update(fields)
-    return ModeSpec(**common)
+_square_beam = family(
+    "A section 3.2.4 mode: the Crawl beam with uniform friction, P = 4 s and the numerics above.",
+    **CRAWL_BEAM,
+    n_segments=40,
+    contact="body",
+    dofs=("pitch",),
+    # P = 4 s: the region passes a point in P / 4 = 1 s, ten actuator response times
+    period=4.0,
+    activation_time=0.1,
+    timestep=0.0005,
+    frame_skip=40,
+    contact_timeconst=0.002,
+    solver="Newton",
+    episode_cycles=5.0,
+    settle_cycles=1.0,
+)
 
 
 add(

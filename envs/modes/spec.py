@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from typing import Any, Callable
 
 from beamloco.actuation import HelixWave, disabled_ranges
 from beamloco.envs.modes.config import (
@@ -475,6 +475,19 @@ class ModeSpec:
 
 
 MODES: dict[str, ModeSpec] = {}
+
+
+def family(doc: str, **base: Any) -> Callable[..., ModeSpec]:
+    """The base-spec helper of a mode family: ``make(**fields)`` builds one of its modes from the settings the
+    family shares (``base``, copied: no shared mutable default) and the mode's own ``fields``, which win.  ``doc``
+    says what the family shares."""
+    shared = dict(base)
+
+    def make(**fields: Any) -> ModeSpec:
+        return ModeSpec(**{**shared, **fields})
+
+    make.__doc__ = doc
+    return make
 
 
 def add(spec: ModeSpec) -> None:
