@@ -130,7 +130,8 @@ def bed_key(spec: ModeSpec) -> dict[str, Any]:
     return {"version": BED_VERSION, **{k: getattr(spec.sand, k) for k in bed}, **{k: getattr(spec, k) for k in beam}}
 
 
-def _key_name(spec: ModeSpec) -> str:
+def bed_file_name(spec: ModeSpec) -> str:
+    """The settled bed's file name: a digest of :func:`bed_key` (shipped in ``assets/sandbed/`` or cached)."""
     digest = hashlib.sha1(json.dumps(bed_key(spec), sort_keys=True).encode()).hexdigest()[:12]
     return f"sandbed_{digest}.npz"
 
@@ -219,7 +220,7 @@ def settle_bed(spec: ModeSpec, verbose: bool = False) -> dict[str, Any]:
 def settled_bed(spec: ModeSpec) -> dict[str, Any]:
     """The settled bed for ``spec``: ``grains`` (``(n, 4)``: centre and radius, m) and ``beam_z`` (m, the beam's
     settled centre height); shipped, cached, or settled now (and cached).  Memoised per key in the process."""
-    name = _key_name(spec)
+    name = bed_file_name(spec)
     if name in _LOADED:
         return _LOADED[name]
     for folder in (SHIPPED, cache_dir()):
