@@ -113,11 +113,12 @@ def test_dem_default_bed_swims_toward_the_tail(registered):
     _dem_swims(registered("SandSwim"))
 
 
-def test_the_registered_beds_are_shipped() -> None:
+def test_the_registered_beds_are_shipped(registered) -> None:
     """The default bed and the registry tests' 3 cm bed are found in the package (``assets/sandbed``), never settled
     on first use: settling the default takes minutes."""
     from beamloco.envs.media import sand
     from beamloco.envs.modes import make_spec
 
-    for spec in (make_spec("SandSwim"), make_spec("SandSwim", grain_radius=0.03, bed_below=0.07, bed_width=0.7)):
+    default = registered("SandSwim")
+    for spec in (default, make_spec(default, grain_radius=0.03, bed_below=0.07, bed_width=0.7)):
         assert (sand.SHIPPED / sand.bed_file_name(spec)).exists(), sand.bed_key(spec)
