@@ -16,6 +16,7 @@ runs exactly these).  SandSwim has none (:data:`NO_CLEAN_SETTINGS`).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, Callable
 
@@ -171,17 +172,24 @@ def episode_steps(mode: str) -> int:
     return int(math.ceil(spec.episode_seconds / spec.control_dt))
 
 
+@dataclasses.dataclass(frozen=True)
+class EnvFactory:
+    """Makes the registered ``env_id`` (its time limit: the paper run's length) with ``action_mode`` and
+    ``overrides``.  A module-level class, so a worker process unpickles it by reference: that imports beamloco.rl,
+    hence beamloco, whose import registers the ids (a closure would be pickled by value and find none)."""
+
+    env_id: str
+    action_mode: str
+    overrides: dict[str, Any]
+
+    def __call__(self) -> Any:
+        return gymnasium.make(self.env_id, action_mode=self.action_mode, **self.overrides)
+
+
 def make_env(mode: str, action_mode: str = "curvature", **overrides: Any) -> Callable[[], Any]:
-    """A picklable thunk that makes the registered ``beamloco/<mode>-v0`` (its time limit: the paper run's length)
-    with ``overrides``: the env factory of a vector env (Stable-Baselines3's ``SubprocVecEnv`` workers import
-    beamloco, which registers the ids)."""
-    env_id = MODES[mode].env_id
-
-    def thunk() -> Any:
-        # a fresh worker unpickles this from beamloco.rl, whose import runs beamloco's registration of the ids
-        return gymnasium.make(env_id, action_mode=action_mode, **overrides)
-
-    return thunk
+    """A picklable factory of the registered ``beamloco/<mode>-v0`` with ``overrides``: the env factory of a vector
+    env (Stable-Baselines3's ``SubprocVecEnv`` workers)."""
+    return EnvFactory(MODES[mode].env_id, action_mode, dict(overrides))
 
 
 def film(
