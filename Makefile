@@ -9,6 +9,8 @@
 #   make test-latest the suite on the newest releases (no lock), in .venv-latest: drift shows before the lock moves
 #   make versions    every mode's headline metrics under the lock and under the newest MuJoCo, side by side
 #                    (docs/mujoco-versions.md)
+#   make docs        the docs site (mkdocs.yml, docs/) built with --strict into site/ (.ci/run does this)
+#   make gallery     an animated preview of every mode's paper gait: docs/gallery/<Mode>.webp and docs/gallery.md
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
@@ -29,7 +31,7 @@ TORCH_FLAG   = $(shell $(PYTHON) -c "import sys, urllib.request as u; u.urlopen(
 COMPILE = $(LOCKER)/bin/pip-compile -q --allow-unsafe --strip-extras --no-emit-index-url --no-emit-find-links \
           --upgrade -c $(PINS)
 
-.PHONY: reproduce test readme rl lock test-latest latest-install versions clean
+.PHONY: reproduce test readme docs gallery rl lock test-latest latest-install versions clean
 
 reproduce: $(STAMP)
 	$(BIN)/beamloco reproduce
@@ -40,6 +42,16 @@ test: $(STAMP)
 # after `make reproduce`: rewrite the README's generated results table and frames (assets/frame_*.png)
 readme: $(STAMP)
 	$(BIN)/python scripts/make_readme_table.py
+
+# the docs site, strict: a broken link, a missing page or a docstring mkdocstrings cannot read fails the build.
+# `python -m mkdocs`, not .venv/bin/mkdocs: that script's folder holds the `beamloco` console script, which the API
+# reference's loader (griffe) would take for the package; NO_MKDOCS_2_WARNING silences Material's end-of-life banner.
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --site-dir site
+
+# every registered mode's paper gait as a small animated preview (docs/gallery/), and docs/gallery.md
+gallery: $(STAMP)
+	$(BIN)/python -m beamloco.gallery
 
 # (re)install when .venv is missing or the lock changed: exactly the lock's releases, then beamloco itself
 $(STAMP): pyproject.toml $(LOCK)
@@ -59,8 +71,8 @@ $(RL_STAMP): $(STAMP) $(LOCK_RL)
 
 lock: $(PINS) pyproject.toml
 	test -x $(LOCKER)/bin/pip-compile || { $(PYTHON) -m venv $(LOCKER) && $(LOCKER)/bin/pip install -q pip-tools==7.7.0; }
-	$(COMPILE) --extra test --extra plot --extra dm -o $(LOCK) pyproject.toml
-	$(COMPILE) $(TORCH_FLAG) -c $(LOCK) --extra test --extra plot --extra dm --extra rl -o $(LOCK_RL) \
+	$(COMPILE) --extra test --extra plot --extra dm --extra docs -o $(LOCK) pyproject.toml
+	$(COMPILE) $(TORCH_FLAG) -c $(LOCK) --extra test --extra plot --extra dm --extra docs --extra rl -o $(LOCK_RL) \
 	    pyproject.toml requirements/torch.in
 
 # the newest release of everything (PyTorch: the lock's CPU build), beside the lock's .venv
@@ -77,4 +89,4 @@ latest-install:
 	$(LATEST)/bin/python -m beamloco.versions
 
 clean:
-	rm -rf $(VENV) $(LATEST) $(LOCKER) results
+	rm -rf $(VENV) $(LATEST) $(LOCKER) results site

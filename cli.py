@@ -704,12 +704,14 @@ def measured_cell(entry: dict[str, Any]) -> str:
 
 
 def _evidence_link(evidence: str, readme: str) -> str:
-    """``[measurement](<readme>#anchor); `command` `` from ``"README.md#anchor; command"``."""
+    """``[measurement](<link>); `command` `` from ``"docs/<page>.md#anchor; command"`` (``Check.evidence``: a path
+    from the repository root).  ``readme`` is the link to README.md from where the table is written, so the path is
+    put in README's folder as seen from there: ``../docs/...`` from ``results/REPORT.md``, ``docs/...`` in README."""
     where, _, command = (part.strip() for part in evidence.partition(";"))
     out = []
     if where:
-        target = readme + where[len("README.md"):] if where.startswith("README.md") else where
-        out.append(f"[measurement]({target})")
+        root = readme.rpartition("/")[0]  # README's folder from the table: "" (beside it), "..", a file:// URI
+        out.append(f"[measurement]({root}/{where})" if root else f"[measurement]({where})")
     if command:
         out.append(f"`{_md(command)}`")
     return "; ".join(out)
@@ -717,7 +719,8 @@ def _evidence_link(evidence: str, readme: str) -> str:
 
 def figures_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
     """Each paper figure as ``metric = measured, paper value (ratio): confirmed`` or ``**not confirmed**: reason
-    (link)``, separated by ``<br>``; ``-`` where the paper gives no figure.  ``readme`` is the link to README.md."""
+    (link)``, separated by ``<br>``; ``-`` where the paper gives no figure.  ``readme`` is the link to README.md
+    (the evidence links are made relative to its folder)."""
     parts = []
     for c in entry["checks"]:
         if not c.get("figure"):

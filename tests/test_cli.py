@@ -192,7 +192,8 @@ def _fake_runner(failing: str):
 
 def test_a_paper_figure_not_confirmed_is_shown_with_its_reason_and_never_fails_the_mode(tmp_path, monkeypatch):
     """JumpForward's eta ~ 2 missed, its qualitative outcome met: the mode passes, exit 0, the table shows the
-    figure as not confirmed, with the ratio, the reason and a link that resolves to a README section."""
+    figure as not confirmed, with the ratio, the reason and a link that resolves, from the report's folder, to the
+    docs section of its evidence (tests/test_docs.py checks that the section exists)."""
     spec = MODES["JumpForward"]
     figure = next(c for c in spec.checks if c.figure)
 
@@ -213,25 +214,19 @@ def test_a_paper_figure_not_confirmed_is_shown_with_its_reason_and_never_fails_t
     assert "**not confirmed**" in row and figure.reason in row and "0.20x" in row and "| pass |" in row
     link = re.search(r"\[measurement\]\(([^)]*)\)", row).group(1)
     path, _, anchor = link.partition("#")
-    assert (out / path).resolve() == (ROOT / "README.md").resolve() and anchor in readme_anchors()
-
-
-def readme_anchors() -> set[str]:
-    """GitHub's anchors of README.md's headings: lower case, punctuation but '-' and '_' dropped, spaces -> '-'."""
-    heads = [line.lstrip("#").strip() for line in (ROOT / "README.md").read_text().splitlines() if line.startswith("#")]
-    return {re.sub(r"[^\w\- ]", "", h.lower()).replace(" ", "-") for h in heads}
+    page, _, section = figure.evidence.partition(";")[0].strip().partition("#")
+    assert (out / path).resolve() == (ROOT / page).resolve() and anchor == section
 
 
 def test_every_paper_figure_says_why_where_it_may_not_be_confirmed():
-    """A figure check carries the paper's words, a one-line reason and evidence whose README anchor exists; a
-    qualitative check carries none (the kinds are not mixed)."""
-    anchors = readme_anchors()
+    """A figure check carries the paper's words, a one-line reason and evidence that names a docs section (whose
+    page and heading tests/test_docs.py checks); a qualitative check carries none (the kinds are not mixed)."""
     figures = [(spec.name, c) for spec in MODES.values() for c in spec.checks if c.figure]
     assert {n for n, _ in figures} >= {"JumpForward", "Slither", "Crawl"}
     for name, c in figures:
         assert c.paper and c.reason and "\n" not in c.reason, name
         where = c.evidence.partition(";")[0].strip()
-        assert where.startswith("README.md#") and where.partition("#")[2] in anchors, (name, where)
+        assert where.startswith("docs/") and ".md#" in where, (name, where)
     with pytest.raises(ValueError, match="only for a paper figure"):
         Check("efficiency", ">", 0.0, reason="x")
     with pytest.raises(ValueError, match="unknown check operator"):

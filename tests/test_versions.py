@@ -25,7 +25,8 @@ def _pyproject_requirements(*extras: str) -> list[Requirement]:
     return [Requirement(r) for r in reqs]
 
 
-@pytest.mark.parametrize("lock, extras", [(LOCK, ("test", "plot", "dm")), (LOCK_RL, ("test", "plot", "dm", "rl"))])
+@pytest.mark.parametrize("lock, extras", [(LOCK, ("test", "plot", "dm", "docs")),
+                                          (LOCK_RL, ("test", "plot", "dm", "docs", "rl"))])
 def test_the_lock_pins_every_requirement_within_pyprojects_ranges(lock, extras) -> None:
     """pyproject.toml keeps compatible ranges; the lock pins one release of each, inside them."""
     pins = versions.lock_pins(lock)

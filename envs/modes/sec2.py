@@ -21,7 +21,7 @@ def slither_checks() -> tuple[Check, ...]:
         Check("efficiency", "~", 0.3, tol=0.1, figure=True, paper="movement efficiency ~ 0.3 (Sec 3.2.1)",
               reason="the independent quasi-static Coulomb reference moves about as fast as MuJoCo, a third of the "
               "paper's figure; Eq 1, which assumes anchored crests, overshoots both",
-              evidence="README.md#slithering-mujoco-against-the-independent-reference-python-scriptsslither_validatepy"
+              evidence="docs/modes/slithering.md#mujoco-against-the-independent-reference"
               "; python scripts/slither_validate.py"),
     )
 
@@ -69,8 +69,8 @@ add(
             Check("efficiency", "~", 0.2, tol=0.1, figure=True, paper="eta ~ 0.2 (Sec 3.1.1)",
                   reason="a dynamic effect: quasi-statically the unbending undoes the bending, and eta depends on "
                   "the period the paper does not give",
-                  evidence="README.md#crawl-efficiency-against-the-period-python-scriptssweep_crawl_periodpy---cycles-5"
-                  "-resultscrawl_periodmd; python scripts/sweep_crawl_period.py --cycles 5"),
+                  evidence="docs/modes/crawling.md#efficiency-against-the-period"
+                  "; python scripts/sweep_crawl_period.py --cycles 5"),
         ),
         paper_result="crawls toward the high-friction end, eta ~ 0.2",
     )

@@ -83,7 +83,7 @@ add(
             Check("lateral_to_forward", ">", 1.0, figure=True, paper="the lateral motion faster than the forward one",
                   reason="the no-slip rolling helix (numpy reference) moves sideways at k / kappa = pi n h / (T L) = "
                   "0.79 of its forward speed; MuJoCo's ratio grows with N (0.78 / 0.80 / 1.01 at N = 20 / 40 / 80)",
-                  evidence="README.md#helix-rolling-fig-8-python-scriptsmodes323_helixpy; "
+                  evidence="docs/modes/helix.md#helixroll; "
                   "python scripts/modes323_helix.py --part roll"),
         ),
         paper_result="rolls, moving laterally and forward, the lateral motion faster",

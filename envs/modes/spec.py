@@ -48,8 +48,9 @@ class Check:
     reason: str = ""
     """For a figure the model does not confirm: why, in one line (shown only when it is not confirmed)."""
     evidence: str = ""
-    """Where the measurement behind ``reason`` is: a README section as ``README.md#anchor``, then optionally
-    ``; <command that measures it>``."""
+    """Where the measurement behind ``reason`` is: a docs page and section as ``docs/<page>.md#anchor`` (the path
+    from the repository root, the anchor MkDocs' slug of the heading; ``tests/test_docs.py`` checks both), then
+    optionally ``; <command that measures it>``."""
 
     def __post_init__(self) -> None:
         if self.op not in (">", "<", "~"):
