@@ -121,8 +121,8 @@ def page(folder: pathlib.Path, command: str) -> str:
                  f"{cycles * spec.period / SECONDS:.2g}x real time")
         if over:
             shown += "; " + ", ".join(f"`{k}={_fmt(v)}`" for k, v in over.items())
-        rows.append(f"| {spec.name} | {_md(spec.figure)} | {_md(spec.paper_result or spec.description)} | {shown} | "
-                    f"![{spec.name}]({folder.name}/{preview.name}) |")
+        rows.append(f"| **{spec.name}** ({_md(spec.figure)})<br>{_md(spec.paper_result or spec.description)}<br>"
+                    f"_shown: {shown}_ | ![{spec.name}]({folder.name}/{preview.name}) |")
     total = sum((folder / f"{n}.webp").stat().st_size for n in MODES if (folder / f"{n}.webp").exists())
     return "\n".join([
         "# Gallery",
@@ -142,8 +142,8 @@ def page(folder: pathlib.Path, command: str) -> str:
         "bed the test suite uses), not the default bed of 8650 grains of 2 cm, which simulates at ~0.03x real time "
         "and draws its grains slowly; [Swimming](modes/swimming.md) has the default bed's figures.",
         "",
-        "| Mode | Figure | Paper's result | Shown: cycles of the paper run, speed | Preview |",
-        "|---|---|---|---|---|",
+        "| Mode (figure), paper's result, what the preview shows | Preview |",
+        "|---|---|",
         *rows,
         "",
     ])
