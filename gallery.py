@@ -32,7 +32,7 @@ import numpy as np
 from PIL import Image
 
 import beamloco  # noqa: F401  (picks the off-screen GL backend before mujoco is imported)
-from beamloco.envs import render
+from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.runner import run_paper_gait
 from beamloco.versions import versions_line, versions_record
@@ -167,7 +167,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         t0 = time.perf_counter()
         try:
             frames, result = preview_frames(spec, OVERRIDES.get(name, {}), seed=args.seed)
-        except render.RenderBackendError:
+        except view.RenderBackendError:
             raise
         except Exception as err:  # noqa: BLE001 - the other modes go on; the exit status says it
             print(f"{name:16s} failed: {type(err).__name__}: {err}", file=sys.stderr, flush=True)

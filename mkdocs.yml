@@ -25,6 +25,7 @@ nav:
   - Install: install.md
   - Command line: cli.md
   - The model: model.md
+  - The code's layout: layout.md
   - Modes:
       - Crawling, rising, jumping, turning over: modes/crawling.md
       - Slithering, turning, spinning, damaged: modes/slithering.md
