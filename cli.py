@@ -5,6 +5,7 @@
     beamloco list [-v]
     beamloco run MODE [--cycles C | --seconds S] [--video out.mp4] [--set key=value ...]
     beamloco reproduce [--out DIR] [--modes M ...] [--no-video] [--set key=value ...]
+    beamloco study [--list | NAME [--help | options]]      (beamloco.studies; "beamloco bench" = its speed-error)
 
 Everything iterates over :data:`beamloco.envs.modes.MODES`: a mode added to the registry is listed, run, checked
 against its spec's expectation, filmed and tabulated with no code here.
@@ -840,9 +841,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="video speed relative to real time (1)")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    # listed for --help only: main() hands "bench ..." to beamloco.bench.main before this parser runs
-    sub.add_parser("bench", help="benchmarks: 'bench speed-error' (N x dt ladder) and 'bench overhead' (env vs raw "
-                   "MuJoCo, batched stepping); 'beamloco bench -h' for options", add_help=False)
+    # listed for --help only: main() hands "study ..." (and its old name "bench ...") to beamloco.studies.main
+    sub.add_parser("study", help="run a study: 'beamloco study --list' names them, 'beamloco study NAME -h' says what "
+                   "one measures and writes ('beamloco bench [speed-error|overhead]' is 'beamloco study ...')",
+                   add_help=False)
 
     p_run = sub.add_parser("run", help="run one mode's paper gait and print its measurements")
     p_run.add_argument("mode", metavar="MODE", help=f"one of: {', '.join(MODES)}")
@@ -862,10 +864,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``beamloco`` console script and ``python -m beamloco``; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["bench"]:
-        from beamloco.bench import main as bench_main
+    if argv[:1] == ["bench"]:  # the old name of two studies: bench [speed-error (default) | overhead] ...
+        argv = ["study", *([] if argv[1:2] in (["speed-error"], ["overhead"]) else ["speed-error"]), *argv[1:]]
+    if argv[:1] == ["study"]:
+        from beamloco.studies import main as study_main
 
-        return bench_main(argv[1:])
+        return study_main(argv[1:])
     try:
         args = build_parser().parse_args(argv)
         if args.command == "list":

@@ -1,35 +1,17 @@
-"""Shared pytest configuration: ``--long`` runs the heavy stability cases marked ``@pytest.mark.long``; the
-``script`` fixture loads a benchmark script of ``scripts/`` as a module (to run it on a tiny setting)."""
+"""Shared pytest configuration: ``--long`` runs the heavy stability cases marked ``@pytest.mark.long``."""
 
-import importlib.util
 import os
-import pathlib
-import sys
 
 import beamloco  # noqa: F401  first: picks the off-screen GL backend before anything imports mujoco
 import pytest
 
-SCRIPTS = pathlib.Path(__file__).resolve().parents[1] / "scripts"
-
-
-@pytest.fixture
-def script():
-    """``script(name)``: ``scripts/<name>.py`` imported as a module."""
-
-    def load(name: str):
-        spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module  # worker processes unpickle the script's functions by this name
-        spec.loader.exec_module(module)
-        return module
-
-    return load
+from beamloco.studies.sand_bed import TEST_BED
 
 
 @pytest.fixture(autouse=True, scope="session")
 def _working_directory_outside_the_repository(tmp_path_factory):
     """Run every test in a temporary folder: what lands in the working directory (MuJoCo's MUJOCO_LOG.TXT from
-    the injected-divergence tests, files a script writes by a relative path) never lands in the repository."""
+    the injected-divergence tests, files a study writes by a relative path) never lands in the repository."""
     before = os.getcwd()
     os.chdir(tmp_path_factory.mktemp("cwd"))
     yield
@@ -51,8 +33,8 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 # The registry-wide tests (check_env, seeding, stability, ...) run every mode at its registered defaults, except
 # SandSwim's DEM bed: its default (2 cm grains, ~0.1x real time) would take minutes per case, so those tests run it on
-# the shipped 3 cm test bed (scripts/sand_bed.py TEST_BED, ~0.25x real time).  tests/test_sand.py runs the default.
-REGISTRY_TEST_OVERRIDES = {"SandSwim": {"grain_radius": 0.03, "bed_below": 0.07, "bed_width": 0.7}}
+# the shipped 3 cm test bed (beamloco.studies.sand_bed.TEST_BED, ~0.25x real time).  tests/test_sand.py runs the default.
+REGISTRY_TEST_OVERRIDES = {"SandSwim": dict(TEST_BED)}
 REGISTERED: dict = {}
 """The registered specs that REGISTRY_TEST_OVERRIDES replaced (fixture ``registered``)."""
 

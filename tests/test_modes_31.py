@@ -306,12 +306,13 @@ def test_sled_roll_over() -> None:
     assert 0.5 < m["max_roll"] < 1.2 and abs(m["roll"]) < 0.2
 
 
-def test_section_31_material_forms_the_commanded_arcs(script) -> None:
-    """The rule that sets the Sec 3.1 material (envs/modes/sec31.py; scripts/arch_fidelity.py): the paper takes each bend
+def test_section_31_material_forms_the_commanded_arcs() -> None:
+    """The rule that sets the Sec 3.1 material (envs/modes/sec31.py; beamloco study arch-fidelity): the paper takes each bend
     as the commanded arc, and at E = 5e7 Pa even Hop's shallow arch (pi/6 per half), bent quasi-statically, rises to
     >= 90 % of its weightless (1e9 Pa) rise; at Crawl's 1e7 Pa only about half-way, while Crawl's deep bend forms
     to > 95 % there (so Crawl keeps 1e7 Pa)."""
-    arch = script("arch_fidelity")
+    from beamloco.studies import arch_fidelity as arch
+
     sec31, crawl_e = MODES["Hop"].young, MODES["Crawl"].young
     assert all(MODES[name].young == sec31 for name in SEC31) and (sec31, crawl_e) == (5e7, 1e7)
     weightless = arch.com_rise(math.pi / 6, math.pi / 6, 1e9)

@@ -1,5 +1,6 @@
-"""Learning on beamloco: training settings, the shared measurement of every gait, and the learning scripts on a tiny
-setting (scripts/train.py with PPO and SAC, scripts/optimize_gait.py with CMA-ES) so that they cannot rot."""
+"""Learning on beamloco: training settings, the shared measurement of every gait, and the learning code on a tiny
+setting (:mod:`beamloco.studies.learning` behind scripts/train.py with PPO and SAC and scripts/optimize_gait.py with
+CMA-ES; the studies that read their records) so that they cannot rot."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import pytest
 from beamloco import rl
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import run_paper_gait
+from beamloco.studies import evaluate_policy, gait_resolution, learning, rl_table
 
 
 # ------------------------------------------------------------------------------------------------ settings
@@ -77,13 +79,12 @@ def test_gait_peak_strain_and_description() -> None:
     assert d == {"amplitude_scale": 1.5, "gait_period": 1.0, "bias": -0.2}
 
 
-# --------------------------------------------------------------------------------------- scripts, tiny runs
-def test_train_ppo_tiny(tmp_path: pathlib.Path, script) -> None:
+# ------------------------------------------------------------------------------------ learning, tiny runs
+def test_train_ppo_tiny(tmp_path: pathlib.Path) -> None:
     pytest.importorskip("stable_baselines3")
-    train = script("train")
     out = tmp_path / "ppo"
-    assert train.main(["Crawl", "--steps", "256", "--envs", "2", "--eval-every", "128", "--eval-cycles", "2",
-                       "--video-cycles", "0.25", "--final-seeds", "1", "--out", str(out)]) == 0
+    learning.train(learning.TrainConfig("Crawl", steps=256, envs=2, eval_every=128, eval_cycles=2, video_cycles=0.25,
+                                        final_seeds=1, out=out))
     rec = json.loads((out / "record.json").read_text())
     assert rec["env_steps"] >= 256 and rec["settings"] == rl.training_settings("Crawl")
     assert [r["env_steps"] for r in rec["history"]] == [128, 256]
@@ -98,36 +99,34 @@ def test_train_ppo_tiny(tmp_path: pathlib.Path, script) -> None:
     model = PPO.load(out / "policy.zip", device="cpu")
     assert model.predict(np.zeros(model.observation_space.shape), deterministic=True)[0].shape == (19,)
     # measured again from the saved policy and its observation statistics: the record's own numbers
-    assert script("evaluate_policy").main([str(out), "--seeds", "0", "1", "--update"]) == 0
+    text = evaluate_policy.STUDY.run([str(out), "--seeds", "0", "1", "--update"])
     again = json.loads((out / "record.json").read_text())
     assert again["final"]["eta_forward"] == rec["final"]["eta_forward"]
     assert again["final_other_seeds"][0]["eta_forward"] == rec["final_other_seeds"][0]["eta_forward"]
+    assert f"| 0 | {rec['final']['eta_forward']:+.4f} |" in text
 
 
-def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path, script) -> None:
+def test_train_sac_tiny_in_gait_mode(tmp_path: pathlib.Path) -> None:
     pytest.importorskip("stable_baselines3")
-    train = script("train")
     out = tmp_path / "sac"
-    assert train.main(["Slither", "--algo", "sac", "--action-mode", "gait", "--steps", "120", "--envs", "1",
-                       "--eval-every", "120", "--eval-cycles", "1", "--final-seeds", "0", "--no-video",
-                       "--out", str(out)]) == 0
+    learning.train(learning.TrainConfig("Slither", algo="sac", action_mode="gait", steps=120, envs=1, eval_every=120,
+                                        eval_cycles=1, final_seeds=0, video=False, out=out))
     rec = json.loads((out / "record.json").read_text())
     assert rec["algo"] == "sac" and rec["action_mode"] == "gait" and rec["env_steps"] >= 120
 
 
-def test_train_refuses_a_mode_without_clean_settings(script) -> None:
-    pytest.importorskip("stable_baselines3")
-    train = script("train")
-    with pytest.raises(SystemExit, match="'SandSwim': no settings known"):
-        train.main(["SandSwim", "--steps", "10"])
+def test_train_refuses_a_mode_without_clean_settings() -> None:
+    with pytest.raises(ValueError, match="'SandSwim': no settings known"):
+        learning.train_settings(learning.TrainConfig("SandSwim", steps=10))
+    assert learning.train_settings(learning.TrainConfig("SandSwim", allow_unclean=True, overrides={"period": 4.0})) \
+        == {"period": 4.0}  # on the defaults, with the overrides
 
 
-def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
+def test_optimize_gait_tiny(tmp_path: pathlib.Path) -> None:
     pytest.importorskip("cma")
-    opt = script("optimize_gait")
     out = tmp_path / "cma"
-    assert opt.main(["Crawl", "--generations", "2", "--popsize", "4", "--cycles", "2", "--workers", "2",
-                     "--objective", "eta_forward", "--no-video", "--out", str(out)]) == 0
+    learning.optimize_gait(learning.OptimizeConfig("Crawl", generations=2, popsize=4, cycles=2, workers=2,
+                                                   objective="eta_forward", video=False, out=out))
     rec = json.loads((out / "record.json").read_text())
     assert rec["evaluations"] == 8 and len(rec["history"]) == 2
     best = rec["best"]
@@ -137,14 +136,13 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
                         **rl.training_settings("Crawl"))
     assert again["eta_forward"] == best["eta_forward"] == best["objective"]
     # the comparison table: the paper gait's row and the CMA-ES gait's, from the record
-    assert script("rl_table").main(["--dir", str(tmp_path)]) == 0
+    rl_table.STUDY.run(["--dir", str(tmp_path)])
     rows = (tmp_path / "REPORT.md").read_text().splitlines()
     paper_row = next(r for r in rows if "| paper gait" in r)
     cma_row = next(r for r in rows if "| CMA-ES (eta_forward)" in r)
     assert f"{rec['paper_gait']['eta_forward']:+.3f}" in paper_row and f"{best['eta_forward']:+.3f}" in cma_row
     # the same gait at other resolutions: its first rung is the record's own setting, measured again
-    res = script("gait_resolution")
-    assert res.main([str(out), "--cycles", "2"]) == 0
+    gait_resolution.STUDY.run([str(out), "--cycles", "2"])
     resolution = json.loads((out / "resolution.json").read_text())
     assert resolution["versions"]["stable-baselines3"] == rec["versions"]["stable-baselines3"] != "not installed"
     measured = resolution["rungs"]
@@ -153,22 +151,24 @@ def test_optimize_gait_tiny(tmp_path: pathlib.Path, script) -> None:
     assert len(measured) == 5 and (out / "resolution.md").read_text().count("\n| ") == 6  # header + 5 rungs
 
 
-def test_resolution_ladder_keeps_the_control_period(script) -> None:
-    res = script("gait_resolution")
+def test_resolution_ladder_keeps_the_control_period() -> None:
     settings = rl.training_settings("Crawl")
-    rungs = res.ladder(settings, "Crawl", segments=True)
+    rungs = gait_resolution.ladder(settings, "Crawl", segments=True)
     assert [label for label, _ in rungs] == ["as found (N 20, dt 1 ms, contact 2 ms)", "dt 0.5 ms",
                                              "dt 0.5 ms, contact 1 ms", "N 10", "N 40, dt 0.5 ms"]
     for _, overrides in rungs:
         s = make_spec("Crawl", **overrides)  # (valid: the spec refuses a timestep over contact_timeconst / 2)
         assert s.timestep * s.frame_skip == pytest.approx(MODES["Crawl"].control_dt)
-    assert len(res.ladder(settings, "Crawl", segments=False)) == 3  # a trained policy: timestep rungs only
+    assert len(gait_resolution.ladder(settings, "Crawl", segments=False)) == 3  # a trained policy: timestep rungs only
 
 
-def test_optimize_gait_fix_is_validated(script) -> None:
-    pytest.importorskip("cma")
-    opt = script("optimize_gait")
-    with pytest.raises(SystemExit, match="'speed' is not one of amplitude, rate, bias"):
-        opt.main(["Crawl", "--fix", "speed=0"])
-    with pytest.raises(SystemExit, match="outside"):
-        opt.main(["Crawl", "--fix", "amplitude=2"])
+def test_optimize_gait_fix_is_validated() -> None:
+    with pytest.raises(ValueError, match="'speed' is not one of amplitude, rate, bias"):
+        learning.parse_fixed(["speed=0"])
+    with pytest.raises(ValueError, match="outside"):
+        learning.parse_fixed(["amplitude=2"])
+    assert learning.parse_fixed(["rate=0", "bias=-0.5"]) == {1: 0.0, 2: -0.5}
+    fixed = learning.OptimizeConfig("Crawl", fixed={0: 0.25, 1: 0.0, 2: 0.5})
+    with pytest.raises(ValueError, match="nothing to optimise"):
+        learning.check_optimize(fixed)
+    assert learning.OptimizeConfig("Crawl", fixed={1: 0.5}).full([0.1, -0.2]) == [0.1, 0.5, -0.2]

@@ -121,8 +121,10 @@ def test_creep_creeps_forward():
     assert r.metrics["max_height"] < 0.1  # a low bump, not a turnover
 
 
-def test_square_script_on_a_tiny_setting(tmp_path, script):
-    """scripts/modes32_square.py (README "Square waves") runs one part on a short setting and writes its table."""
+def test_square_waves_study_on_a_tiny_setting(tmp_path):
+    """beamloco study square-waves (README "Square waves") runs one part on a short setting and writes its table."""
+    from beamloco.studies import square_waves
+
     out = tmp_path / "square.md"
-    text = script("modes32_square").main(["--part", "turnover", "--cycles", "1.2", "--out", str(out)])
+    text = square_waves.STUDY.run(["--part", "turnover", "--cycles", "1.2", "--out", str(out)])
     assert "## SquareTurnOver" in text and "| default" in text and out.exists()

@@ -4,18 +4,18 @@ Each case asserts a finite state, no MuJoCo warning (``data.warning`` counters, 
 ``info["physics_warning"]`` with ``truncated=True``), kinetic energy below a physical bound and bounded ground
 penetration.  The energy bound is the elastic energy every actuated joint can be given by one full reversal of its
 target, ``sum 2 k a^2`` (a = the joint's target limit), plus the potential energy of lifting the whole beam by its
-drop height and its own length: a blow-up exceeds it by orders of magnitude (10^4-10^13 J against ~10^3 J).
+drop height and its own length: a blow-up exceeds it by orders of magnitude (10^4-10^13 J against ~10^3 J).  The
+stepping loop, the bound and the penetration limit are :mod:`beamloco.studies.random_actions`'s, whose study
+tabulates the 30 s random-action cases.
 
 Fast cases run in the normal ``pytest``; the heavy ones are marked ``long`` (``pytest --long``).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import gymnasium
-import mujoco
 import numpy as np
 import pytest
 
@@ -25,92 +25,10 @@ from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.rl import BANG_BANG_TRUNCATES, NO_CLEAN_SETTINGS, training_settings
+from beamloco.studies import random_actions
+from beamloco.studies.random_actions import play  # the suite's stepping loop, energy bound and penetration limit
 
 MODE_NAMES = list(MODES)
-PENETRATION_LIMIT = 0.010
-"""Deepest ground penetration (m) accepted on any case (the beam is 50 mm thick)."""
-
-
-@dataclasses.dataclass
-class Outcome:
-    truncated: bool
-    warnings: list[str]
-    finite: bool
-    seconds: float
-    ke_max: float
-    ke_final: float
-    penetration_max: float
-    clearance_max: float
-    energy_bound: float
-    com_final: np.ndarray
-    penetration_bound: float = PENETRATION_LIMIT
-    """The default penetration limit of the mode (:func:`penetration_bound`)."""
-
-    def assert_clean(self, penetration_limit: float | None = None) -> None:
-        penetration_limit = self.penetration_bound if penetration_limit is None else penetration_limit
-        assert not self.truncated and not self.warnings, f"physics warning after {self.seconds:.3f} s: {self.warnings}"
-        assert self.finite, "non-finite observation"
-        assert self.ke_max <= self.energy_bound, f"kinetic energy {self.ke_max:.4g} J > bound {self.energy_bound:.4g} J"
-        assert self.penetration_max <= penetration_limit, f"penetration {1e3 * self.penetration_max:.1f} mm"
-
-
-def penetration_bound(spec) -> float:
-    """Deepest penetration (m) accepted by default: PENETRATION_LIMIT, but one grain radius in a DEM sand bed, whose
-    grains are soft MuJoCo contacts pressed into each other (a grain never passes another's centre)."""
-    return spec.grain_radius if spec.medium == "sand" else PENETRATION_LIMIT
-
-
-def energy_bound(env: BeamEnv) -> float:
-    """sum over actuated joints of 2 k a^2, plus m g (init_height + L) (J)."""
-    m, spec = env.model, env.mode
-    # each actuator has gain kp on its length (the joint's curvature q/ds) and target limit a: a target reversal
-    # stores at most 0.5 kp (2a)^2
-    kp, a = m.actuator_gainprm[:, 0], m.actuator_ctrlrange[:, 1]
-    elastic = float(np.sum(2.0 * kp * a**2))
-    mass = float(np.sum(m.body_mass))
-    return elastic + mass * GRAVITY * (spec.init_height + spec.length)
-
-
-def play(env: BeamEnv, seconds: float, policy: str = "gait", seed: int = 0) -> Outcome:
-    """Step ``env`` for ``seconds`` under the paper gait, zero action (``"zero"``) or max-amplitude random actions
-    (``"random"``: every target +-1 at random, new each control step)."""
-    env.model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
-    obs, _ = env.reset(seed=seed)
-    gait = paper_gait(env)
-    rng = np.random.default_rng(seed)
-    n = int(round(seconds / env.mode.control_dt))
-    ke_max, pen, clear = 0.0, 0.0, -math.inf
-    truncated, warnings, finite = False, [], True
-    for _ in range(n):
-        if policy == "gait":
-            action = gait(obs)
-        elif policy == "zero":
-            action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
-        else:
-            action = rng.choice([-1.0, 1.0], env.action_space.shape).astype(env.action_space.dtype)
-        obs, reward, terminated, truncated, info = env.step(action)
-        finite = finite and bool(np.all(np.isfinite(obs)) and math.isfinite(reward))
-        if truncated:
-            warnings = list(info.get("physics_warning", ["truncated without a named warning"]))
-            break
-        d = env.data
-        ke_max = max(ke_max, float(d.energy[1]))
-        if d.ncon:
-            pen = max(pen, -float(np.min(d.contact.dist[: d.ncon])))
-        clear = max(clear, env.lowest_point())
-    return Outcome(
-        truncated=truncated,
-        warnings=warnings,
-        finite=finite,
-        seconds=float(env.data.time),
-        ke_max=ke_max,
-        ke_final=float(env.data.energy[1]),
-        penetration_max=pen,
-        clearance_max=clear,
-        energy_bound=energy_bound(env),
-        com_final=env.com().copy(),
-        penetration_bound=penetration_bound(env.mode),
-    )
 
 
 def _frame_skip(name: str, timestep: float) -> int:
@@ -253,7 +171,7 @@ test XPASS and fail)."""
 RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3), ("Hop", 0), ("TurnOverLeft", 0), ("TurnOverRight", 0),
                         ("SandSwim", 0), ("SandSwim", 3)}
 """Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS: the env ends the episode with the named
-"motion too fast" warning, its energy within the bound (python scripts/stress_random.py prints every case).  Crawl
+"motion too fast" warning, its energy within the bound (beamloco study random-actions tabulates every case).  Crawl
 (2 ms / 16 = 0.125 ms): |qvel| ~ 215 rad/s after 5-22 s.  Hop and the turn-overs (N = 20, 1 ms, E = 5e7 Pa; the
 same random actions drive both turn-overs): |qvel| > 400 rad/s after 24 / 11 s.  Allowed to go on at / 32, the
 turn-overs' beam, airborne 98 % of the time, then spins up about the vertical to ~200 rad/s and 4.8 kJ by 28 s.
@@ -411,10 +329,9 @@ def test_largest_timestep_full_episode(name: str) -> None:
     play(env, spec.episode_seconds).assert_clean()
 
 
-def test_stress_script_on_a_tiny_setting(tmp_path, script) -> None:
-    """scripts/stress_random.py (the 30 s table of results/random_actions.md) runs and reports a short case."""
-    mod = script("stress_random")
+def test_random_actions_study_on_a_tiny_setting(tmp_path) -> None:
+    """beamloco study random-actions (the 30 s table of results/random_actions.md) runs and reports a short case."""
     out = tmp_path / "random.md"
-    assert mod.main(["--seconds", "0.2", "--modes", "Hop", "--seeds", "0", "--out", str(out)]) == 0
+    random_actions.STUDY.run(["--seconds", "0.2", "--modes", "Hop", "--seeds", "0", "--out", str(out)])
     text = out.read_text()
     assert "| Hop | 0 | 0.2 |" in text and "| clean |" in text

@@ -89,10 +89,10 @@ def test_check_exits_one_naming_what_is_off_the_lock(tmp_path, capsys) -> None:
 
 
 def test_reports_name_their_versions(tmp_path) -> None:
-    """A study report (bench.write_report) ends with its versions; its JSON carries them."""
+    """A study report (studies.harness.write_report) ends with its versions; its JSON carries them."""
     import mujoco
 
-    from beamloco.bench import write_report
+    from beamloco.studies.harness import write_report
 
     path = write_report(tmp_path / "r.md", "# A study\n\n| a |\n|---|\n| 1 |", [{"a": 1}], echo=False)
     assert f"MuJoCo {mujoco.__version__}" in path.read_text().splitlines()[-1]

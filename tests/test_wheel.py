@@ -144,8 +144,10 @@ def test_upright_start_stands_on_its_tail_between_the_walls():
     assert abs(env.tail()[0]) < 1e-9
 
 
-def test_wheel_script_on_a_tiny_setting(tmp_path, script):
-    """scripts/modes32_wheel.py (README "Wheeling") runs one part on a short setting and writes its table."""
+def test_wheeling_study_on_a_tiny_setting(tmp_path):
+    """beamloco study wheeling (README "Wheeling") runs one part on a short setting and writes its table."""
+    from beamloco.studies import wheeling
+
     out = tmp_path / "wheel.md"
-    text = script("modes32_wheel").main(["--part", "walls", "--cycles", "1.2", "--out", str(out)])
+    text = wheeling.STUDY.run(["--part", "walls", "--cycles", "1.2", "--out", str(out)])
     assert "| 0.13 | 0.8 |" in text and out.with_suffix(".json").exists()

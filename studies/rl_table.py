@@ -1,8 +1,8 @@
-#!/usr/bin/env python
-"""The learned gaits against the paper's: one table from the records scripts/train.py and scripts/optimize_gait.py
-wrote (``results/rl/*/record.json``), every gait measured by the same loop on the same episode.
+"""The learned gaits against the paper's: one table from the records ``scripts/train.py`` and
+``scripts/optimize_gait.py`` wrote (``results/rl/*/record.json``), every gait measured by the same loop on the same
+episode (no simulation here: the records' own measurements).
 
-    python scripts/rl_table.py [--dir results/rl] [--out results/rl/REPORT.md]
+    beamloco study rl-table [--dir results/rl] [--out results/rl/REPORT.md]
 """
 
 from __future__ import annotations
@@ -14,9 +14,8 @@ import pathlib
 from typing import Any
 
 from beamloco.envs.modes import MODES
+from beamloco.studies.harness import Report, Study
 from beamloco.versions import versions_line
-
-ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def _row(mode: str, gait: str, rec: dict[str, Any], cost: str, own: float | None = None) -> str:
@@ -42,7 +41,7 @@ def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
         if (mode, settings) not in seen_paper:
             seen_paper.add((mode, settings))
             lines.append(_row(mode, f"paper gait (settings {rec['settings'] or 'defaults'})", rec["paper_gait"], "-"))
-        if "best_gait" in rec:  # optimize_gait.py
+        if "best_gait" in rec:  # scripts/optimize_gait.py
             g = rec["best_gait"]
             fixed = f", fixed {rec['fixed']}" if rec["fixed"] else ""
             own = rec["best"]["eta_forward"] * g["gait_period"] / rec.get("period", MODES[mode].period)
@@ -52,7 +51,7 @@ def table(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
             cost = (f"{rec['evaluations']} episodes, {rec['env_steps']} env steps, {rec['wall_s']:.0f} s on "
                     f"{rec['workers']} workers")
             lines.append(_row(mode, gait, rec["best"], cost, own))
-        else:  # train.py
+        else:  # scripts/train.py
             algo = f"{rec['algo'].upper()} ({rec['action_mode']} actions), final policy"
             others = [r["eta_forward"] for r in rec.get("final_other_seeds", [])]
             if others:
@@ -76,24 +75,28 @@ def versions_lines(records: list[tuple[str, dict[str, Any]]]) -> list[str]:
     return lines
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dir", default=str(ROOT / "results" / "rl"))
-    ap.add_argument("--out", default=None)
-    args = ap.parse_args(argv)
+def _measure(args: argparse.Namespace) -> Report:
     folder = pathlib.Path(args.dir)
     records = [(p.parent.name, json.loads(p.read_text())) for p in sorted(folder.glob("*/record.json"))]
     if not records:
-        raise SystemExit(f"rl_table.py: no record.json under {folder} (run scripts/train.py or optimize_gait.py)")
-    text = "\n".join(["# Learned gaits against the paper's", "",
-                      "Every gait measured by `beamloco.rl.evaluate` (the reproduce run's loop: first "
-                      "`settle_cycles` discarded, per cycle = per the mode's period) on the paper run's episode; "
-                      "`python scripts/rl_table.py`.", "", *table(records), "", *versions_lines(records)])
-    out = pathlib.Path(args.out or folder / "REPORT.md")
-    out.write_text(text + "\n")
-    print(text)
-    return 0
+        raise SystemExit(f"no record.json under {folder} (run scripts/train.py or scripts/optimize_gait.py)")
+    return Report(["# Learned gaits against the paper's", "",
+                   "Every gait measured by `beamloco.rl.evaluate` (the reproduce run's loop: first `settle_cycles` "
+                   "discarded, per cycle = per the mode's period) on the paper run's episode.", "", *table(records),
+                   "", *versions_lines(records)])
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
+def _arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--dir", default="results/rl", help="the runs' folders (default: %(default)s)")
+    ap.add_argument("--out", default=None, help="the report (default: DIR/REPORT.md)")
+
+
+STUDY = Study(
+    name="rl-table",
+    measures="The learned and optimised gaits against the paper gait, from the runs' records.",
+    writes="REPORT.md in --dir (or --out)",
+    arguments=_arguments,
+    measure=_measure,
+    report_path=lambda args: pathlib.Path(args.out or pathlib.Path(args.dir) / "REPORT.md"),
+    doc=__doc__,
+)

@@ -6,24 +6,20 @@ commanded bend, the more.  For every distinct bend of the section 3.1 modes (hal
 the beam is bent quasi-statically (P = 16 s, measured at the end of the bending half) and the rise of its centre of
 mass above its resting height is compared with the same bend at E = 1e9 Pa (where weight no longer matters).
 Crawl's beam and friction, N = 40, dt = 0.5 ms, contact time constant 2 ms.  The section 3.1 material is chosen by
-this measurement (envs/modes/sec31.py): the softest E on the ladder at which every bend but the turn-over curl (limited by
-self-contact) forms to >= 90 %; the reading says whether the registered E is that one.
-
-Writes ``results/arch_fidelity.md`` and prints it.  Usage: ``python scripts/arch_fidelity.py`` (~1 min).
+this measurement (envs/modes/sec31.py): the softest E on the ladder at which every bend but the turn-over curl (limited
+by self-contact) forms to >= 90 %; the reading says whether the registered E is that one (~1 min).
 """
 
 from __future__ import annotations
 
+import argparse
 import math
-import pathlib
-import time
 
-from beamloco.bench import write_report
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES
+from beamloco.studies.harness import Study, Table
 
-OUT = pathlib.Path(__file__).resolve().parents[1] / "results" / "arch_fidelity.md"
 PI = math.pi
 BENDS = {  # label: (theta_tail, theta_head), the half angles of the modes' paper gaits
     "Hop": (PI / 6, PI / 6),
@@ -80,29 +76,36 @@ def reading(frac: dict[str, list[float]]) -> str:
     )
 
 
-def main() -> str:
-    t0 = time.perf_counter()
+def row(label: str, rises: list[float]) -> str:
+    tt, th = BENDS[label]
+    cells = " | ".join(f"{1e3 * r:.1f} mm ({r / rises[-1]:.0%})" for r in rises)
+    return f"| {label} | {tt / PI:.3g} pi, {th / PI:.3g} pi | {cells} |"
+
+
+def bends(args: argparse.Namespace) -> Table:
     head = " | ".join(f"E = {e:.0e} Pa" for e in MODULI)
-    rows = [f"| bend (modes) | half angles | {head} |", "|---|---|" + "---:|" * len(MODULI)]
-    frac = {}
-    for label, (tt, th) in BENDS.items():
-        rises = [com_rise(tt, th, e) for e in MODULI]
-        frac[label] = [r / rises[-1] for r in rises]
-        cells = " | ".join(f"{1e3 * r:.1f} mm ({r / rises[-1]:.0%})" for r in rises)
-        rows.append(f"| {label} | {tt / PI:.3g} pi, {th / PI:.3g} pi | {cells} |")
-    text = "\n".join([
+    return Table(
+        head=[f"| bend (modes) | half angles | {head} |", "|---|---|" + "---:|" * len(MODULI)],
+        cases=list(BENDS),
+        run=lambda label: [com_rise(*BENDS[label], e) for e in MODULI],
+        row=row,
+        record=lambda label, rises: {"bend": label, "half_angles": BENDS[label], "young": MODULI, "rise": rises},
+        tail=lambda done: ["", reading({label: [r / rises[-1] for r in rises] for label, rises in done})],
+    )
+
+
+STUDY = Study(
+    name="arch-fidelity",
+    measures="How far each section 3.1 bend forms under the beam's weight, against E; the Sec 3.1 material rule.",
+    writes="results/arch_fidelity.md (+ .json)",
+    out="results/arch_fidelity.md",
+    title=lambda args: [
         "# Arch fidelity: does the commanded bend form under the beam's weight?",
         "",
-        f"`python scripts/arch_fidelity.py` ({time.perf_counter() - t0:.0f} s).  Centre-of-mass rise at the end of a "
-        "quasi-static bend (P = 16 s) and, in brackets, as a fraction of the same bend at E = 1e9 Pa.",
+        "Centre-of-mass rise at the end of a quasi-static bend (P = 16 s) and, in brackets, as a fraction of the same "
+        "bend at E = 1e9 Pa.",
         "",
-        *rows,
-        "",
-        reading(frac),
-    ])
-    write_report(OUT, text)
-    return text
-
-
-if __name__ == "__main__":
-    main()
+    ],
+    parts={"bends": bends},
+    doc=__doc__,
+)
