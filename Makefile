@@ -8,7 +8,7 @@
 #   make lock        re-resolve requirements/lock*.txt to the newest releases, keeping requirements/pins.txt
 #   make test-latest the suite on the newest releases (no lock), in .venv-latest: drift shows before the lock moves
 #   make versions    every mode's headline metrics under the lock and under the newest MuJoCo, side by side
-#                    (docs/mujoco-versions.md)
+#                    (beamloco study mujoco-versions: docs/mujoco-versions.md)
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
@@ -68,7 +68,7 @@ test-latest: latest-install
 	$(LATEST)/bin/python -m pytest -q -n auto
 
 versions: $(STAMP) latest-install
-	$(BIN)/python scripts/mujoco_versions.py --lock-python $(BIN)/python --latest-python $(LATEST)/bin/python
+	$(BIN)/beamloco study mujoco-versions --lock-python $(BIN)/python --latest-python $(LATEST)/bin/python
 
 latest-install:
 	test -x $(LATEST)/bin/python || $(PYTHON) -m venv $(LATEST)

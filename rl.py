@@ -1,13 +1,14 @@
 """Learning on beamloco: the settings training runs under, constant-gait policies, and one measurement for every gait.
 
-The learners themselves (Stable-Baselines3's PPO / SAC in ``scripts/train.py``, CMA-ES in ``scripts/optimize_gait.py``)
-are an optional extra (``pip install -e .[rl]``); this module needs neither (but :func:`trained_policy`, which loads
-a saved Stable-Baselines3 policy), so the settings and the measurement are tested with the core install.
+The learners themselves (Stable-Baselines3's PPO / SAC and CMA-ES in :mod:`beamloco.studies.learning`, behind
+``scripts/train.py`` and ``scripts/optimize_gait.py``) are an optional extra (``pip install -e .[rl]``); this module
+needs neither (but :func:`trained_policy`, which loads a saved Stable-Baselines3 policy), so the settings and the
+measurement are tested with the core install.
 
 **Training settings.**  Exploration starts near bang-bang (Stable-Baselines3's default Gaussian action noise has unit
 width, clipped to +-1; scripts/train.py starts at 0.37).  At
 the defaults, 30 s of them end some modes' episodes with the "motion too fast for the timestep" truncation
-(:data:`BANG_BANG_TRUNCATES`; ``python scripts/stress_random.py`` measures every mode, ``pytest --long -k
+(:data:`BANG_BANG_TRUNCATES`; ``beamloco study random-actions`` measures every mode, ``pytest --long -k
 random_max_actions_30s`` asserts it).  A learner fed those episodes learns from cut-off, zero-reward tails, so
 :func:`training_settings` gives, per mode, overrides under which 30 s of bang-bang run clean: half the mode's timestep
 (the same control period) and a contact time constant of at most 2 ms (``test_random_max_actions_30s_resolved``
@@ -210,8 +211,8 @@ def film(
 
 
 def trained_policy(folder: Any) -> tuple[Callable[[BeamEnv], Policy], dict[str, Any]]:
-    """The policy ``scripts/train.py`` saved in ``folder`` (``policy.zip``, ``vecnormalize.pkl`` if it normalised,
-    ``record.json``) as a factory for :func:`evaluate` / :func:`film`, deterministic, and its record (mode, action
+    """The policy ``scripts/train.py`` (:func:`beamloco.studies.learning.train`) saved in ``folder`` (``policy.zip``,
+    ``vecnormalize.pkl`` if it normalised, ``record.json``) as a factory for :func:`evaluate` / :func:`film`, deterministic, and its record (mode, action
     mode, settings).  Needs Stable-Baselines3 (extra ``rl``)."""
     import json
     import pathlib

@@ -114,10 +114,10 @@ def part_climb(args: argparse.Namespace) -> Table:
         cases=climb_cases("PillarClimb") + climb_cases("PipeClimb"),
         run=lambda case: climb(case, args.cycles),
         row=climb_row,
-        tail=["", "The no-slip climb is the centre of mass's per cycle for the helix of the actuated curvature coaxial "
-              "with the cylinder, touching it along its innermost (pillar) or outermost (pipe) line h/2 from the centre "
-              "line: it goes against the wave round a pillar and with it in a pipe, and is larger in the pipe because "
-              "its amplitude is (0.24 against 0.12)."],
+        tail=["", "The no-slip climb is the centre of mass's per cycle for the helix of the actuated curvature "
+              "coaxial with the cylinder, touching it along its innermost (pillar) or outermost (pipe) line h/2 from "
+              "the centre line: it goes against the wave round a pillar and with it in a pipe, and is larger in the "
+              "pipe because its amplitude is (0.24 against 0.12)."],
     )
 
 

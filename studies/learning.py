@@ -1,4 +1,4 @@
-"""Learning a gait: Stable-Baselines3 training (PPO / SAC) and CMA-ES over the gait action, measured like the paper gait.
+"""Learning a gait: Stable-Baselines3 training (PPO / SAC) and CMA-ES over the gait action, measured as the paper's.
 
 The logic behind the two scripts users call by path, ``scripts/train.py`` (:func:`train`) and
 ``scripts/optimize_gait.py`` (:func:`optimize_gait`), which only parse their command lines into a

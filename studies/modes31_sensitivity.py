@@ -84,6 +84,11 @@ def measure(name: str, **over) -> dict:
     )
 
 
+def metric_label(name: str) -> str:
+    """``efficiency (eta)``: the mode's headline metric and its unit."""
+    return f"{RUNS[name][2]} ({RUNS[name][3]})"
+
+
 def headline_cell(r: dict) -> str:
     unit = RUNS[r["mode"]][3]
     v = f"{r['value']:+.3f}" if unit != "deg/cycle" else f"{r['value']:+.2f}"
@@ -100,7 +105,7 @@ def part_material(args: argparse.Namespace) -> Table:
               "|---|---|" + "---|" * len(YOUNG)],
         cases=list(RUNS),
         run=lambda name: [measure(name, young=e) for e in YOUNG],
-        row=lambda name, rows: f"| {name} | {RUNS[name][2]} ({RUNS[name][3]}) | " + " | ".join(map(headline_cell, rows)) + " |",
+        row=lambda name, rows: f"| {name} | {metric_label(name)} | " + " | ".join(map(headline_cell, rows)) + " |",
         record=lambda name, rows: rows,
     )
 
@@ -114,7 +119,7 @@ def part_segments(args: argparse.Namespace) -> Table:
               "|---|---|" + "---|" * (len(SEGMENTS) + 1)],
         cases=list(RUNS),
         run=lambda name: [measure(name, n_segments=n) for n in SEGMENTS],
-        row=lambda name, rows: (f"| {name} | {RUNS[name][2]} ({RUNS[name][3]}) | " + " | ".join(map(headline_cell, rows))
+        row=lambda name, rows: (f"| {name} | {metric_label(name)} | " + " | ".join(map(headline_cell, rows))
                                 + " | " + " / ".join(f"{r['rtf']:.1f}" for r in rows) + " |"),
         record=lambda name, rows: rows,
     )

@@ -227,7 +227,8 @@ STUDY = Study(
     writes="results/sand_bed.md (+ .json); --part settle also assets/sandbed/*.npz",
     out="results/sand_bed.md",
     title=lambda args: ["# SandSwim: bed, cost, references", "",
-                        "Parts: " + ", ".join(chosen_parts(STUDY, args)) + ".  Signed: - = toward the tail, opposite to the wave.", ""],
+                        "Parts: " + ", ".join(chosen_parts(STUDY, args))
+                        + ".  Signed: - = toward the tail, opposite to the wave.", ""],
     parts=PARTS,
     default_parts=tuple(p for p in PARTS if p != "settle"),
     doc=__doc__,

@@ -259,7 +259,8 @@ ROLL_FEET = ({"foot_roll_damping": 1.0}, {"foot_roll_damping": 10.0}, {"foot_rol
 
 
 def roll_cases() -> list[Case]:
-    cases = [Case(f"{mode} | turn rate (rad/cycle)", {"mode": mode, "key": "turn_rate"}) for mode in ("Spin", "SlitherTurn")]
+    cases = [Case(f"{mode} | turn rate (rad/cycle)", {"mode": mode, "key": "turn_rate"})
+             for mode in ("Spin", "SlitherTurn")]
     cases += [Case(f"Slither | V/c at nu = {nu:+g}", {"mode": "Slither", "key": "V_over_c", "poisson": nu})
               for nu in (-0.3, 0.0, 0.3)]
     return cases

@@ -101,11 +101,12 @@ def reference(amp: float) -> dict[str, Any]:
                lateral_semi_axis=spec.fluid_slice * spec.segment_length / 2)
     r = swim(amplitude=amp)
     ref = swim_reference(amplitude=amp, body_density=spec.density, **geo)
-    terms = tuple(t for t in ("blunt", "slender", "kutta", "magnus", "viscous", "angular", "added_mass") if t != "kutta")
+    terms = ("blunt", "slender", "magnus", "viscous", "angular", "added_mass")  # all but the Kutta lift
     no_k = swim_reference(amplitude=amp, body_density=spec.density, terms=terms, **geo)
     lh = lighthill_speed(amplitude=amp, **geo)
-    return {"mujoco": r, "reference": ref["body_lengths_per_cycle"], "reference_no_kutta": no_k["body_lengths_per_cycle"],
-            "lighthill": lh["body_lengths_per_cycle"], "tail_amplitude_over_L": lh["tail_amplitude_over_L"]}
+    return {"mujoco": r, "reference": ref["body_lengths_per_cycle"],
+            "reference_no_kutta": no_k["body_lengths_per_cycle"], "lighthill": lh["body_lengths_per_cycle"],
+            "tail_amplitude_over_L": lh["tail_amplitude_over_L"]}
 
 
 def reference_row(amp: float, r: dict[str, Any]) -> str:
@@ -125,7 +126,8 @@ def part_reference(args: argparse.Namespace) -> Table:
         run=reference,
         row=reference_row,
         record=lambda amp, r: {"amplitude": amp, **r},
-        tail=["", "Real anguilliform swimmers: 0.26-0.5 body lengths per undulation cycle, eel tail amplitude ~0.08 L."],
+        tail=["", "Real anguilliform swimmers: 0.26-0.5 body lengths per undulation cycle, eel tail amplitude ~0.08 "
+              "L."],
     )
 
 

@@ -33,7 +33,8 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 # The registry-wide tests (check_env, seeding, stability, ...) run every mode at its registered defaults, except
 # SandSwim's DEM bed: its default (2 cm grains, ~0.1x real time) would take minutes per case, so those tests run it on
-# the shipped 3 cm test bed (beamloco.studies.sand_bed.TEST_BED, ~0.25x real time).  tests/test_sand.py runs the default.
+# the shipped 3 cm test bed (beamloco.studies.sand_bed.TEST_BED, ~0.25x real time).  tests/test_sand.py runs the
+# default.
 REGISTRY_TEST_OVERRIDES = {"SandSwim": dict(TEST_BED)}
 REGISTERED: dict = {}
 """The registered specs that REGISTRY_TEST_OVERRIDES replaced (fixture ``registered``)."""

@@ -307,10 +307,10 @@ def test_sled_roll_over() -> None:
 
 
 def test_section_31_material_forms_the_commanded_arcs() -> None:
-    """The rule that sets the Sec 3.1 material (envs/modes/sec31.py; beamloco study arch-fidelity): the paper takes each bend
-    as the commanded arc, and at E = 5e7 Pa even Hop's shallow arch (pi/6 per half), bent quasi-statically, rises to
-    >= 90 % of its weightless (1e9 Pa) rise; at Crawl's 1e7 Pa only about half-way, while Crawl's deep bend forms
-    to > 95 % there (so Crawl keeps 1e7 Pa)."""
+    """The rule that sets the Sec 3.1 material (envs/modes/sec31.py; beamloco study arch-fidelity): the paper takes
+    each bend as the commanded arc, and at E = 5e7 Pa even Hop's shallow arch (pi/6 per half), bent
+    quasi-statically, rises to >= 90 % of its weightless (1e9 Pa) rise; at Crawl's 1e7 Pa only about half-way, while
+    Crawl's deep bend forms to > 95 % there (so Crawl keeps 1e7 Pa)."""
     from beamloco.studies import arch_fidelity as arch
 
     sec31, crawl_e = MODES["Hop"].young, MODES["Crawl"].young

@@ -44,7 +44,7 @@ def test_rft_against_the_numpy_reference():
 
 def test_soft_beam_cannot_form_its_wave_in_sand():
     """Why SandSwim's E is 1e7 Pa, not Slither's 1e6: at 1e6 the granular resistance holds the wave to a fraction of
-    its commanded curvature and the beam hardly moves (scripts/sand_bed.py, part 'material')."""
+    its commanded curvature and the beam hardly moves (beamloco study sand-bed, part 'material')."""
     soft, _ = rft_per_cycle(young=1.0e6)
     stiff, _ = rft_per_cycle()
     assert abs(soft) < 0.2 * abs(stiff), (soft, stiff)

@@ -31,7 +31,7 @@ def test_negative_poisson_moves_with_the_wave_positive_against_it():
 # of every segment touch, each foot's roll hinge shares the load between them, so the matching reference is the one
 # with both edges equally loaded (flat_contact="edges"); the centre-line reference is printed beside it.  Before the
 # roll hinge (rigid foot) the split was left to the solver and nu = 0 at Tmax = 0.2 missed (0.123 c against 0.041 c):
-# scripts/slither_validate.py keeps that column.
+# beamloco study slither-validate keeps that column.
 # The paper gait's own case (Tmax = 0.2, nu = -0.3) is a known gap since the edge spheres lowered by the Poisson
 # offsets collide (envs/beam.py configure_options; before, a lowered sphere was not collided until its foot had sunk
 # by the offset): MuJoCo 0.203 c against 0.170 c, 19 %.  The feet carry each segment on a 3 mm spring under a beam

@@ -40,7 +40,7 @@ def test_converged_in_segments():
 
 
 def test_the_kutta_lift_makes_the_thrust():
-    """Without MuJoCo's Kutta lift term the beam hardly swims (scripts/swim_fluid.py, part 'terms')."""
+    """Without MuJoCo's Kutta lift term the beam hardly swims (beamloco study swim-fluid, part 'terms')."""
     coef = beamloco.MODES["Swim"].fluid_coef
     without = per_cycle(fluid_coef=(coef[0], coef[1], coef[2], 0.0, coef[4]))
     assert abs(without) < 0.3 * abs(per_cycle())
@@ -96,7 +96,7 @@ def test_reward_is_progress_toward_the_tail():
 def test_against_the_numpy_reference():
     """The independent resistive-force reference (same ellipsoid terms on the prescribed shape, with the body's
     inertia; envs/reference_swim.py) swims at the same speed: default Swim within 10 % at T_max = 0.2 (measured 3 %,
-    scripts/swim_fluid.py part 'reference'; the issue's bound is 25 %)."""
+    beamloco study swim-fluid part 'reference'; the issue's bound is 25 %)."""
     from beamloco.envs.reference_swim import swim_reference
 
     spec = beamloco.MODES["Swim"]

@@ -22,7 +22,7 @@ def slither_checks() -> tuple[Check, ...]:
               reason="the independent quasi-static Coulomb reference moves about as fast as MuJoCo, a third of the "
               "paper's figure; Eq 1, which assumes anchored crests, overshoots both",
               evidence="README.md#slithering-mujoco-against-the-independent-reference-python-scriptsslither_validatepy"
-              "; python scripts/slither_validate.py"),
+              "; beamloco study slither-validate"),
     )
 
 
@@ -70,7 +70,7 @@ add(
                   reason="a dynamic effect: quasi-statically the unbending undoes the bending, and eta depends on "
                   "the period the paper does not give",
                   evidence="README.md#crawl-efficiency-against-the-period-python-scriptssweep_crawl_periodpy---cycles-5"
-                  "-resultscrawl_periodmd; python scripts/sweep_crawl_period.py --cycles 5"),
+                  "-resultscrawl_periodmd; beamloco study crawl-period --cycles 5"),
         ),
         paper_result="crawls toward the high-friction end, eta ~ 0.2",
     )

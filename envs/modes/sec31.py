@@ -94,7 +94,7 @@ add(
             Check("max_head_height", ">", 1.5 * _H, paper="the head (right end) rises off the ground on unbending"),
             Check("efficiency", ">", 0.5, figure=True, paper="eta > 0.5: over half a body length per cycle (Sec 3.1.1)",
                   reason="eta depends on the material and the tail end the paper does not give",
-                  evidence="README.md#known-gaps-measured-not-tuned-away; python scripts/sweep_modes31.py"),
+                  evidence="README.md#known-gaps-measured-not-tuned-away; beamloco study modes31-sensitivity"),
         ),
         paper_result="head rises on unbending; eta > 0.5",
         notes=_SEC31_MATERIAL
@@ -137,7 +137,7 @@ add(
             Check("efficiency", "~", 2.0, tol=0.5, figure=True, paper="eta ~ 2 (Fig 3e)",
                   reason="the curled half pushes off on the low-friction (mu_1) tail end, so the ground force is "
                   "nearly vertical (its takeoff_vx / takeoff_vz); Fig 3c puts mu_2 there",
-                  evidence="README.md#known-gaps-measured-not-tuned-away; python scripts/sweep_release.py"),
+                  evidence="README.md#known-gaps-measured-not-tuned-away; beamloco study jump-release"),
         ),
         paper_result="jumps off the ground and lands forward, eta ~ 2; may rebound",
         notes=_SEC31_MATERIAL
@@ -297,7 +297,7 @@ add(
                 paper="90 deg takes dozens of cycles (here: 12 to 100 cycles, 0.9-7.5 deg per cycle)",
                 figure=True,
                 reason="the rate depends on the pre-curvature and bend angle, which the paper does not give",
-                evidence="README.md#known-gaps-measured-not-tuned-away; python scripts/sweep_modes31.py",
+                evidence="README.md#known-gaps-measured-not-tuned-away; beamloco study modes31-sensitivity",
             ),
         ),
         paper_result="turns along a curved path; 90 deg takes dozens of cycles and large space",
@@ -352,7 +352,7 @@ add(
             Check("turn_rate", "<", -math.radians(90.0 / 24.0), figure=True, paper="turns faster than the curved "
                   "beam, which needs dozens of cycles for 90 deg: here read as under two dozen",
                   reason="the rate depends on the beams' length or load difference, which the paper does not give",
-                  evidence="README.md#known-gaps-measured-not-tuned-away; python scripts/sweep_modes31.py"),
+                  evidence="README.md#known-gaps-measured-not-tuned-away; beamloco study modes31-sensitivity"),
         ),
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES
@@ -387,7 +387,7 @@ add(
             Check("turn_rate", "<", -math.radians(90.0 / 24.0), figure=True, paper="turns faster than the curved "
                   "beam, which needs dozens of cycles for 90 deg: here read as under two dozen",
                   reason="the rate depends on the beams' length or load difference, which the paper does not give",
-                  evidence="README.md#known-gaps-measured-not-tuned-away; python scripts/sweep_modes31.py"),
+                  evidence="README.md#known-gaps-measured-not-tuned-away; beamloco study modes31-sensitivity"),
         ),
         paper_result="turns, faster in time and space than the in-plane curved beam",
         notes=_SLED_NOTES

@@ -84,7 +84,7 @@ add(
                   reason="the no-slip rolling helix (numpy reference) moves sideways at k / kappa = pi n h / (T L) = "
                   "0.79 of its forward speed; MuJoCo's ratio grows with N (0.78 / 0.80 / 1.01 at N = 20 / 40 / 80)",
                   evidence="README.md#helix-rolling-fig-8-python-scriptsmodes323_helixpy; "
-                  "python scripts/modes323_helix.py --part roll"),
+                  "beamloco study helix-rolling --part roll"),
         ),
         paper_result="rolls, moving laterally and forward, the lateral motion faster",
         notes=_MATERIAL,
