@@ -31,7 +31,6 @@ from typing import Any, Sequence
 import numpy as np
 from PIL import Image
 
-import beamloco  # noqa: F401  (picks the off-screen GL backend before mujoco is imported)
 from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.runner import run_paper_gait

@@ -341,6 +341,20 @@ class BeamEnv(gymnasium.Env):
             return obs, reward_ctrl, False, True, info
         return obs, reward_forward + reward_ctrl, False, False, info
 
+    def step_parts(self, action: Any) -> dict[str, Any]:
+        """The Python parts of :meth:`step` (physics aside) as callables at the current state, named, for the
+        overhead study to time one by one (``beamloco study overhead``): the action check and clip, the control
+        written, the Poisson edge update, the physics check (at a calm state it changes nothing), the observation."""
+        clipped = self._checked_action(action).copy()
+        qvel = self._v_qvel_beam
+        return {
+            "action checks + clip": lambda: self._checked_action(action),
+            "ctrl from action": lambda: self._write_ctrl(clipped),
+            "Poisson edge update": self.update_contact_geometry,
+            "warning check": lambda: self._physics_check(float(qvel @ qvel), 1),
+            "observation": self.observation,
+        }
+
     def _checked_action(self, action: Any) -> np.ndarray:
         """``action`` validated (shape, finite) and clipped to [-1, 1], in the env's buffer."""
         action = np.asarray(action)

@@ -86,7 +86,7 @@ def test_physics_and_env_share_one_mjdata() -> None:
     assert env.physics.data.ptr is beam.data and env.physics.model.ptr is beam.model
     assert np.shares_memory(env.physics.data.qpos, beam.data.qpos)
     env.physics.data.qvel[-1] = 0.25
-    assert beam._v_qvel[-1] == 0.25  # a view the env cached in its __init__
+    assert beam.data.qvel[-1] == 0.25 and np.shares_memory(env.physics.data.qvel, beam.data.qvel)
 
 
 def test_suite_holds_every_mode() -> None:

@@ -39,7 +39,7 @@ LAYERS: list[tuple[str, ...]] = [
      "beamloco.gallery"),
     ("beamloco.reproduce",),
     # 6: the command line and the studies
-    ("beamloco.studies*", "beamloco.bench", "beamloco.cli", "beamloco.__main__"),
+    ("beamloco.studies*", "beamloco.cli", "beamloco.__main__"),
 ]
 
 
