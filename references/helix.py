@@ -1526,3 +1526,22 @@ def summary(quasi_static: bool = True, margin: float = 2.0, n_segments: int = 40
             (tor, E): squeeze(suggested, where, contact_offset=off["corner"], torsion=tor, young=E, **kw)
             for tor in ("locked", "free") for E in (0.5e6, 1e6, 2e6)}
     return out
+
+
+# --------------------------------------------------------------------------- a mode spec's reference values
+# For the speed-error study's reference column (``BenchMode.formula`` names these): duck-typed over a mode spec.
+def helix_roll_speed_for(spec) -> float:
+    """HelixRoll: no-slip forward speed (m/s) of the helix rolling on its lowest line, h/2 below the centre line."""
+    p = spec.pattern
+    r = helix_roll_no_slip(p.amplitude, p.n_waves, direction=p.direction, length=spec.length, height=spec.height)
+    return r.forward / spec.period
+
+
+def climb_for(spec) -> float:
+    """PillarClimb / PipeClimb: no-slip climb per cycle (m) of the helix coaxial with the cylinder, touching it h/2
+    from the centre line, counted up the cylinder."""
+    p = spec.pattern
+    where = "pillar" if spec.structure.pillar_radius is not None else "pipe"
+    r = climb_no_slip(where, amplitude=p.amplitude, n_waves=p.n_waves, direction=p.direction, length=spec.length,
+                      height=spec.height)
+    return -r.speed if spec.structure.head_down else r.speed

@@ -702,3 +702,23 @@ def eq_speed(*, amplitude: float, n_waves: float, poisson: float, length: float,
     if poisson < 0:
         return float(lam / period * (geometric + poisson_term))
     return float(-lam / period * (poisson_term - geometric))
+
+
+# --------------------------------------------------------------------------- a mode spec's reference values
+# For the speed-error study's reference column (``BenchMode.formula`` names these): duck-typed over a mode spec.
+def eq_speed_for(spec) -> float:
+    """The paper's Eq (1)/(2) speed (m/s) of a slithering spec (:func:`eq_speed`)."""
+    p = spec.pattern
+    return eq_speed(amplitude=p.amplitude, n_waves=p.n_waves, poisson=spec.poisson, length=spec.length,
+                    height=spec.height, period=spec.period)
+
+
+def turn_rate_for(spec) -> float:
+    """The quasi-static reference's steady turn rate (rad per cycle) of a spec (:func:`spec_reference`)."""
+    return float(spec_reference(spec)["turn_rate"])
+
+
+def speed_kept_for(spec) -> float:
+    """The quasi-static reference's speed kept (damaged / intact, along the heading) of a damaged spec."""
+    damaged = float(spec_reference(spec)["V_heading"])
+    return damaged / float(spec_reference(dataclasses.replace(spec, disabled=()))["V_heading"])

@@ -1051,3 +1051,27 @@ def turnover_quasi_static(amplitude: float = 0.24, region: float = 1.0 / 3.0, *,
                 "period": period, "cycle_difference": diffs, "central_angle": kappa * region * length,
                 "flip_bound": 1.0, "slip_per_cycle": slip})
     return res
+
+
+# --------------------------------------------------------------------------- a mode spec's reference values
+# For the speed-error study's reference column (``BenchMode.formula`` names these): duck-typed over a mode spec.
+def squirm_efficiency_for(spec) -> float:
+    """Squirm: quasi-static distance per cycle / L when the thickened (nu < 0) region sticks, T, or when the rest
+    sticks (nu > 0), T delta / L: the Poisson sign picks the part that carries the beam."""
+    r = squirm_closed_form(spec.pattern.amplitude, spec.pattern.region, share_model="constant")
+    return abs(r["region_sticks"] if spec.poisson < 0 else r["outside_sticks"])
+
+
+def turnover_efficiency_for(spec) -> float:
+    """SquareTurnOver: quasi-static distance per cycle / L of the shape-changing body pivoting on its supports, two
+    cycles (an upright and an upside-down one)."""
+    p = spec.pattern
+    r = turnover_quasi_static(p.amplitude, p.region, n_cycles=2, length=spec.length, height=spec.height)
+    return float(abs(np.mean(r["displacement"])))
+
+
+def creep_efficiency_for(spec) -> float:
+    """Creep: the bump's excess length (arc - chord) per L, carried once along the beam per cycle while the flat
+    parts stick."""
+    p = spec.pattern
+    return creep_bump(p.amplitude, p.region, length=spec.length, height=spec.height)["excess"] / spec.length

@@ -701,3 +701,14 @@ def swim_reference(
         "tail_amplitude_over_L": 0.5 * (y_end.max() - y_end.min()) / length,
         "element": el,
     }
+
+
+def swim_speed_for(spec) -> float:
+    """Swimming speed (m/s along +x) of the resistive-force reference with a swimming spec's fluid and geometry
+    (the speed-error study's reference column; duck-typed over a mode spec)."""
+    w = spec.water
+    r = swim_reference(amplitude=spec.pattern.amplitude, n_waves=spec.pattern.n_waves, length=spec.length,
+                       height=spec.height, width=spec.width, period=spec.period, body_density=spec.density,
+                       fluid_density=w.fluid_density, viscosity=w.fluid_viscosity, n_segments=spec.n_segments,
+                       fluidcoef=w.fluid_coef, lateral_semi_axis=w.fluid_slice * spec.segment_length / 2)
+    return float(r["V"])

@@ -755,3 +755,23 @@ def summary(n_steps: int = 2000) -> dict:
     out["wall_free_extent"] = wall["free_extent"]
     out["wall_squeezed"] = {g: wall_climb_no_slip(gap=g)["speed"] for g in (0.14, 0.12, 0.1)}
     return out
+
+
+# --------------------------------------------------------------------------- a mode spec's reference values
+# For the speed-error study's reference column (``BenchMode.formula`` names these): duck-typed over a mode spec.
+def wheel_efficiency_for(spec) -> float:
+    """Wheel: no-slip distance per cycle / L of the steady wave rolling on its troughs."""
+    return abs(wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, width=spec.width)["speed"])
+
+
+def ring_efficiency_for(spec) -> float:
+    """RingWheel: no-slip (tank-track) distance per cycle / L."""
+    p = spec.pattern
+    return ring_contact_analytic(p.amplitude, p.alpha, p.n_waves, length=spec.length, height=spec.height)["distance"]
+
+
+def wall_climb_for(spec) -> float:
+    """WallClimb: no-slip climb per cycle (m) of the wave squeezed to the gap."""
+    r = wall_climb_no_slip(spec.pattern, gap=spec.structure.walls_gap, length=spec.length, height=spec.height,
+                           width=spec.width)
+    return r["speed"] * spec.length

@@ -28,7 +28,7 @@ import numpy as np
 
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.runner import run_paper_gait
-from beamloco.studies.bench_modes import bench_mode, default_modes, run_cycles
+from beamloco.studies.bench_modes import bench_mode, default_modes, formula_value, run_cycles
 from beamloco.studies.harness import Report, Study, clean, fmt, machine, pct, warned, write_report
 from beamloco.studies.harness import progress as report_progress
 
@@ -146,7 +146,7 @@ def analyse(name: str, rows: list[dict[str, Any]], settings: list[Setting]) -> d
     """Fill in errors; pick the finest grid setting and the recommended (cheapest converged) setting."""
     spec = MODES[name]
     bm = bench_mode(name)
-    formula = bm.formula(spec) if bm.formula else None
+    formula = formula_value(bm, spec)
     clean = [i for i, r in enumerate(rows) if not r["warnings"] and math.isfinite(r["value"])]
     grid = [i for i in clean if not settings[i].extra]
     if not grid:

@@ -259,3 +259,42 @@ PART_WHAT: dict[str, str] = {
 MEDIUM_PARTS: dict[str, tuple[str, ...]] = {"ground": (), "water": ("water",), "sand": ("sand",),
                                             "rft": ("sand", "rft")}
 """The configs each medium needs (a medium's defaults fill one that is missing)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class BenchMode:
+    """How a mode is benchmarked (``beamloco study speed-error``, ``overhead``): its key metric, the run length, the
+    value the metric is compared with (the paper's formula or an independent reference's) and the solver / contact
+    variants tried.  Data beside the mode's spec in its family module; the studies run it."""
+
+    metric: str = "efficiency"
+    """Key of the run's metrics (``RunResult.metrics``) whose error is measured."""
+    unit: str = ""
+    cycles: float | None = None
+    """Gait periods per run (None: ``settle_cycles + 2``, at most the mode's ``episode_cycles``)."""
+    formula: str = ""
+    """The function computing the compared value from a spec, ``"module:function"`` of :mod:`beamloco.references`
+    (e.g. ``"slither:eq_speed_for"``); named, not imported, so that the modes never import the references."""
+    formula_label: str = ""
+    variants: tuple[dict[str, Any], ...] = (
+        {"contact_timeconst": 0.002},
+        {"contact_timeconst": 0.01},
+        {"solver": "Newton"},
+        {"solver_iterations": 10},
+        {"solver_iterations": 20},
+    )
+    """Overrides tried at the mode's default N and dt (solver, contact)."""
+    note: str = ""
+    reference: tuple[tuple[str, Any], ...] = ()
+    """Overrides that turn the finest grid setting into the reference the errors are measured against (e.g. a
+    converged constraint solve where the mode's default caps the solver's iterations); empty: the finest grid
+    setting itself."""
+    probes: tuple[dict[str, Any], ...] = ({},)
+    """Overrides of the runs whose metric is measured at every setting; a setting's error is the largest over them
+    (the first probe is the paper gait itself; more probes catch a resolution that only the default gait hides).
+    A further probe's error is taken relative to ``max(|its finest value|, |the first probe's finest value|)``."""
+
+
+def from_rest(metric: str, unit: str, note: str) -> BenchMode:
+    """An impulsive mode measured on one period from rest (no settling), on the event that defines it."""
+    return BenchMode(metric=metric, unit=unit, cycles=1.0, probes=({"settle_cycles": 0.0},), note=note)

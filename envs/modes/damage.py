@@ -6,7 +6,8 @@ from __future__ import annotations
 import dataclasses
 
 from beamloco.envs.modes.sec2 import slither_checks
-from beamloco.envs.modes.spec import MODES, Check, add
+from beamloco.envs.modes.config import BenchMode
+from beamloco.envs.modes.spec import MODES, Check, add, add_bench
 
 DAMAGED_STRETCH = (0.0, 0.1)
 """Default damaged stretch of SlitherDamaged, s/L from the tail.  The paper gives neither place nor length.  A tenth
@@ -42,4 +43,16 @@ add(
         "(results/slither_siblings.md).  Damage at either end keeps most of the speed; in the middle it nearly stops "
         "the beam (MuJoCo) or reverses it (reference): there the paper's claim does not hold in this model.",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+add_bench(
+    SlitherDamaged=BenchMode(
+        metric="speed_kept",
+        cycles=3.0,
+        formula="slither:speed_kept_for",
+        formula_label="no formula in the paper; column: the quasi-static reference's speed kept (references/slither.py)",
+        note="speed along the mean heading over cycles 1-3, damaged / intact twin at the same setting",
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    ),
 )

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+from beamloco.envs.modes.config import BenchMode
+from beamloco.envs.modes.spec import Check, ModeSpec, add, add_bench
 
 # The Fig 2 / Fig 6b beam and wave (L = 2 m, h = d = 0.05 m, T_max = 0.2, two waves travelling tail -> head, cyan
 # to orange in the paper's colouring), as Slither, with Slither's material (E = 1e6 Pa, tau = 0.01 s, P = 4 s).
@@ -100,4 +101,18 @@ add(
         " step, three quarters in the constraint solver).  medium='rft' is the same mode with granular RFT forces"
         " instead of grains at ~25x, 15 % slower than this bed (results/sand_bed.md).",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+# SandSwim has its own study (beamloco study sand-bed): its DEM bed runs at a few hundredths of real time, and its
+# cost is the grains', not N's.
+add_bench(
+    Swim=BenchMode(
+        metric="speed",
+        unit="m/s",
+        cycles=3.0,
+        formula="swim:swim_speed_for",
+        formula_label="no formula in the paper; column: the numpy resistive-force reference (references/swim.py)",
+        note="steady speed along +x over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded; negative: toward the tail)",
+    ),
 )

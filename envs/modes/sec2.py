@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 from beamloco.actuation import TravellingWave, crawl_bend
-from beamloco.envs.modes.spec import Check, ModeSpec, add
+from beamloco.envs.modes.config import BenchMode
+from beamloco.envs.modes.spec import Check, ModeSpec, add, add_bench
 
 CRAWL_BEAM: dict = dict(
     length=1.0, height=0.05, width=0.05, young=1.0e7, density=1100.0, poisson=0.3, damping_time=0.01, friction=0.4,
@@ -111,4 +112,38 @@ add(
         checks=slither_checks(),
         paper_result="nu = -0.3 moves with the wave (toward the head), eta ~ 0.3",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+SLITHER_VARIANTS: tuple[dict, ...] = (
+    {"contact_timeconst": 0.01},
+    {"solver": "CG", "solver_iterations": 20},
+    {"solver_iterations": 10},
+    {"solver_iterations": 15},
+    {"solver_iterations": 30},
+    {"timestep": 0.00125, "frame_skip": 16, "solver_iterations": 15},
+    {"timestep": 0.0005, "frame_skip": 40, "solver_iterations": 15},
+)
+"""Solver and timestep variants of the slithering family at its default N (iteration caps, CG cut off at 20, dt
+1.25 ms: 16 steps per 20 ms control period)."""
+
+add_bench(
+    Slither=BenchMode(
+        metric="speed",
+        unit="m/s",
+        cycles=3.0,
+        formula="slither:eq_speed_for",
+        formula_label="Eq (1), V = (lam/P)[(k0 lam/4pi)^2 + k0 h/2], lam = L/n, k0 = 2 Tmax/h",
+        note="steady speed over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded); error = the larger of the errors at "
+        "nu = -0.3 (the paper gait) and at nu = +0.3 (slithering against the wave, which N = 10 gets wrong)",
+        probes=({}, {"poisson": 0.3}),
+        # the reference is the finest grid setting solved to convergence
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    ),
+    Crawl=BenchMode(
+        metric="efficiency",
+        cycles=4.0,
+        formula_label="no closed formula (the paper states eta ~ 0.2)",
+        note="eta = distance per cycle / L over cycles 1-4 (1 cycle discarded)",
+    ),
 )

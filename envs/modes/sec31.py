@@ -6,8 +6,8 @@ from __future__ import annotations
 import math
 
 from beamloco.actuation import BendPattern, crawl_bend
-from beamloco.envs.modes.config import SledConfig
-from beamloco.envs.modes.spec import Check, add, family
+from beamloco.envs.modes.config import SledConfig, from_rest
+from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 # ------------------------------------------------------------------------------------------------------------------
 # Section 3.1: modes built on the crawling beam (Figs 3-5).  Every one is the Crawl beam of the paper's Sec 3.1
@@ -420,4 +420,29 @@ add(
         " necessary, not sufficient"
         " (results/modes31_sensitivity.md).",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+# The impulsive modes are measured on the event that defines them, from rest (one period, nothing discarded): the
+# jumps' apex, Hop's rise speed, SledRollOver's tilt.  Their multi-cycle outcomes chain landings, rebounds and
+# slides, which depend on the contact resolution without converging on the ladder (beamloco study speed-error).
+_APEX = (
+    "the first jump from rest: apex of the beam's lowest point (m) over one period; the landing and rebounds that "
+    "follow do not converge with resolution"
+)
+add_bench(
+    JumpForward=from_rest("max_clearance", "m", _APEX),
+    JumpBackward=from_rest("max_clearance", "m", _APEX),
+    Hop=from_rest(
+        "max_rise_speed",
+        "m/s",
+        "the quick bend from rest: peak upward speed of the centre of mass over one period, the push that makes the "
+        "hop (it also measures a push that does not lift the beam off, as at E = 1e7 Pa)",
+    ),
+    SledRollOver=from_rest(
+        "max_roll",
+        "rad",
+        "the quick loading from rest: largest roll of the sled (rad) over one period (it also measures a tilt that "
+        "falls back, as at E = 1e7 Pa)",
+    ),
 )

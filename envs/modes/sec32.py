@@ -12,7 +12,9 @@ from __future__ import annotations
 import dataclasses
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.modes.spec import MODES, Check, add
+from beamloco.envs.modes.config import BenchMode
+from beamloco.envs.modes.sec2 import SLITHER_VARIANTS
+from beamloco.envs.modes.spec import MODES, Check, add, add_bench
 
 _SLITHER = MODES["Slither"]
 """Beam, material, friction, contact, gait timing and numerics of both modes: Slither's (envs/modes/sec2.py)."""
@@ -80,4 +82,23 @@ add(
         "(1 + alpha) T / d shrinks with alpha).  scripts/slither_siblings.py --part spin "
         "(results/slither_siblings.md).",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+def _turning(note: str) -> BenchMode:
+    return BenchMode(
+        variants=SLITHER_VARIANTS,
+        metric="steady_turn_rate",
+        unit="rad/cycle",
+        cycles=3.0,
+        formula="slither:turn_rate_for",
+        formula_label="no formula in the paper; column: the quasi-static reference (references/slither.py)",
+        note=note,
+        reference=(("solver", "Newton"), ("solver_iterations", 20)),
+    )
+
+
+add_bench(
+    SlitherTurn=_turning("steady turn rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
+    Spin=_turning("steady spin rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
 )

@@ -19,8 +19,8 @@ import math
 
 from beamloco.actuation import TravellingWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
-from beamloco.envs.modes.config import StructureConfig
-from beamloco.envs.modes.spec import Check, add, family
+from beamloco.envs.modes.config import BenchMode, StructureConfig
+from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 _MATERIAL = (
     "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4 everywhere; body "
@@ -119,4 +119,30 @@ add(
         notes=_MATERIAL
         + " Start: standing on its tail end between the walls, the wave formed within the first activation time.",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+add_bench(
+    Wheel=BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula="wheel:wheel_efficiency_for",
+        formula_label="no formula in the paper; column: the no-slip reference (references/wheel.py)",
+        note="distance per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    RingWheel=BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula="wheel:ring_efficiency_for",
+        formula_label="no formula in the paper; column: the no-slip (tank-track) reference (references/wheel.py)",
+        note="distance rolled per cycle / L over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    WallClimb=BenchMode(
+        metric="climb",
+        unit="m/cycle",
+        cycles=3.0,
+        formula="wheel:wall_climb_for",
+        formula_label="no formula in the paper; column: the no-slip climb of the squeezed wave (references/wheel.py)",
+        note="rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)",
+    ),
 )

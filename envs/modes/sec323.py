@@ -14,8 +14,8 @@ from __future__ import annotations
 import math
 
 from beamloco.actuation import HelixWave
-from beamloco.envs.modes.config import StructureConfig
-from beamloco.envs.modes.spec import MODES, Check, add, family
+from beamloco.envs.modes.config import BenchMode, StructureConfig
+from beamloco.envs.modes.spec import MODES, Check, add, add_bench, family
 
 _SLITHER = MODES["Slither"]
 
@@ -138,4 +138,31 @@ add(
         "wall (envs/helix.py coiled_start).  The pipe: 32 flat boxes round a circle of 86.5 mm (a pipe is concave, "
         "which MuJoCo's convex collision cannot take as one geom); friction 0.3.  The wave reversed slides down.",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+def _climbing(note: str) -> BenchMode:
+    return BenchMode(
+        metric="climb",
+        unit="m/cycle",
+        cycles=3.0,
+        formula="helix:climb_for",
+        formula_label="no formula in the paper; column: the no-slip climb of the helix coaxial with the cylinder "
+        "(references/helix.py)",
+        note=note,
+    )
+
+
+add_bench(
+    HelixRoll=BenchMode(
+        metric="speed_heading",
+        unit="m/s",
+        cycles=3.0,
+        formula="helix:helix_roll_speed_for",
+        formula_label="no formula in the paper; column: the no-slip rolling helix's forward speed "
+        "(references/helix.py)",
+        note="steady speed along the mean heading over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+    ),
+    PillarClimb=_climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded; the episode)"),
+    PipeClimb=_climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)"),
 )

@@ -16,8 +16,8 @@ import math
 
 from beamloco.actuation import SquareWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
-from beamloco.envs.modes.config import EdgeFeet
-from beamloco.envs.modes.spec import Check, add, family
+from beamloco.envs.modes.config import BenchMode, EdgeFeet
+from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 _MATERIAL = (
     "Crawl beam: L = 1 m, h = d = 0.05 m, E = 1e7 Pa, rho = 1100 kg/m^3, tau = 0.01 s, mu = 0.4; actuator response "
@@ -118,4 +118,34 @@ add(
         + " The bump's excess length (arc minus chord) is carried along the beam each period, so the flat parts "
         "that stick on the ground step forward by it (references/square.py).",
     )
+)
+
+# --- benchmark choices (beamloco study speed-error / overhead) ------------------------------------------------------
+add_bench(
+    SquareTurnOver=BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula="square:turnover_efficiency_for",
+        formula_label="no formula in the paper; column: the quasi-static reference, an end-over-end flip about an "
+        "end that never slides (references/square.py)",
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded; the beam turns over once per cycle)",
+    ),
+    Squirm=BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded); error = the larger of the errors at "
+        "nu = -0.3 (the paper gait, with the wave) and at nu = +0.3 (against it)",
+        probes=({}, {"poisson": 0.3}),
+        formula="square:squirm_efficiency_for",
+        formula_label="no formula in the paper; column: the quasi-static reference with the thickened region "
+        "sticking, T (references/square.py)",
+    ),
+    Creep=BenchMode(
+        metric="efficiency",
+        cycles=3.0,
+        formula="square:creep_efficiency_for",
+        formula_label="no formula in the paper; column: the bump's excess length / L, rug-ruck kinematics "
+        "(references/square.py)",
+        note="distance per cycle / L over cycles 1-3 (1 cycle discarded)",
+    ),
 )

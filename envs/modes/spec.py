@@ -16,7 +16,7 @@ from typing import Any, Callable
 
 from beamloco.actuation import HelixWave, disabled_ranges
 from beamloco.envs.modes.config import (
-    MEDIUM_PARTS, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
+    MEDIUM_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
     bounded, check_fields, choice, flag,
 )
 
@@ -495,6 +495,19 @@ def add(spec: ModeSpec) -> None:
     if spec.name in MODES:
         raise ValueError(f"mode {spec.name!r} is registered twice")
     MODES[spec.name] = spec
+
+
+BENCH: dict[str, BenchMode] = {}
+"""Each mode's benchmark choices, registered by its family module beside its spec (:func:`add_bench`); a mode
+without an entry is benchmarked on generic choices (``beamloco.studies.bench_modes.bench_mode``)."""
+
+
+def add_bench(**entries: BenchMode) -> None:
+    """Register the benchmark choices of modes by name (each mode registered first, by :func:`add`)."""
+    for name, entry in entries.items():
+        if name not in MODES or name in BENCH:
+            raise ValueError(f"bench entry {name!r}: {'no such mode' if name not in MODES else 'registered twice'}")
+        BENCH[name] = entry
 
 
 FIXED = ("name", "figure", "description", "pattern", "checks", "paper_result", "notes")
