@@ -97,7 +97,7 @@ class Study:
         return parser(self)
 
     def run(self, argv: Sequence[str] | None = None) -> str:
-        """Parse ``argv``, measure, write and print the report; its text."""
+        """Parse ``argv``, measure, write and print the report; its text (as written, versions line included)."""
         return run(self, argv)
 
 
@@ -143,11 +143,12 @@ def run(study: Study, argv: Sequence[str] | None = None) -> str:
         return text
     write_report(path, text, report.data, versions=study.versions)
     progress(f"-> {path}")
-    return text
+    return path.read_text()
 
 
 def chosen_parts(study: Study, args: argparse.Namespace) -> list[str]:
-    return list(getattr(args, "part", None) or study.default_parts or study.parts)
+    """The parts ``--part`` names, each once, in its order (default: the study's default parts)."""
+    return list(dict.fromkeys(getattr(args, "part", None) or study.default_parts or study.parts))
 
 
 def measure_parts(study: Study, args: argparse.Namespace) -> Report:
