@@ -10,7 +10,7 @@ stand-in for the straight beam settle under gravity, those above the target surf
 again.  The env's grain bodies are *built at* the cached positions, so ``mj_resetData`` restores the settled bed and
 an episode starts without settling.  The cache key is every input of the settling (bed, grains, beam section,
 contact); beds shipped with the package live in ``assets/sandbed/``, others are settled on first use into
-``$BEAMLOCO_CACHE`` (default ``~/.cache/beamloco``) -- ``beamloco study sand-bed --settle`` rebuilds the shipped
+``$BEAMLOCO_CACHE`` (default ``~/.cache/beamloco``) -- ``beamloco study sand-bed --part settle`` rebuilds the shipped
 ones.  The bed's geometry (:func:`bed_surface`, :func:`bed_extent`) is also the RFT medium's
 (:mod:`beamloco.envs.media.rft`).
 """

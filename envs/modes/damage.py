@@ -15,7 +15,7 @@ of the body, a round share that takes out more than one joint even at N = 20 (4 
 default N = 40).  At the tail: the end an animal most often loses or injures (the earthworm of the paper's analogy
 regrows its tail), and of the two ends the one the MuJoCo beam misses most.  The whole table -- 0.1 / 0.2 / 0.3 L at
 the tail, the middle and the head, against the quasi-static reference -- is published with it
-(scripts/slither_siblings.py --part damage): a damaged *middle* nearly stops the beam in MuJoCo and reverses it in
+(beamloco study slither-siblings --part damage): a damaged *middle* nearly stops the beam in MuJoCo and reverses it in
 the reference, so the paper's "does not lose much of its speed" holds for a damaged end, not for
 every place."""
 
@@ -39,7 +39,7 @@ add(
         notes="Slither (Fig 2 / 6b) with its tail tenth unexcited (DAMAGED_STRETCH in envs/modes/damage.py: why "
         "there).  The damaged joints' actuators get 0 whatever the gait or action asks; they stay elastic (E I) and "
         "damped like the rest.  Speed kept against the damaged length and place, MuJoCo beside the quasi-static "
-        "reference (which takes the passive stretch straight): scripts/slither_siblings.py --part damage "
+        "reference (which takes the passive stretch straight): beamloco study slither-siblings --part damage "
         "(results/slither_siblings.md).  Damage at either end keeps most of the speed; in the middle it nearly stops "
         "the beam (MuJoCo) or reverses it (reference): there the paper's claim does not hold in this model.",
     )

@@ -26,7 +26,7 @@ add(
         period=4.0,
         ramp_cycles=0.5,
         # Euler: the same speed as discrete / implicitfast to 1-2 % at 8x (N = 20) to 27x (N = 40) less cost; the
-        # implicit integrators differentiate the fluid forces of every slice (scripts/swim_fluid.py, README)
+        # implicit integrators differentiate the fluid forces of every slice (beamloco study swim-fluid, README)
         integrator="Euler",
         timestep=0.002,
         frame_skip=10,
@@ -44,7 +44,7 @@ add(
         notes="Water through MuJoCo's ellipsoid fluid model only: density 998 kg/m^3, viscosity 0.89e-3 Pa s (the"
         " engine's Stokes term takes a dynamic viscosity), MuJoCo's default coefficients, on one thin slice geom per"
         " segment (fluid_slice = 0.4: the per-segment boxes swim backwards or barely, and change sign with N;"
-        " scripts/swim_fluid.py).  The thrust is the Kutta lift term: without it the beam swims 7x slower.  Beam"
+        " beamloco study swim-fluid).  The thrust is the Kutta lift term: without it the beam swims 7x slower.  Beam"
         " density = water's (neutrally buoyant, submerged; the paper's floating, half-immersed beam is"
         " immersion='surface', density=499, and swims at the same speed).  Material and period as Slither (E = 1e6"
         " Pa, P = 4 s: the speed in body lengths per cycle is the same at P = 2-8 s).  Measured: 0.22 body lengths"

@@ -50,7 +50,7 @@ add(
         # theta_max = pi: the paper gives none for Fig 1; the arch holds there (at pi/2 it sags onto the ground).
         pattern=crawl_bend(math.pi, height=0.05, length=1.0),
         # P = 2 s (the paper's period for Figs 3h and 5): quasi-static P >= 4 s gives eta ~ 0 (unbending undoes
-        # bending), P <= 2 s crawls with eta 0.11-0.21 (scripts/sweep_crawl_period.py, results/crawl_period.md).
+        # bending), P <= 2 s crawls with eta 0.11-0.21 (beamloco study crawl-period, results/crawl_period.md).
         period=2.0,
         timestep=0.002,
         # the stiffest contact a 2 ms step resolves (2 dt): violent landings (bang-bang actions, ~10 m/s) sank 38 mm
@@ -96,7 +96,7 @@ add(
         period=4.0,
         ramp_cycles=0.5,
         # dt = 1 ms: within 5 % of the finest ladder rung (N = 80, dt = 0.25 ms, Newton) on both the nu = -0.3 and
-        # nu = +0.3 speeds (beamloco's speed-error ladder, scripts/bench_speed_error.py); dt = 2 ms misses the
+        # nu = +0.3 speeds (beamloco's speed-error ladder, beamloco study speed-error); dt = 2 ms misses the
         # reference at nu = 0 (the level-edge load split on the roll hinges depends on dt).
         timestep=0.001,
         frame_skip=20,

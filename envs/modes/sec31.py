@@ -17,7 +17,7 @@ from beamloco.envs.modes.spec import Check, add, add_bench, family
 #   kinematics take every bend as the commanded circular arc.  That holds only while the beam's weight does not sag
 #   the arc: the elastogravity number rho g A L^3 / (E I) is 5.2 at 1e7 Pa and 1.04 at 5e7 Pa.  Rule: the softest
 #   E on the ladder 1e7 / 2e7 / 5e7 Pa at which every commanded arc of the section, bent quasi-statically, rises to
-#   >= 90 % of its weightless (1e9 Pa) rise (scripts/arch_fidelity.py): Hop's shallow pi/6 arch forms to 54 / 79 /
+#   >= 90 % of its weightless (1e9 Pa) rise (beamloco study arch-fidelity): Hop's shallow pi/6 arch forms to 54 / 79 /
 #   92 %, the pi/3 bends to 85 / 93 / 98 %, the deep bends >= 95 % from 1e7 (the turn-over curl, 88-91 %, is held
 #   back by self-contact, not weight, and is left out).  The rule came after seeing Hop fail at 1e7 Pa, so the
 #   outcome at every E on the ladder is published with it (results/modes31_sensitivity.md): at 1e7 Pa Hop does not

@@ -50,7 +50,7 @@ add(
         "(no extension) does not turn, in MuJoCo or in the quasi-static reference.  MuJoCo turns slower than the "
         "reference with a uniform load and close to the one whose foot springs follow the Poisson offsets (README "
         "Known gaps); at alpha = 3/4 the prescribed shape crosses itself, which the reference ignores and MuJoCo's "
-        "self-contact stops.  Measured by scripts/slither_siblings.py --part turn (results/slither_siblings.md).",
+        "self-contact stops.  Measured by beamloco study slither-siblings --part turn (results/slither_siblings.md).",
     )
 )
 
@@ -79,7 +79,7 @@ add(
         "which the halves' thrusts cancel and their turning moments add; the mirror image (wave reversed, faces "
         "kept) cancels the moments too and does not spin (reference).  MuJoCo spins a little faster than the "
         "quasi-static reference; both spin fastest near alpha = 1/3 (not at alpha = 0: the curvature "
-        "(1 + alpha) T / d shrinks with alpha).  scripts/slither_siblings.py --part spin "
+        "(1 + alpha) T / d shrinks with alpha).  beamloco study slither-siblings --part spin "
         "(results/slither_siblings.md).",
     )
 )

@@ -10,7 +10,7 @@ numpy reference puts the speed's spread over nu = -0.3 .. 0.3 at a few per cent 
 the issue's 10 %, and MuJoCo's body contact has none.  The wave is the paper's slithering field
 ``T_max sin 2 pi (t_bar - 2 s_bar)`` on the top and bottom faces (two waves along the beam, Sec 3.2.2).
 Choices where the paper gives none (period, wall gap and friction, start pose) and what they do: README and
-scripts/modes32_wheel.py (results/modes32_wheel.md).
+beamloco study wheeling (results/modes32_wheel.md).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ _wheel_beam = family(
     frame_skip=10,
     solver="Newton",
     # P = 2 s, Crawl's: the wheel is quasi-static from P = 2 s on (distance per cycle within 2 % of P = 4 s;
-    # P = 1 s loses 8 % to inertia), so the period sets the speed in m/s (scripts/modes32_wheel.py --part wheel)
+    # P = 1 s loses 8 % to inertia), so the period sets the speed in m/s (beamloco study wheeling --part wheel)
     period=2.0,
     ramp_cycles=0.5,
     episode_cycles=6.0,
@@ -104,7 +104,7 @@ add(
         # 0.147 m) is squeezed by 17 mm, enough for the crests' friction to carry its weight; the climb stops where
         # the squeeze fades (none at 0.145 m) and slows as the walls flatten the wave (the no-slip reference), so
         # the default sits between, where MuJoCo climbs at the no-slip rate.  Friction 0.8 (rubber on a rough wall).
-        # The climb against both: scripts/modes32_wheel.py --part walls (results/modes32_wheel.md)
+        # The climb against both: beamloco study wheeling --part walls (results/modes32_wheel.md)
         structure=StructureConfig(walls_gap=0.13, wall_friction=0.8),
         # the stiffest contact a 2 ms step resolves (2 dt): a steel-stiff beam (1e10 Pa) squeezed into the gap sank
         # 10.4 mm into the walls at 5 ms (tests/test_stability.py); the climb moves by < 1 % (results/speed_error_wheel)

@@ -6,7 +6,7 @@ All three are the Slither beam (L = 2 m, h = d = 0.05 m, rho = 1100 kg/m^3, E = 
 :mod:`.sec2`; PillarClimb at E = 1e7 Pa, :data:`_CLIMB_YOUNG`) with pitch and yaw joints and body contact: the helix lifts the lateral edges off the ground, so the
 Poisson edge model of in-plane slithering does not apply (the section's faces touch where the helix turns them
 down).  The pattern is :class:`~beamloco.actuation.HelixWave`.  Choices where the paper gives none (pillar and pipe
-radius, friction, start pose) and what they do: README and scripts/modes323_helix.py (results/modes323_helix.md).
+radius, friction, start pose) and what they do: README and beamloco study helix-rolling (results/modes323_helix.md).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ _CLIMB_YOUNG = 1.0e7
 """E (Pa) of PillarClimb's beam: the Crawl beam's.  The climb hangs on the squeeze of the coil on the pillar, an
 elastic force (proportional to E) against the weight: on the 1e6 Pa Slither beam, and at 3e6 Pa, the coil slides down
 the pillar within the first cycles; at 3e7 Pa its lower end peels off as from a wider pillar
-(scripts/modes323_helix.py --part climb).  Inside a pipe the coil presses outward
+(beamloco study helix-rolling --part climb).  Inside a pipe the coil presses outward
 on the wall and grips at 1e6 Pa: PipeClimb keeps the Slither beam."""
 
 
@@ -96,7 +96,7 @@ add(
         # 12 mm on (up to 14 mm, the widest the coil can start round: opened to its widest helix, radius 1 / (2 k) =
         # 53 mm, its corners reach 17 mm from the axis) its lower end peels off and the beam falls within 3-4 cycles,
         # although the numpy squeeze budget (references/helix.py) grows with the radius
-        # (scripts/modes323_helix.py --part climb)
+        # (beamloco study helix-rolling --part climb)
         # wall friction: the paper's one friction coefficient of section 3.2
         structure=StructureConfig(pillar_radius=0.010, wall_friction=_SLITHER.friction),
         ramp_cycles=0.0,
@@ -124,7 +124,7 @@ add(
         description="climbing inside a vertical pipe: the beam coiled in it, the helical wave travelling up",
         # 86.5 mm: 3 mm inside the free T = 0.24 helix's outer corners (89.7 mm from the axis at N = 40): squeezed
         # enough to carry the weight several times over (references/helix.py squeeze) and little enough to leave
-        # the helix near its actuated shape; the climb against the radius: scripts/modes323_helix.py --part climb
+        # the helix near its actuated shape; the climb against the radius: beamloco study helix-rolling --part climb
         structure=StructureConfig(pipe_radius=0.0865, wall_friction=_SLITHER.friction),
         ramp_cycles=0.0,
         pattern=HelixWave(amplitude=0.24, n_waves=3.0, direction=1),

@@ -7,7 +7,7 @@ actuators follow through their first-order response (``activation_time``), 0.1 s
 pneumatic or dielectric actuator's response): at Crawl's 0.02 s a 0.24 strain step accelerates the beam's parts
 faster than friction can hold them (6 mm in 20 ms, ~15 m/s^2 against mu g = 4 m/s^2), and the steps' impulses add a
 motion the quasi-static references (references/square.py) do not have.  All three modes keep their direction
-over 0.02-0.2 s; the table is scripts/modes32_square.py --part activation (README "Square waves").
+over 0.02-0.2 s; the table is beamloco study square-waves --part activation (README "Square waves").
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ add(
         timestep=0.00025,
         frame_skip=80,
         # rigid out of plane (no pitch joints): the paper's squirm is 1-D; a beam bending under its weight onto the
-        # ground beside the thickened region hands the load back to the rest (scripts/modes32_square.py)
+        # ground beside the thickened region hands the load back to the rest (beamloco study square-waves)
         checks=(
             Check("displacement", ">", 0.0, paper="nu = -0.3: moves in the direction of the travelling wave"),
             Check("efficiency", ">", 0.01,
