@@ -110,6 +110,14 @@ class BeamEnv(gymnasium.Env):
     gaits, up to 16 under bang-bang actions).
 
     **Measurements**: :meth:`measurements` (named, SI).
+
+    **Model handles** (public, read them, do not rebind them): ``model``, ``data``, ``mode`` (the spec), ``layout``
+    (:class:`~beamloco.envs.beam.BeamLayout`), ``medium`` and ``between_steps`` (:mod:`beamloco.envs.media`),
+    ``segment_bodies`` / ``all_segment_bodies`` (body ids, tail to head; both beams of a sled), ``root_body``,
+    ``root_qpos``, ``joint_qpos`` / ``joint_ds`` (qpos address and segment length of every actuated joint, in
+    actuator order), ``n_beam_actuators``, ``ctrl_limit``, ``edge_left`` / ``edge_right`` / ``edge_rest_z`` (the edge
+    spheres' geom ids and rest heights, ``contact="edges"``).  **Step phases** (what :meth:`step` runs, public for the
+    dm_control task): :meth:`begin_step`, :meth:`advance`, :meth:`end_step`.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
