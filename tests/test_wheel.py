@@ -14,25 +14,19 @@ from beamloco.envs.runner import run_paper_gait
 
 
 # ------------------------------------------------------------------------------------------------------------ Wheel
-@pytest.fixture(scope="module")
-def wheel_speeds():
-    """Steady distance per cycle / L at three Poisson ratios (3 cycles, the first discarded)."""
-    out = {}
-    for nu in (-0.3, 0.0, 0.3):
-        r = run_paper_gait("Wheel", cycles=3.0, poisson=nu)
-        assert not r.warnings
-        out[nu] = r.metrics["displacement"] / 2.0 / r.spec.length
-    return out
+def test_wheel_moves_with_the_wave():
+    r = run_paper_gait("Wheel", cycles=3.0)
+    assert not r.warnings
+    assert r.metrics["displacement"] / 2.0 / r.spec.length > 0.05  # toward the head, the wave's direction
 
 
-def test_wheel_moves_with_the_wave(wheel_speeds):
-    assert wheel_speeds[0.3] > 0.05  # toward the head, the wave's direction: measured 0.14 L per cycle
-
-
-def test_wheel_speed_does_not_depend_on_poisson(wheel_speeds):
-    """The paper: the Poisson ratio no longer affects speed or direction (within 10 %, the issue's criterion)."""
-    v = np.array(list(wheel_speeds.values()))
-    assert (v.max() - v.min()) <= 0.1 * abs(v.mean()), wheel_speeds
+def test_wheel_has_no_poisson_term_to_vary():
+    """The paper: in wheeling the Poisson ratio no longer affects speed or direction.  In this model that holds by
+    construction -- body contact has no Poisson effect (it acts only through the edge contact of the in-plane
+    modes) -- so runs at several nu would be one run; the override is refused, saying why (the no-slip reference
+    puts a number on the thickening's effect: docs/modes/wheeling.md)."""
+    with pytest.raises(ValueError, match=r"poisson=0.3 does not apply to mode 'Wheel' \(contact='body'\)"):
+        make_spec("Wheel", poisson=0.3)
 
 
 @pytest.mark.parametrize("overrides", [{}, {"n_segments": 20}, {"period": 4.0}])
