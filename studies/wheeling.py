@@ -42,14 +42,17 @@ def part_wheel(args: argparse.Namespace) -> Table:
                   f"{d.poisson:g}, mu = {d.friction:g}, E = {d.young:g} Pa)")]
     cases += [Case(f"N = {n}", {"n_segments": n}) for n in (10, 20, 40, 80) if n != d.n_segments]
     cases += [Case(f"P = {p:g} s", {"period": p}) for p in (1.0, 4.0)]
-    cases += [Case(f"nu = {nu:+g}", {"poisson": nu}) for nu in (-0.3, 0.0)]
+    # body contact has no Poisson term: MuJoCo's run is the default's, only the reference's thickening moves
+    cases += [Case(f"nu = {nu:+g} (reference only; MuJoCo: the default run)", {"poisson": nu}) for nu in (-0.3, 0.0)]
     cases += [Case(f"mu = {mu:g}", {"friction": mu}) for mu in (0.2, 0.8)]
     cases += [Case("E = 5e7 Pa", {"young": 5e7})]
 
     def run(case: Case) -> dict[str, Any]:
-        over, spec = case.settings, make_spec("Wheel", **case.settings)
+        over = {k: v for k, v in case.settings.items() if k != "poisson"}
+        spec = make_spec("Wheel", **over)
         row = paper_run("Wheel", args.cycles, **over)
-        ref = wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, poisson=spec.poisson)["speed"]
+        nu = case.settings.get("poisson", spec.poisson)
+        ref = wheel_no_slip(spec.pattern, length=spec.length, height=spec.height, poisson=nu)["speed"]
         qs = wheel_quasi_static(spec.pattern, n_segments=spec.n_segments, length=spec.length,
                                 height=spec.height)["speed"] if "n_segments" in over or not over else math.nan
         return dict(mujoco=row["eta"], reference=ref, quasi_static=qs, real_time=row["rt"], warnings=row["warnings"])
