@@ -3,8 +3,8 @@
 ``record(name)`` plays the mode's paper gait for :data:`STEPS` control steps (:data:`STEPS_DEM` in the DEM sand bed,
 on the registry tests' 3 cm bed) from ``reset(seed=SEED)`` through ``gymnasium.make`` and returns the observations,
 rewards and the final ``qpos`` / ``qvel``.  ``tests/test_rollouts.py`` replays them after every change: bit for bit
-under the MuJoCo version that recorded them (the lock's), within :data:`tests.test_rollouts.OTHER_VERSION_RTOL`
-elsewhere.
+under the MuJoCo version that recorded them (the lock's), elsewhere the final ``qpos`` within
+``OTHER_VERSION_QPOS_ATOL`` of ``tests/test_rollouts.py``.
 
 Write the file anew (only when a change of behaviour is intended, and say so in the commit)::
 

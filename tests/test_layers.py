@@ -1,7 +1,7 @@
 """The house's layers import one way: no module imports one above it, none imports in a circle, and no beamloco
 import hides inside a function (where it would dodge a circle at run time).
 
-The layers, bottom to top (docs: "The model" / the layout): what a module may import is its own layer and those
+The layers, bottom to top (docs/layout.md): what a module may import is its own layer and those
 below.  A new module must be given a layer here; the test names it otherwise.
 """
 
