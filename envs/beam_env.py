@@ -606,8 +606,12 @@ class BeamEnv(gymnasium.Env):
     def frame(self, title: str | None = None) -> np.ndarray:
         """The current state drawn from the tracking camera (whatever ``render_mode``), ``title`` burned in."""
         if self._view is None:
-            self._view = BeamView(self.model, self.mode, self.all_segment_bodies, self.layout.ds, *self.render_size)
+            self._view = self.make_view(*self.render_size)
         return self._view.render(self.data, self.com(), title)
+
+    def make_view(self, height: int, width: int) -> BeamView:
+        """A new renderer and tracking camera of this env's model, ``height`` x ``width`` px (close it after use)."""
+        return BeamView(self.model, self.mode, self.all_segment_bodies, self.layout.ds, height, width)
 
     def close(self) -> None:
         if self._view is not None:

@@ -27,7 +27,7 @@ from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.constants import AIRBORNE_CLEARANCE
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
-from beamloco.envs.view import DEFAULT_FPS, BeamView, beam_bodies, overlay_title
+from beamloco.envs.view import DEFAULT_FPS, beam_bodies, overlay_title
 
 @dataclasses.dataclass(frozen=True)
 class _Snapshot:
@@ -188,7 +188,7 @@ class VideoRecorder:
         else:
             picked = pick_keyframes(self.spec, self.signals, self._n_keys, min_gap=max(0.1, 2 * self.frame_dt))
         labels = dict(picked)
-        view = BeamView(env.model, env.mode, env.all_segment_bodies, env.layout.ds, height, width)
+        view = env.make_view(height, width)
         writer: Any = None
         partial = None
         model, data = env.model, env.data

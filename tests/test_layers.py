@@ -143,4 +143,4 @@ def test_the_layers_name_only_modules_that_exist() -> None:
     for names in LAYERS:
         for pattern in names:
             stem = pattern.rstrip("*")
-            assert any(m == stem or m.startswith(stem + ".") for m in MODULES) or pattern.endswith("*"), pattern
+            assert any(m == stem or m.startswith(stem + ".") for m in MODULES), pattern

@@ -354,7 +354,7 @@ def test_sled_cross_link_is_drawn(gl):
     env = BeamEnv("SledRollOver", render_mode="rgb_array", render_width=160, render_height=120)
     env.reset(seed=0)
     try:
-        beam_view = view.BeamView(env.model, env.mode, env.all_segment_bodies, env.layout.ds, 120, 160)
+        beam_view = env.make_view(120, 160)
         shown = beam_view.render(env.data, env.com())
         beam_view.renderer.option.geomgroup[2] = 0  # hide the bar's group
         hidden = beam_view.draw(env.data)

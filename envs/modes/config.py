@@ -298,3 +298,12 @@ class BenchMode:
 def from_rest(metric: str, unit: str, note: str) -> BenchMode:
     """An impulsive mode measured on one period from rest (no settling), on the event that defines it."""
     return BenchMode(metric=metric, unit=unit, cycles=1.0, probes=({"settle_cycles": 0.0},), note=note)
+
+OPTIONAL_PARTS = ("water", "sand", "rft", "feet")
+"""The parts that come and go with ``medium`` and ``contact`` (a structure or a sled is the mode's own)."""
+
+
+def parts_needed(medium: str, contact: str) -> tuple[str, ...]:
+    """The :data:`OPTIONAL_PARTS` a spec with ``medium`` and ``contact`` has: its medium's, and the edge feet of
+    ``contact="edges"``."""
+    return MEDIUM_PARTS.get(medium, ()) + (("feet",) if contact == "edges" else ())

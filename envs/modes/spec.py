@@ -16,8 +16,8 @@ from typing import Any, Callable
 
 from beamloco.actuation import HelixWave, disabled_ranges
 from beamloco.envs.modes.config import (
-    MEDIUM_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
-    bounded, check_fields, choice, flag,
+    OPTIONAL_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
+    bounded, check_fields, choice, flag, parts_needed,
 )
 
 MEDIA = ("ground", "water", "sand", "rft")
@@ -273,8 +273,7 @@ class ModeSpec:
 
     def _fill_parts(self) -> None:
         """The configs the medium and the contact need, at their defaults where the spec gives none."""
-        needed = MEDIUM_PARTS.get(self.medium, ()) + (("feet",) if self.contact == "edges" else ())
-        for part in needed:
+        for part in parts_needed(self.medium, self.contact):
             if getattr(self, part) is None:
                 object.__setattr__(self, part, PARTS[part]())
 
@@ -284,12 +283,11 @@ class ModeSpec:
             value = getattr(self, part)
             if value is not None and not isinstance(value, cls):
                 raise ValueError(f"{part}={value!r} must be a {cls.__name__} or None")
-        used = set(MEDIUM_PARTS.get(self.medium, ()))
-        for part in ("water", "sand", "rft"):
+        used = parts_needed(self.medium, self.contact)
+        for part in OPTIONAL_PARTS:
             if getattr(self, part) is not None and part not in used:
-                raise ValueError(f"{part}= is {PART_WHAT[part]}: mode {self.name!r} has medium={self.medium!r}")
-        if self.feet is not None and self.contact != "edges":
-            raise ValueError(f"feet= is {PART_WHAT['feet']}: mode {self.name!r} has contact={self.contact!r}")
+                which = f"contact={self.contact!r}" if part == "feet" else f"medium={self.medium!r}"
+                raise ValueError(f"{part}= is {PART_WHAT[part]}: mode {self.name!r} has {which}")
         if self.medium != "ground" and self.contact != "body":
             raise ValueError(f"medium={self.medium!r} needs contact='body' (edge contact is a floor's), got {self.contact!r}")
         if self.medium != "ground" and self.sled is not None:
@@ -572,9 +570,8 @@ def _parts(base: ModeSpec, spec_over: dict, nested_over: dict) -> dict[str, Any]
     overridden too); an override of a part the mode does not have is refused, naming the modes that have it."""
     medium = spec_over.get("medium", base.medium)
     contact = spec_over.get("contact", base.contact)
-    uses = set(MEDIUM_PARTS.get(medium, ())) | ({"feet"} if contact == "edges" else set())
-    uses |= {p for p in ("structure", "sled") if getattr(base, p) is not None}
-    out: dict[str, Any] = {p: None for p in ("water", "sand", "rft", "feet") if p not in uses}
+    uses = set(parts_needed(medium, contact)) | {p for p in ("structure", "sled") if getattr(base, p) is not None}
+    out: dict[str, Any] = {p: None for p in OPTIONAL_PARTS if p not in uses}
     by_part: dict[str, dict] = {}
     for key, value in _normalise(dict(nested_over)).items():
         by_part.setdefault(NESTED_KEYS[key], {})[key] = value
