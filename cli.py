@@ -5,7 +5,7 @@
 
     beamloco list [-v]
     beamloco run MODE [--cycles C | --seconds S] [--video out.mp4] [--set key=value ...]
-    beamloco reproduce [--out DIR] [--modes M ...] [--no-video] [--set key=value ...]
+    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--no-video] [--set key=value ...]
     beamloco readme [--results DIR] [--rejudge]
     beamloco study [--list | NAME [--help | options]]      (beamloco.studies)
 
@@ -32,7 +32,7 @@ import beamloco
 from beamloco.envs import view
 from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
 from beamloco.report import METRIC_LABELS, format_metric, format_value, headline_settings, update_readme
-from beamloco.reproduce import progress_bar, reproduce, run_mode
+from beamloco.reproduce import default_jobs, progress_bar, reproduce, run_mode
 from beamloco.studies import main as study_main
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_RENDER = 0, 1, 2, 3
@@ -278,7 +278,8 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
                 "seconds": args.seconds}
     doc = reproduce(specs, cycles, pathlib.Path(args.out), overrides, settings, argv, seed=args.seed,
                     video=not args.no_video, keyframes=args.keyframes, width=args.width, height=args.height,
-                    fps=args.fps, playback=args.playback, no_progress=args.no_progress)
+                    fps=args.fps, playback=args.playback, no_progress=args.no_progress,
+                    jobs=args.jobs or default_jobs())
     return EXIT_OK if doc["passed"] else EXIT_FAIL
 
 
@@ -332,6 +333,9 @@ def build_parser() -> argparse.ArgumentParser:
     p_rep.add_argument("--modes", nargs="+", metavar="MODE", help="only these modes (default: all registered)")
     p_rep.add_argument("--no-video", action="store_true", help="no rendering at all: no MP4s, no contact sheet")
     p_rep.add_argument("--keyframes", type=int, default=4, help="frames per mode in the contact sheet (4)")
+    p_rep.add_argument("--jobs", type=_positive(int, "--jobs", 4096), default=None, metavar="N",
+                       help=f"modes run at once, each in its own process (default: every core, {default_jobs()} "
+                       "here); the outputs are those of a serial run (--jobs 1)")
     common(p_rep)
 
     p_readme = sub.add_parser("readme", help="after 'reproduce': rewrite README.md's generated results table and "

@@ -2,9 +2,11 @@
 
 ::
 
+    import beamloco
     from beamloco import dm
 
-    env = dm.load("Slither", task_kwargs={"random": 0}, n_segments=40)
+    env = dm.load("Crawl", task_kwargs={"random": 0})
+    policy = beamloco.paper_gait(env.task.env)  # the paper's gait, on the task's BeamEnv clock
     timestep = env.reset()
     while not timestep.last():
         timestep = env.step(policy(timestep.observation))

@@ -134,6 +134,8 @@ class ModeRun:
     """Wall time (s) of the whole run, rendering and encoding included."""
     video: pathlib.Path | None = None
     video_frames: int = 0
+    render_seconds: float = 0.0
+    """Wall time (s) spent drawing and encoding the video and keyframes (part of ``wall_seconds_total``)."""
     keyframes: list[tuple[float, np.ndarray]] = dataclasses.field(default_factory=list)
 
     @property
@@ -244,6 +246,7 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
         "real_time_factor": res.real_time_factor if res else None,
         "wall_seconds": res.wall_seconds if res else None,
         "wall_seconds_total": run.wall_seconds_total,
+        "render_seconds": run.render_seconds,
         "sim_seconds": res.sim_seconds if res else None,
         "cycles": run.cycles,
         "warnings": res.warnings if res else [],
@@ -399,12 +402,14 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
         "spec names (unless overridden); steady-state metrics discard the first `settle_cycles`. The full spec of "
         "every mode is in `results.json`.",
         "",
-        "| Mode | Cycles | Simulated (s) | Wall, with video (s) | Settings |",
-        "|---|---|---|---|---|",
+        "| Mode | Cycles | Simulated (s) | Wall, with video (s) | Drawing (ms per frame) | Settings |",
+        "|---|---|---|---|---|---|",
     ]
     for e in doc["modes"]:
         sim = f"{e['sim_seconds']:.2f}" if e["sim_seconds"] is not None else "-"
-        lines.append(f"| {_md(e['name'])} | {e['cycles']:g} | {sim} | {e['wall_seconds_total']:.1f} | "
+        frames = e.get("video_frames") or 0  # results written before drawing was timed have no render_seconds
+        draw = f"{1e3 * e['render_seconds'] / frames:.0f}" if frames and e.get("render_seconds") else "-"
+        lines.append(f"| {_md(e['name'])} | {e['cycles']:g} | {sim} | {e['wall_seconds_total']:.1f} | {draw} | "
                      f"{_md(e['settings_summary'])} |")
     lines += ["", "## All metrics", ""]
     for e in doc["modes"]:

@@ -7,7 +7,10 @@ spec's expectation, filmed and tabulated with no code here.
 
 from __future__ import annotations
 
+import concurrent.futures
 import json
+import multiprocessing
+import os
 import pathlib
 import sys
 import time
@@ -19,21 +22,35 @@ from tqdm import tqdm
 from beamloco.envs import render, view
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.runner import run_paper_gait
+from beamloco.progress import LOG_EVERY
 from beamloco.report import ModeRun, readme_link, report_markdown, results_document, summary_line, verdict_summary
 
 class _StepHook:
-    """``on_frame`` for the runner: feeds the video recorder (if any) and advances the progress bar."""
+    """``on_frame`` for the runner: feeds the video recorder (if any), advances the progress bar (if any) and, with
+    ``heartbeat``, prints a line every :data:`~beamloco.progress.LOG_EVERY` seconds of wall time (a log, or a worker
+    process, where no bar is drawn)."""
 
-    def __init__(self, recorder: render.VideoRecorder | None, bar: tqdm | None) -> None:
+    def __init__(self, recorder: render.VideoRecorder | None, bar: tqdm | None, heartbeat: str | None = None,
+                 duration: float = 0.0) -> None:
         self.recorder, self.bar, self._shown = recorder, bar, 0.0
+        self.heartbeat, self.duration = heartbeat, duration
+        self._t0 = self._last = time.perf_counter()
+
+    def beat(self, what: str) -> None:
+        """Print ``<mode>: <what>, <elapsed> s`` if a heartbeat is due."""
+        now = time.perf_counter()
+        if self.heartbeat is not None and now - self._last >= LOG_EVERY:
+            self._last = now
+            print(f"{self.heartbeat}: {what}, {now - self._t0:.0f} s", file=sys.stderr, flush=True)
 
     def __call__(self, env: Any) -> None:
         if self.recorder is not None:
             self.recorder(env)
+        t = float(env.data.time)
         if self.bar is not None:
-            t = float(env.data.time)
             _advance(self.bar, t - self._shown)
-            self._shown = t
+        self._shown = t
+        self.beat(f"{t:.1f} of {self.duration:.1f} simulated s")
 
 
 def _advance(bar: tqdm, delta: float) -> None:
@@ -43,13 +60,15 @@ def _advance(bar: tqdm, delta: float) -> None:
         bar.update(delta)
 
 
-def _drawing_progress(bar: tqdm | None) -> Callable[[int, int], None] | None:
-    if bar is None:
+def _drawing_progress(bar: tqdm | None, hook: _StepHook | None) -> Callable[[int, int], None] | None:
+    if bar is None and hook is None:
         return None
 
     def show(done: int, total: int) -> None:
-        if done % 10 == 0 or done == total:
+        if bar is not None and (done % 10 == 0 or done == total):
             bar.set_postfix_str(f"drawing frame {done}/{total}" if done < total else "", refresh=True)
+        if hook is not None:
+            hook.beat(f"drawing frame {done} of {total}")
 
     return show
 
@@ -67,9 +86,11 @@ def run_mode(
     fps: float = view.DEFAULT_FPS,
     playback: float = 1.0,
     bar: tqdm | None = None,
+    heartbeat: bool = False,
 ) -> ModeRun:
     """Run ``spec``'s paper gait for ``cycles`` periods; film it to ``video`` and keep ``keyframes`` frames if asked.
 
+    ``heartbeat``: a line on stderr every ~30 s of wall time (where no bar shows: a log, a worker process).
     Exceptions from the simulation are caught and returned in :attr:`ModeRun.error` (a failing mode never stops the
     others); :class:`~beamloco.envs.view.RenderBackendError` is raised (nothing can be filmed at all).
     """
@@ -79,7 +100,8 @@ def run_mode(
     if video is not None or keyframes > 0:
         # keyframes are picked after the run from what happened in it (take-off, apex, turn, gait phases)
         recorder = render.VideoRecorder(video, spec, fps=fps, playback=playback, keyframes=keyframes)
-    hook = _StepHook(recorder, bar) if (recorder is not None or bar is not None) else None
+    beat = spec.name if heartbeat else None
+    hook = _StepHook(recorder, bar, beat, duration) if (recorder is not None or bar is not None or beat) else None
     # the recorder decides itself when a frame is due (see VideoRecorder); the bar alone moves every ~0.1 s simulated
     every = 1 if recorder is not None else max(1, int(round(0.1 / spec.control_dt)))
     extra: dict[str, Any] = {"render_width": width, "render_height": height} if recorder is not None else {}
@@ -93,7 +115,7 @@ def run_mode(
         traceback.print_exc(file=sys.stderr)
     if recorder is not None:
         try:
-            recorder.close(_drawing_progress(bar))  # draws and encodes the recorded frames (also of a crashed run)
+            recorder.close(_drawing_progress(bar, hook))  # draws and encodes the recorded frames (also of a crashed run)
         except view.RenderBackendError:
             raise
         except Exception as err:  # noqa: BLE001
@@ -102,6 +124,7 @@ def run_mode(
         run.video = video if (video is not None and recorder.n_frames > 0 and video.exists()) else None
         run.video_frames = recorder.n_frames if run.video else 0
         run.keyframes = recorder.keyframes
+        run.render_seconds = recorder.render_seconds
     run.wall_seconds_total = time.perf_counter() - t0
     if bar is not None and hook is not None:  # a run cut short still fills its share of the bar
         _advance(bar, duration - hook._shown)
@@ -120,34 +143,120 @@ def progress_bar(total: float, disable: bool) -> tqdm:
     )
 
 
+ATTEMPTS = 2
+"""Times a mode is started in :func:`reproduce`'s worker processes before a dying worker fails it."""
+
+
+def default_jobs() -> int:
+    """Processes ``reproduce`` uses by default: one per CPU core this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _run_in_worker(spec: ModeSpec, overrides: dict[str, Any], cycles: float, kwargs: dict[str, Any]) -> ModeRun:
+    """One mode in a worker process of :func:`reproduce` (no bar: the parent prints a line per finished mode; a long
+    mode prints a line every ~30 s, see :class:`_StepHook`)."""
+    return run_mode(spec, overrides, cycles, heartbeat=True, **kwargs)
+
+
+def _order(specs: Sequence[ModeSpec], cycles: Sequence[float]) -> list[int]:
+    """The order the modes are handed to the workers: the granular bed first (it takes several times any other mode:
+    started last, it would run alone at the end), then the longest simulated runs; results are kept in the given
+    order whatever the order they finish in."""
+    return sorted(range(len(specs)), key=lambda i: (specs[i].medium != "sand", -cycles[i] * specs[i].period))
+
+
 def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.Path, overrides: dict[str, Any],
               settings: dict[str, Any], argv: Sequence[str], *, seed: int = 0, video: bool = True, keyframes: int = 4,
               width: int = view.DEFAULT_WIDTH, height: int = view.DEFAULT_HEIGHT, fps: float = view.DEFAULT_FPS,
-              playback: float = 1.0, no_progress: bool = False) -> dict[str, Any]:
-    """Run every spec's paper gait (``cycles`` periods each) one after another, filmed to ``out/<Mode>.mp4`` if
-    ``video``; write ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a
-    line per mode and a summary.  Returns the results document."""
+              playback: float = 1.0, no_progress: bool = False, jobs: int = 1) -> dict[str, Any]:
+    """Run every spec's paper gait (``cycles`` periods each), filmed to ``out/<Mode>.mp4`` if ``video``; write
+    ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a line per mode and a
+    summary.  Returns the results document.
+
+    ``jobs`` > 1 runs the modes in that many worker processes (spawned: each has its own MuJoCo and GL context), a
+    mode per task: every mode's run is deterministic and independent of the others, so the table, the videos and the
+    contact sheet are those of a serial run; only the wall times differ (modes share the cores)."""
+    if not (isinstance(jobs, int) and jobs >= 1):
+        raise ValueError(f"jobs={jobs!r} must be a whole number >= 1")
     out.mkdir(parents=True, exist_ok=True)
-    total = sum(c * s.period for s, c in zip(specs, cycles))
     t_start = time.perf_counter()
-    runs: list[ModeRun] = []
-    with progress_bar(total, no_progress) as bar:
-        for i, (spec, c) in enumerate(zip(specs, cycles)):
-            bar.set_description(f"[{i + 1}/{len(specs)}] {spec.name}")
-            run = run_mode(spec, overrides, c, seed=seed, video=out / f"{spec.name}.mp4" if video else None,
-                           keyframes=keyframes if video else 0, width=width, height=height, fps=fps,
-                           playback=playback, bar=bar)
-            runs.append(run)
-            bar.write(summary_line(run))
+    kwargs = dict(seed=seed, keyframes=keyframes if video else 0, width=width, height=height, fps=fps,
+                  playback=playback)
+    videos = [out / f"{spec.name}.mp4" if video else None for spec in specs]
+    jobs = min(jobs, len(specs)) if specs else 1
+    if jobs == 1:
+        runs = _serial(specs, cycles, overrides, videos, kwargs, no_progress)
+    else:
+        runs = _parallel(specs, cycles, overrides, videos, kwargs, jobs, no_progress)
     wall = time.perf_counter() - t_start
     sheet = _write_frames(runs, out) if video else None
-    doc = results_document(runs, settings, wall, list(argv))
+    doc = results_document(runs, {**settings, "jobs": jobs}, wall, list(argv))
     (out / "results.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
     (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None, readme_link(out)))
     print(f"{verdict_summary(doc)}; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
           + (f", {sum(r.video is not None for r in runs)} videos and {sheet}" if sheet else "")
-          + f" in {wall:.1f} s")
+          + f" in {wall:.1f} s ({jobs} process{'es' if jobs > 1 else ''})")
     return doc
+
+
+def _serial(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[str, Any],
+            videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], no_progress: bool) -> list[ModeRun]:
+    """Every mode in this process, one bar over the simulated seconds of all."""
+    runs: list[ModeRun] = []
+    with progress_bar(sum(c * s.period for s, c in zip(specs, cycles)), no_progress) as bar:
+        for i, (spec, c) in enumerate(zip(specs, cycles)):
+            bar.set_description(f"[{i + 1}/{len(specs)}] {spec.name}")
+            run = run_mode(spec, overrides, c, video=videos[i], bar=bar, heartbeat=bar.disable and not no_progress,
+                           **kwargs)
+            runs.append(run)
+            bar.write(summary_line(run))
+    return runs
+
+
+def _parallel(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[str, Any],
+              videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], jobs: int,
+              no_progress: bool, worker: Callable[..., ModeRun] = _run_in_worker) -> list[ModeRun]:
+    """Every mode in a pool of ``jobs`` spawned processes; a line per mode as it finishes, a bar over the modes on a
+    terminal.  A worker that dies (killed, out of memory) breaks the pool: the modes not finished then are run again
+    in a new pool, each at most :data:`ATTEMPTS` times in all, then reported failed with the error.  ``worker``
+    (a module-level function, as :func:`_run_in_worker`) runs one mode."""
+    runs: list[ModeRun | None] = [None] * len(specs)
+    attempts = [0] * len(specs)
+    ctx = multiprocessing.get_context("spawn")  # no fork of a process that holds MuJoCo, GL or threads
+    with tqdm(total=len(specs), disable=True if no_progress else None, file=sys.stderr, unit="mode",
+              desc=f"{len(specs)} modes, {jobs} processes") as bar:
+        pending = _order(specs, cycles)
+        while pending:
+            with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+                futures = {}
+                for i in pending:
+                    attempts[i] += 1
+                    futures[pool.submit(worker, specs[i], overrides, cycles[i],
+                                        {**kwargs, "video": videos[i]})] = i
+                pending = []
+                for future in concurrent.futures.as_completed(futures):
+                    i = futures[future]
+                    try:
+                        run = future.result()
+                    except view.RenderBackendError:
+                        pool.shutdown(cancel_futures=True)
+                        raise
+                    except concurrent.futures.process.BrokenProcessPool as err:
+                        if attempts[i] < ATTEMPTS:
+                            pending.append(i)
+                            continue
+                        run = ModeRun(specs[i], overrides, cycles[i], error=f"worker process died: {err}")
+                    except Exception as err:  # noqa: BLE001 - reported in the table, the other modes go on
+                        run = ModeRun(specs[i], overrides, cycles[i], error=f"{type(err).__name__}: {err}")
+                    runs[i] = run
+                    bar.write(summary_line(run))
+                    bar.update(1)
+            if pending:
+                bar.write(f"a worker process died: running {', '.join(specs[i].name for i in pending)} again")
+    return [r for r in runs if r is not None]
 
 
 def _write_frames(runs: Sequence[ModeRun], out: pathlib.Path) -> pathlib.Path | None:

@@ -18,6 +18,7 @@ from beamloco.envs.media.base import BeamHandles
 from beamloco.envs.model import build_model
 from beamloco.envs.modes import ModeSpec, make_spec
 from beamloco.envs.view import BeamView
+from beamloco.progress import Working
 
 # MuJoCo warnings that mean the physics can no longer be trusted; they end the episode (truncated=True).
 FATAL_WARNINGS = (
@@ -141,7 +142,10 @@ class BeamEnv(gymnasium.Env):
         self.render_size = (int(render_height), int(render_width))
         """(height, width) of rendered frames (px)."""
         self.mjspec, self.layout, self.medium = build_model(self.mode)
-        self.model = self.mjspec.compile()
+        # a bed of thousands of grains compiles for tens of seconds (MuJoCo's compiler: time grows with bodies x
+        # DOFs): say so while it runs (silent when it is quick)
+        with Working(f"beamloco: compiling {self.mode.name}'s model ({len(self.mjspec.bodies)} bodies)"):
+            self.model = self.mjspec.compile()
         self.data = mujoco.MjData(self.model)
         self.metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / self.mode.control_dt))}
         self._resolve_ids()

@@ -18,7 +18,7 @@ PACKAGE_DIRS = ("envs", "actuation", "laws", "references", "studies")
 
 LAYERS: list[tuple[str, ...]] = [
     # 0: constants and pure numpy, no MuJoCo: versions, the actuation patterns, physical laws, the references
-    ("beamloco.versions", "beamloco.actuation*", "beamloco.laws*", "beamloco.references*",
+    ("beamloco.versions", "beamloco.progress", "beamloco.actuation*", "beamloco.laws*", "beamloco.references*",
      "beamloco.envs.constants", "beamloco.envs.rotations"),
     # 1: configuration: the modes as data
     ("beamloco.envs.modes*",),

@@ -46,6 +46,11 @@ SETTLE_MAX_SECONDS = 3.0
 """Simulated seconds of settling at most, per stage."""
 GRAIN_RGBA = (0.85, 0.72, 0.45, 0.35)
 """Grains are drawn translucent so that the buried beam shows through (Fig 10b's video must show both)."""
+GRAIN_SLICES, GRAIN_STACKS = 8, 6
+"""Tessellation of the drawn spheres in a bed's model (``<visual><quality numslices numstacks>``; MuJoCo's defaults
+28 and 16).  A grain is a few pixels across in a frame of the bed, where the default's ~900 triangles a sphere times
+thousands of grains made drawing most of the main job's time; the frames look the same (``docs/benchmarks.md``
+has the frame cost).  Drawing only, no physics."""
 
 
 # ------------------------------------------------------------------------------------------------ geometry
@@ -63,6 +68,15 @@ def bed_extent(spec: ModeSpec) -> tuple[float, float, float, float]:
     """``(x0, x1, y0, y1)`` (m): the bed's inner walls; centred on ``bed_center_x`` along the beam's axis."""
     half_l, half_w = spec.sand.bed_length / 2, spec.sand.bed_width / 2
     return spec.sand.bed_center_x - half_l, spec.sand.bed_center_x + half_l, -half_w, half_w
+
+
+def inside_bed(spec: ModeSpec, grains: np.ndarray) -> np.ndarray:
+    """Which grains (``(n, 4)``: centre and radius, m) have their centre between the bed's inner walls.  A few of the
+    grains dropped from above the walls bounce over them while the bed settles and come to rest on the floor outside;
+    they are no part of the bed and are removed (:func:`settle_bed`, and on loading beds settled before that)."""
+    x0, x1, y0, y1 = bed_extent(spec)
+    x, y = grains[:, 0], grains[:, 1]
+    return (x > x0) & (x < x1) & (y > y0) & (y < y1)
 
 
 def _lattice(spec: ModeSpec, rng: np.random.Generator, top: float) -> np.ndarray:
@@ -198,7 +212,7 @@ def settle_bed(spec: ModeSpec, verbose: bool = False) -> dict[str, Any]:
     mujoco.mj_step(m, d, nstep=int(round(1.0 / m.opt.timestep)))
     t1 = 1.0 + _calm(m, d, SETTLE_MAX_SECONDS)
     grains = np.column_stack([_grain_state(d)[0], start[:, 3]])
-    grains = grains[grains[:, 2] < surface]  # scrape
+    grains = grains[(grains[:, 2] < surface) & inside_bed(spec, grains)]  # scrape, and drop grains that jumped the walls
     m, d = _settle_model(spec, grains)
     t2 = _calm(m, d, SETTLE_MAX_SECONDS)
     # then RELAX_SECONDS as the run will see it (no damping, no noslip): what would give way at the first step of an
@@ -227,7 +241,8 @@ def settled_bed(spec: ModeSpec) -> dict[str, Any]:
         path = folder / name
         if path.exists():
             with np.load(path) as f:
-                _LOADED[name] = {"grains": f["grains"], "beam_z": float(f["beam_z"])}
+                grains = f["grains"]
+                _LOADED[name] = {"grains": grains[inside_bed(spec, grains)], "beam_z": float(f["beam_z"])}
             return _LOADED[name]
     res = settle_bed(spec)
     if len(res["grains"]) == 0:
@@ -263,6 +278,7 @@ class Sand(Medium):
     name = "sand"
 
     def add_scene(self, mj: mujoco.MjSpec, spec: ModeSpec) -> None:
+        mj.visual.quality.numslices, mj.visual.quality.numstacks = GRAIN_SLICES, GRAIN_STACKS
         add_bed_box(mj, spec)
         add_grains(mj, spec, settled_grains(spec))
 
