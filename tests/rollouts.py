@@ -4,7 +4,8 @@
 on the registry tests' 3 cm bed) from ``reset(seed=SEED)`` through ``gymnasium.make`` and returns the observations,
 rewards and the final ``qpos`` / ``qvel``.  ``tests/test_rollouts.py`` replays them after every change: bit for bit
 under the MuJoCo version that recorded them (the lock's), elsewhere the final ``qpos`` within
-``OTHER_VERSION_QPOS_ATOL`` of ``tests/test_rollouts.py``.
+``OTHER_VERSION_QPOS_ATOL`` of ``tests/test_rollouts.py``; on another processor (:func:`machine`) under the same
+release, within ``OTHER_MACHINE_ATOL`` (rounding, not behaviour).
 
 Write the file anew (only when a change of behaviour is intended, and say so in the commit)::
 
@@ -60,12 +61,31 @@ def record(name: str) -> dict[str, np.ndarray]:
     return out
 
 
+def machine() -> str:
+    """The processor a record was made on: architecture, model name and the SIMD extensions that MuJoCo's and
+    NumPy's kernels pick at run time (their sums round differently on AVX-512, AVX2 or SSE paths)."""
+    import platform
+
+    model, flags = platform.processor() or "unknown", set()
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+    except OSError:  # not Linux
+        pass
+    simd = [f for f in ("avx512f", "avx2", "fma", "avx", "sse4_2", "neon", "asimd") if f in flags]
+    return f"{platform.machine()} {model} [{' '.join(simd)}]"
+
+
 def record_all(names=None) -> dict[str, np.ndarray]:
     import mujoco
 
     from beamloco.envs.modes import MODES
 
-    flat: dict[str, np.ndarray] = {"mujoco_version": np.array(mujoco.__version__)}
+    flat: dict[str, np.ndarray] = {"mujoco_version": np.array(mujoco.__version__), "machine": np.array(machine())}
     for name in names or MODES:
         for key, value in record(name).items():
             flat[f"{name}/{key}"] = value
