@@ -24,6 +24,7 @@ import os
 import pathlib
 import subprocess
 import sys
+import textwrap
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -31,14 +32,16 @@ import numpy as np
 import beamloco
 from beamloco.envs import view
 from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
-from beamloco.report import METRIC_LABELS, format_metric, format_value, headline_settings, update_readme
+from beamloco.report import (
+    METRIC_LABELS, NAME_WIDTH, format_metric, format_value, headline_settings, short_run_note, update_readme,
+)
 from beamloco.reproduce import progress_bar, reproduce, run_mode
 from beamloco.studies import main as study_main
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_RENDER = 0, 1, 2, 3
 PROG = "beamloco"
-
-
+LIST_WIDTH = 100
+"""Characters per line of ``beamloco list`` (a terminal, a slide)."""
 
 
 class UsageError(Exception):
@@ -186,30 +189,34 @@ def _cycles(spec: ModeSpec, args: argparse.Namespace) -> float:
     return spec.episode_cycles
 
 
-def _note_short_run(spec: ModeSpec, cycles: float) -> None:
-    if cycles <= spec.settle_cycles:
-        print(
-            f"{PROG}: note: {spec.name} runs {cycles:g} cycles <= settle_cycles = {spec.settle_cycles:g}: the "
-            "steady-state metrics (displacement, efficiency, speed) have no steady part to measure",
-            file=sys.stderr,
-        )
-
-
 # -------------------------------------------------------------------------------------------------- commands
+def _wrapped(text: str, indent: int, first: str = "") -> list[str]:
+    """``first`` (``indent`` wide) and ``text`` wrapped to :data:`LIST_WIDTH`, continuation lines indented."""
+    return textwrap.wrap(text, LIST_WIDTH, initial_indent=f"{first:<{indent}}", subsequent_indent=" " * indent,
+                         break_on_hyphens=False) or [first]
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    width = max(len(s.name) for s in MODES.values())
+    """One entry per mode, every line within :data:`LIST_WIDTH`: name, figure, description; ``-v`` adds the id,
+    the headline settings, the paper's result and checks, the metrics shown and every ``--set`` key."""
+    fig = max(len(s.figure) for s in MODES.values())
+    indent = NAME_WIDTH + 2
     for spec in MODES.values():
-        print(f"{spec.name:<{width}}  {spec.env_id}  [{spec.figure}]  {spec.description}")
-        print(f"{'':<{width}}  {headline_settings(spec)}")
-        print(f"{'':<{width}}  paper: {spec.paper_result or '-'}; checks: "
-              + ("; ".join(c.describe() for c in spec.checks) or "-"))
+        lines = _wrapped(spec.description, indent + fig + 2, f"{spec.name:<{NAME_WIDTH}}  {spec.figure}")
         if args.verbose:
-            for key in override_keys(spec.name):
-                value = setting(spec, key)
-                print(f"{'':<{width}}    {key} = {format_value(value)}")
+            checks = "; ".join(c.describe() + (" (paper figure)" if c.figure else "") for c in spec.checks) or "-"
+            lines += _wrapped(f"{spec.env_id}: {headline_settings(spec)}", indent + 2, " " * indent)
+            lines += _wrapped(f"paper: {spec.paper_result or '-'}; checks: {checks}", indent + 2, " " * indent)
+            lines += _wrapped(f"metrics shown: {', '.join(spec.shown_metrics)}", indent + 2, " " * indent)
+            keys = " ".join(f"{key}={format_value(setting(spec, key))}" for key in override_keys(spec.name))
+            lines += _wrapped(f"--set (defaults): {keys}", indent + 2, " " * indent)
+        print("\n".join(lines))
     return EXIT_OK
+
+
+def _print_metrics(metrics: dict[str, float], width: int) -> None:
+    for name, value in metrics.items():
+        print(f"  {METRIC_LABELS.get(name, (name, ''))[0]:<{width}} {format_metric(name, value)}")
 
 
 def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
@@ -222,7 +229,6 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
         if code is not None:
             return code
     cycles = _cycles(spec, args)
-    _note_short_run(spec, cycles)
     with progress_bar(cycles * spec.period, args.no_progress) as bar:
         bar.set_description(spec.name)
         run = run_mode(
@@ -234,18 +240,27 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
         return EXIT_FAIL
     res = run.result
     print(
-        f"{spec.name} ({spec.figure}), {spec.env_id}: {res.metrics.get('cycles', cycles):g} cycles = "
+        f"{spec.name} ({spec.figure}), {spec.env_id}: {res.metrics.get('cycles', cycles):.4g} cycles = "
         f"{res.sim_seconds:.2f} s simulated in {res.wall_seconds:.2f} s: {res.real_time_factor:.3g}x real time"
     )
     if overrides:
         print(f"  overrides: {', '.join(f'{k}={format_value(v)}' for k, v in overrides.items())}")
-    for name, value in res.metrics.items():
-        label = METRIC_LABELS.get(name, (name, ""))[0]
-        print(f"  {label:<34} {format_metric(name, value)}")
-    print(f"  {'simulation speed':<34} {res.real_time_factor:.2f}x real time ({res.sim_seconds:.2f} s simulated)")
+    note = short_run_note(spec, res.metrics)
+    if note:
+        print(f"  note: {note}")
+    shown, others = res.shown_metrics, res.other_metrics
+    width = max(len(METRIC_LABELS.get(n, (n, ""))[0]) for n in [*shown, *others, "simulation speed"])
+    _print_metrics(shown, width)
+    print(f"  {'simulation speed':<{width}} {res.real_time_factor:.2f}x real time ({res.sim_seconds:.2f} s simulated)")
+    if args.all_metrics and others:
+        print(f"  other metrics (measured, not shown for {spec.name} by default):")
+        _print_metrics(others, width)
+    elif others:
+        print(f"  ({len(others)} more metrics that do not apply to {spec.name}'s setting: --all-metrics)")
+    expected = max((len(c.describe()) for c in spec.checks), default=0)
     for check, value, ok in res.checks():
         kind = "paper figure" if check.figure else "check"
-        line = (f"  {kind} {check.describe():<28} measured {format_metric(check.metric, value):<20} "
+        line = (f"  {kind:<12} {check.describe():<{expected}}  measured {format_metric(check.metric, value):<20} "
                 f"{check.verdict(value)}")
         if check.figure and math.isfinite(check.ratio(value)):
             line += f" ({check.ratio(value):.2f}x the paper's)"
@@ -271,8 +286,6 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
         if code is not None:
             return code
     cycles = [_cycles(spec, args) for spec in specs]
-    for spec, c in zip(specs, cycles):
-        _note_short_run(spec, c)
     settings = {"seed": args.seed, "video": not args.no_video, "width": args.width, "height": args.height,
                 "fps": args.fps, "playback": args.playback, "overrides": overrides, "cycles": args.cycles,
                 "seconds": args.seconds}
@@ -324,6 +337,8 @@ def build_parser() -> argparse.ArgumentParser:
     p_run = sub.add_parser("run", help="run one mode's paper gait and print its measurements")
     p_run.add_argument("mode", metavar="MODE", help=f"one of: {', '.join(MODES)}")
     p_run.add_argument("--video", metavar="OUT.mp4", help="write an MP4 of the run")
+    p_run.add_argument("--all-metrics", action="store_true", help="also the metrics that do not apply to the mode's "
+                       "setting (a take-off without a leap, a clearance without a floor)")
     common(p_run)
 
     p_rep = sub.add_parser("reproduce", help="run every mode, compare with the paper: REPORT.md, results.json, "

@@ -26,25 +26,15 @@ import beamloco
 from beamloco import versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
+from beamloco.envs.modes.metrics import METRIC_NAMES, label, unit
 from beamloco.envs.runner import RunResult
 
-# How the runner's metrics are shown: name -> (label, unit).  A metric not listed here is shown by its name.
-METRIC_LABELS: dict[str, tuple[str, str]] = {
-    "displacement": ("displacement (steady state, +x)", "m"),
-    "efficiency": ("efficiency eta (per cycle / L)", ""),
-    "speed": ("speed (steady state, +x)", "m/s"),
-    "speed_heading": ("speed along the mean heading", "m/s"),
-    "total_displacement": ("total displacement (+x)", "m"),
-    "heading_change": ("heading change", "rad"),
-    "max_height": ("max height (centre of mass)", "m"),
-    "max_clearance": ("max clearance (lowest point)", "m"),
-    "lateral": ("lateral drift (+y)", "m"),
-    "climb": ("climb per cycle (centre of mass)", "m"),
-    "rise": ("rise over the run (centre of mass)", "m"),
-    "lateral_speed": ("lateral speed (steady, left of the heading)", "m/s"),
-    "lateral_to_forward": ("|lateral| / |along the heading| (steady)", ""),
-    "cycles": ("cycles run", ""),
-}
+METRIC_LABELS: dict[str, tuple[str, str]] = {n: (label(n), unit(n)) for n in METRIC_NAMES}
+"""How the runner's metrics are shown: name -> (label, SI unit), from the catalogue
+(:data:`beamloco.envs.modes.metrics.METRICS`).  A metric not listed here is shown by its name."""
+
+NAME_WIDTH = max(len(name) for name in MODES)
+"""Width of the mode-name column of the log (``reproduce``'s summary lines) and of ``beamloco list``."""
 
 
 # The settings `list` and the report show for every mode (field, symbol, unit); the full spec is in results.json.
@@ -108,13 +98,36 @@ def headline_settings(spec: ModeSpec) -> str:
 
 
 def format_metric(name: str, value: float) -> str:
+    """``0.1432 m``, ``-1.57 rad (-90.0 deg)``, ``0.08 rad/cycle (4.6 deg/cycle)``; ``n/a`` for NaN (not measured:
+    never off the ground, no floor)."""
     unit = METRIC_LABELS.get(name, (name, ""))[1]
-    if not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not isinstance(value, (int, float)):
         return str(value)
+    if math.isnan(value):
+        return "n/a"
+    if not math.isfinite(value):
+        return f"{value}{' ' + unit if unit else ''}"
     text = f"{value:.4g}{' ' + unit if unit else ''}"
-    if unit == "rad":
-        text += f" ({math.degrees(value):.1f} deg)"
+    if unit.startswith("rad"):
+        text += f" ({math.degrees(value):.1f} deg{unit[3:]})"
     return text
+
+
+def short_run_note(spec: ModeSpec, metrics: dict[str, Any]) -> str | None:
+    """What a run shorter than settling plus one steady cycle measured its steady state over (None for a run long
+    enough, or metrics from before ``steady_cycles`` was kept)."""
+    cycles, steady = metrics.get("cycles"), metrics.get("steady_cycles")
+    if cycles is None or steady is None:
+        return None
+    settle = cycles - steady
+    if settle >= spec.settle_cycles - 1e-9 or steady <= 0.0:  # long enough, or cut short by a physics warning
+        return None
+    if cycles >= 1.0 - 1e-6:
+        window = f"its last cycle, cycles {settle:.3g}-{cycles:.3g} (settling shortened from {spec.settle_cycles:g})"
+    else:
+        window = "the whole run, under one gait cycle (no settling)"
+    return (f"short run ({cycles:.3g} cycles, under settle_cycles + 1 = {spec.settle_cycles + 1:g}): steady state "
+            f"measured over {window}")
 
 
 def _md(text: Any) -> str:
@@ -151,16 +164,20 @@ def readme_link(folder: pathlib.Path) -> str:
 
 
 def summary_line(run: ModeRun) -> str:
-    """``Crawl     pass  displacement = 1.07 m (> 0), ...  (10.9x real time)``."""
+    """``Crawl          pass  displacement = 1.07 m (ok), ...  (10.9x real time)``: the names padded to the longest
+    registered one, so the verdicts stand in one column."""
+    name = f"{run.spec.name:<{NAME_WIDTH}}"
     if run.result is None:
-        return f"{run.spec.name:<10} FAIL  error: {run.error}"
+        return f"{name} FAIL  error: {run.error}"
     res = run.result
-    checks = "; ".join(f"{c.metric} = {format_metric(c.metric, v)} "
+    checks = "; ".join(f"{c.quantity} = {format_metric(c.metric, v)} "
                        f"({c.verdict(v) if c.figure else 'ok' if ok else 'expected ' + c.describe()}"
                        f"{', paper figure ' + c.describe() if c.figure else ''})"
                        for c, v, ok in res.checks())
     warn = f"; physics warnings: {', '.join(res.warnings)}" if res.warnings else ""
-    return (f"{run.spec.name:<10} {'pass' if run.passed else 'FAIL'}  {checks}{warn}  "
+    note = short_run_note(run.spec, res.metrics)
+    warn += f"; {note}" if note else ""
+    return (f"{name} {'pass' if run.passed else 'FAIL'}  {checks}{warn}  "
             f"({res.real_time_factor:.3g}x real time, {run.wall_seconds_total:.1f} s wall)")
 
 
@@ -192,9 +209,10 @@ def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict
     """The spec's checks judged on ``metrics`` (None: the run crashed), as results.json stores them."""
     out = []
     for check in spec.checks:
-        value = metrics.get(check.metric, math.nan) if metrics is not None else math.nan
+        value = check.measure(metrics) if metrics is not None else math.nan
         out.append({
             "metric": check.metric,
+            "per_cycle": check.per_cycle,
             "op": check.op,
             "value": check.value,
             "tol": check.tol,
@@ -218,7 +236,8 @@ def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
     for entry in doc["modes"]:
         spec = MODES[entry["name"]]
         ran = not entry["error"]
-        metrics = {k: (math.nan if v is None else v) for k, v in entry["metrics"].items()} if ran else None
+        stored = {**entry.get("other_metrics", {}), **entry["metrics"]}  # results.json before the split: all in one
+        metrics = {k: (math.nan if v is None else v) for k, v in stored.items()} if ran else None
         entry["checks"] = _jsonable(check_entries(spec, metrics))
         entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
     doc["passed"] = all(e["passed"] for e in doc["modes"])
@@ -240,7 +259,9 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
         "passed": run.passed,
         "error": run.error,
         "checks": checks,
-        "metrics": res.metrics if res else {},
+        "metrics": res.shown_metrics if res else {},
+        "other_metrics": res.other_metrics if res else {},
+        "note": short_run_note(spec, res.metrics) if res else None,
         "real_time_factor": res.real_time_factor if res else None,
         "wall_seconds": res.wall_seconds if res else None,
         "wall_seconds_total": run.wall_seconds_total,
@@ -272,7 +293,7 @@ def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: fl
         "n_passed": sum(r.passed for r in runs),
         "n_figures": sum(c.figure for r in runs for c in r.spec.checks),
         "n_confirmed": sum(
-            c.figure and r.result is not None and c.passed(r.result.metrics.get(c.metric, math.nan))
+            c.figure and r.result is not None and c.passed(c.measure(r.result.metrics))
             for r in runs for c in r.spec.checks
         ),
         "wall_seconds": wall,
@@ -287,6 +308,13 @@ def _expected(check: dict[str, Any]) -> str:
     return f"{check['op']} {check['value']:g}"
 
 
+def _measured(check: dict[str, Any]) -> str:
+    """``flip per cycle = -3.1 rad (-178.0 deg)`` from a results.json check (``n/a``: not measured)."""
+    value = check["measured"]
+    shown = format_metric(check["metric"], value) if value is not None else "n/a"
+    return f"{check['metric']}{' per cycle' if check.get('per_cycle') else ''} = {shown}"
+
+
 def measured_cell(entry: dict[str, Any]) -> str:
     """Each qualitative check as ``metric = measured (expected) ✓/✗``, separated by ``<br>``."""
     if entry["error"]:
@@ -295,9 +323,7 @@ def measured_cell(entry: dict[str, Any]) -> str:
     for c in entry["checks"]:
         if c.get("figure"):
             continue
-        value = c["measured"]
-        shown = format_metric(c["metric"], value) if value is not None else "n/a"
-        parts.append(f"{c['metric']} = {shown} (expected {_md(_expected(c))}) {'✓' if c['pass'] else '✗'}")
+        parts.append(f"{_measured(c)} (expected {_md(_expected(c))}) {'✓' if c['pass'] else '✗'}")
     parts += [f"physics warning: {_md(w)}" for w in entry["warnings"]]
     return "<br>".join(parts) or "-"
 
@@ -324,10 +350,8 @@ def figures_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
     for c in entry["checks"]:
         if not c.get("figure"):
             continue
-        value = c["measured"]
-        shown = format_metric(c["metric"], value) if value is not None else "n/a"
         ratio = f", {c['ratio']:.2f}x" if c.get("ratio") is not None else ""
-        cell = f"{c['metric']} = {shown}, paper {_md(_expected(c))}{ratio}: "
+        cell = f"{_measured(c)}, paper {_md(_expected(c))}{ratio}: "
         if c["pass"]:
             cell += "confirmed"
         else:
@@ -396,8 +420,9 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
         "## Settings used",
         "",
         f"Seed {s['seed']}; {video}; overrides: {over}. Each mode runs its paper gait for the number of cycles its "
-        "spec names (unless overridden); steady-state metrics discard the first `settle_cycles`. The full spec of "
-        "every mode is in `results.json`.",
+        "spec names (unless overridden); steady-state metrics discard the first `settle_cycles` (a run shorter than "
+        "that plus one cycle measures its last cycle and says so below). The full spec of every mode is in "
+        "`results.json`.",
         "",
         "| Mode | Cycles | Simulated (s) | Wall, with video (s) | Settings |",
         "|---|---|---|---|---|",
@@ -406,10 +431,14 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
         sim = f"{e['sim_seconds']:.2f}" if e["sim_seconds"] is not None else "-"
         lines.append(f"| {_md(e['name'])} | {e['cycles']:g} | {sim} | {e['wall_seconds_total']:.1f} | "
                      f"{_md(e['settings_summary'])} |")
-    lines += ["", "## All metrics", ""]
+    lines += ["", "## Metrics", "",
+              "Each mode's metrics that mean something for it (its setting's groups, the groups its outcome needs, "
+              "every metric its checks use; `docs/model.md`, \"Metrics\"); the others are in `results.json` under "
+              "`other_metrics`.", ""]
     for e in doc["modes"]:
         shown = ", ".join(f"{n} = {format_metric(n, v) if v is not None else 'n/a'}" for n, v in e["metrics"].items())
-        lines.append(f"- **{_md(e['name'])}**: {shown or '-'}")
+        note = f" ({_md(e['note'])})" if e.get("note") else ""
+        lines.append(f"- **{_md(e['name'])}**: {shown or '-'}{note}")
     return "\n".join(lines) + "\n"
 
 

@@ -13,12 +13,15 @@ from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.constants import AIRBORNE_CLEARANCE
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import ModeSpec
+from beamloco.envs.modes.metrics import FLOOR_METRICS, METRIC_NAMES, has_floor
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
 
 
 @dataclasses.dataclass
 class RunResult:
-    """Outcome of one paper-gait run.  ``metrics`` are the named scalars that checks and tables use."""
+    """Outcome of one paper-gait run.  ``metrics`` holds every named scalar the runner measures (for programmatic
+    use); :attr:`shown_metrics` those that mean something for the mode (``spec.shown_metrics``), which the command
+    line, REPORT.md and results.json show, :attr:`other_metrics` the rest."""
 
     spec: ModeSpec
     metrics: dict[str, float]
@@ -30,6 +33,18 @@ class RunResult:
     """Centre of mass (m) at every environment step, shape (steps + 1, 3)."""
 
     @property
+    def shown_metrics(self) -> dict[str, float]:
+        """The measured metrics the mode shows (:attr:`ModeSpec.shown_metrics`), in catalogue order."""
+        return {n: self.metrics[n] for n in self.spec.shown_metrics if n in self.metrics}
+
+    @property
+    def other_metrics(self) -> dict[str, float]:
+        """The measured metrics the mode does not show (``beamloco run --all-metrics``), in catalogue order."""
+        shown = set(self.spec.shown_metrics)
+        order = [n for n in METRIC_NAMES if n in self.metrics] + [n for n in self.metrics if n not in METRIC_NAMES]
+        return {n: self.metrics[n] for n in order if n not in shown}
+
+    @property
     def real_time_factor(self) -> float:
         return self.sim_seconds / self.wall_seconds if self.wall_seconds > 0 else math.inf
 
@@ -37,7 +52,7 @@ class RunResult:
         """Each of the spec's checks with the measured value and whether it is met (a figure: confirmed)."""
         out = []
         for check in self.spec.checks:
-            value = self.metrics.get(check.metric, math.nan)
+            value = check.measure(self.metrics)
             out.append((check, value, check.passed(value)))
         return out
 
@@ -82,7 +97,9 @@ def run_policy(
     policy -- is measured by this one loop, so their numbers compare; "per cycle" is per the mode's ``period`` for
     all of them.
 
-    Steady-state metrics discard the first ``settle_cycles``: ``displacement`` (m, centre of mass along +x after the
+    Steady-state metrics discard the first ``settle_cycles`` (a run shorter than settling plus one steady cycle
+    discards less, :meth:`ModeSpec.settle_for`: its last cycle is measured; ``steady_cycles`` says how many cycles
+    were): ``displacement`` (m, centre of mass along +x after the
     settling time), ``efficiency`` (|displacement| per cycle / L), ``speed`` (m/s); whole-run metrics:
     ``total_displacement`` (m), ``heading_change`` (rad, unwrapped, + = counter-clockwise), ``max_height`` (m, highest
     centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
@@ -95,6 +112,7 @@ def run_policy(
     axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
     the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
     (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius);
+    ``max_clearance`` and ``max_penetration`` are NaN without a floor (water, sand: z = 0 is no surface there);
     ``reward`` is the episode's return (the env rewards summed).  ``on_frame(env)`` is called every ``frame_every``
     steps (for video).  The wall time (real-time factor) includes the policy's own time.
     """
@@ -102,7 +120,8 @@ def run_policy(
     spec = env.mode
     cycles = spec.episode_cycles if cycles is None else cycles
     n_steps = int(round(cycles * spec.period / spec.control_dt))
-    settle_step = min(int(round(spec.settle_cycles * spec.period / spec.control_dt)), n_steps)
+    settle = spec.settle_for(cycles)
+    settle_step = min(int(round(settle * spec.period / spec.control_dt)), n_steps)
     act = (policy or paper_gait)(env)
     obs, _ = env.reset(seed=seed)
     trace = _Trace(env)
@@ -121,7 +140,7 @@ def run_policy(
             warnings = list(info.get("physics_warning", ["truncated"]))
             break
     m = env.measurements()
-    metrics = trace.metrics(env, m)
+    metrics = trace.metrics(env, m, settle)
     env.close()
     if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
         intact = run_policy(dataclasses.replace(spec, disabled=()), policy, action_mode=action_mode, cycles=cycles,
@@ -167,10 +186,11 @@ class _Trace:
         if steady:
             self.mean_dir += (math.cos(h), math.sin(h))
 
-    def metrics(self, env: BeamEnv, m: dict[str, Any]) -> dict[str, float]:
-        """The run's metrics (:func:`run_policy` names them) from the trace and the env's final measurements ``m``."""
+    def metrics(self, env: BeamEnv, m: dict[str, Any], settle: float) -> dict[str, float]:
+        """The run's metrics (:func:`run_policy` names them) from the trace, the env's final measurements ``m`` and
+        the periods discarded as settling."""
         spec = env.mode
-        steady_cycles = max(m["cycles"] - spec.settle_cycles, 1e-12)
+        steady_cycles = max(m["cycles"] - settle, 1e-12)
         steady = float(env.com()[0] - self.x_settle)
         along = self.mean_dir / max(float(np.linalg.norm(self.mean_dir)), 1e-300)
         moved = (env.com() - self.com_settle)[:2]
@@ -193,9 +213,12 @@ class _Trace:
             "max_clearance": float(self.max_clearance),
             "lateral": m["lateral"],
             "cycles": m["cycles"],
+            "steady_cycles": max(m["cycles"] - settle, 0.0),
             "reward": self.reward,
         }
         metrics.update(self.tracker.metrics(self.turned, m["cycles"]))
+        if not has_floor(spec):
+            metrics.update(dict.fromkeys(FLOOR_METRICS, math.nan))
         return metrics
 
 

@@ -35,18 +35,30 @@ def _one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
 
 
 # ------------------------------------------------------------------------------------------------------ list
-def test_list_shows_every_registered_mode(capsys):
+def _unwrapped(text: str) -> str:
+    return " ".join(text.split())
+
+
+def test_list_shows_every_registered_mode_within_100_characters(capsys):
     assert cli.main(["list"]) == 0
     out = capsys.readouterr().out
+    assert max(len(line) for line in out.splitlines()) <= 100
+    flat = _unwrapped(out)
     for spec in MODES.values():
-        assert spec.env_id in out and spec.figure in out and spec.description in out
-        assert report.headline_settings(spec) in out
+        assert spec.name in flat and spec.figure in flat and _unwrapped(spec.description) in flat
+    assert len(out.splitlines()) <= 3 * len(MODES)  # a line or two per mode: the details are under -v
 
 
-def test_list_verbose_shows_every_override_key(capsys):
+def test_list_verbose_shows_settings_checks_metrics_and_every_override_key_within_100_characters(capsys):
     assert cli.main(["list", "-v"]) == 0
     out = capsys.readouterr().out
-    assert "poisson = " in out and "episode_cycles = " in out
+    assert max(len(line) for line in out.splitlines()) <= 100
+    flat = _unwrapped(out)
+    for spec in MODES.values():
+        assert spec.env_id in flat and _unwrapped(report.headline_settings(spec)) in flat
+        assert ", ".join(spec.shown_metrics) in flat
+        assert all(c.describe() in flat for c in spec.checks)
+    assert "poisson=-0.3" in flat and "episode_cycles=8" in flat
 
 
 def test_python_dash_m_and_help():
@@ -141,9 +153,70 @@ def test_run_prints_the_measurements(capsys):
     code = cli.main(["run", "Crawl", "--cycles", "2"])
     out = capsys.readouterr().out
     assert code in (0, 1)
-    for word in ("displacement", "efficiency eta", "heading change", "height", "real time"):
+    for word in ("displacement", "efficiency eta", "height", "real time", "--all-metrics"):
         assert word in out, word
+    assert "heading change" not in out and "short run" not in out  # Crawl has no yaw joint; 2 = settling + 1
     assert out.strip().splitlines()[-1] == ("PASS" if code == 0 else "FAIL")
+
+
+def _label(name: str) -> str:
+    return report.METRIC_LABELS[name][0]
+
+
+@pytest.mark.parametrize(("mode", "shown", "hidden"), [
+    ("Wheel", ["displacement", "max_clearance"], ["takeoff_vx", "turn_radius", "heading_change", "flip"]),
+    ("WallClimb", ["climb", "rise"], ["heading_change", "steady_turn_rate", "speed_heading", "displacement"]),
+    ("Swim", ["displacement", "heading_change"], ["max_clearance", "max_penetration", "takeoff_vx"]),
+    ("Hop", ["takeoff_vx", "takeoff_vz", "airborne_time", "max_clearance"], ["turn_radius", "heading_change"]),
+    ("SlitherTurn", ["turn_radius", "steady_turn_rate", "speed_heading"], ["takeoff_vx", "climb"]),
+])
+def test_run_shows_the_metrics_that_apply_and_the_others_on_request(mode, shown, hidden, capsys):
+    """A short real run of each: what ``run`` prints is the mode's shown set; ``--all-metrics`` adds the rest."""
+    assert cli.main(["run", mode, "--cycles", "0.1", "--no-progress"]) in (0, 1)
+    out = capsys.readouterr().out
+    for name in shown:
+        assert _label(name) in out, name
+    for name in hidden:
+        assert _label(name) not in out, name
+    assert "--all-metrics" in out
+    assert cli.main(["run", mode, "--cycles", "0.1", "--no-progress", "--all-metrics"]) in (0, 1)
+    out = capsys.readouterr().out
+    assert all(_label(name) in out for name in shown + hidden)
+    assert out.index(_label(shown[0])) < out.index("other metrics") < out.index(_label(hidden[0]))
+
+
+def test_a_short_run_measures_its_last_cycle_says_so_and_passes_a_beam_that_crawled(capsys):
+    """Crawl for 2 s is one cycle, under settling (1) plus one steady cycle: the steady state is measured over that
+    cycle (it crawls 0.14 m in it), the output says so, and the verdict is PASS, not "displacement 0 m"."""
+    assert cli.main(["run", "Crawl", "--seconds", "2", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "note: short run (1 cycles, under settle_cycles + 1 = 2)" in out and "cycles 0-1" in out
+    assert re.search(r"steady cycles measured \(after settling\) +1\n", out)
+    displacement = float(re.search(r"displacement \(steady state, \+x\) +([-0-9.e]+) m", out).group(1))
+    assert displacement > 0.05
+    assert out.strip().splitlines()[-1] == "PASS" and "FAIL" not in out
+
+
+def test_reproduce_a_short_run_is_judged_on_its_last_cycle_and_says_so(tmp_path, capsys):
+    out = tmp_path / "results"
+    assert cli.main(["reproduce", "--modes", "Crawl", "--seconds", "2", "--no-video", "--out", str(out),
+                     "--no-progress"]) == 0
+    (entry,) = json.loads((out / "results.json").read_text())["modes"]
+    assert entry["passed"] and entry["metrics"]["steady_cycles"] == pytest.approx(1.0)
+    assert entry["metrics"]["displacement"] > 0.05 and "short run" in entry["note"]
+    assert "short run" in capsys.readouterr().out  # the log's summary line
+    row = next(line for line in (out / "REPORT.md").read_text().splitlines() if line.startswith("- **Crawl**"))
+    assert "short run" in row
+
+
+def test_a_run_long_enough_has_no_note_and_settles_as_the_spec_says():
+    spec = MODES["Crawl"]
+    assert spec.settle_for(8.0) == spec.settle_for(2.0) == spec.settle_cycles == 1.0
+    assert spec.settle_for(1.5) == 0.5 and spec.settle_for(1.0) == 0.0 and spec.settle_for(0.5) == 0.0
+    assert report.short_run_note(spec, {"cycles": 2.0, "steady_cycles": 1.0}) is None
+    assert report.short_run_note(spec, {"cycles": 0.5, "steady_cycles": 0.5}).endswith("under one gait cycle "
+                                                                                       "(no settling)")
+    assert report.short_run_note(spec, {"cycles": 0.5, "steady_cycles": 0.0}) is None  # cut short by a warning
 
 
 def test_run_applies_overrides(capsys):
@@ -185,9 +258,10 @@ def _fake_runner(failing: str):
         spec = MODES[mode]
         if mode == failing:
             raise RuntimeError("simulated crash")
-        metrics = {}
+        metrics = {"cycles": cycles}
         for c in spec.checks:
-            metrics[c.metric] = c.value + (1.0 if c.op == ">" else -1.0 if c.op == "<" else 0.0)
+            metrics[c.metric] = (c.value + (1.0 if c.op == ">" else -1.0 if c.op == "<" else 0.0)) * (
+                cycles if c.per_cycle else 1.0)
         return RunResult(spec, metrics, 0.5, cycles * spec.period, [], np.zeros((2, 3)))
 
     return fake

@@ -12,7 +12,7 @@ import pytest
 import beamloco  # noqa: F401  (registers the ids)
 from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
 from beamloco.envs.modes.config import PARTS, EdgeFeet, SandConfig, StructureConfig, WaterConfig
-from beamloco.envs.modes.spec import EDGE_ONLY, NESTED_KEYS, modes_with
+from beamloco.envs.modes.spec import EDGE_ONLY, FIXED, NESTED_KEYS, modes_with
 
 
 def _settings(cls: type) -> list[dataclasses.Field]:
@@ -22,8 +22,7 @@ def _settings(cls: type) -> list[dataclasses.Field]:
 @pytest.mark.parametrize("cls", [ModeSpec, *PARTS.values()], ids=lambda c: c.__name__)
 def test_every_numeric_setting_carries_its_range(cls: type) -> None:
     """A number a user may set has its range beside it (``bounded``), so validation cannot drift from the field."""
-    skip = {"name", "figure", "description", "pattern", "checks", "paper_result", "notes", "dofs", "disabled",
-            "fluid_coef", *PARTS}
+    skip = {*FIXED, "dofs", "disabled", "fluid_coef", *PARTS}  # identity fields (FIXED) are not settings
     for f in dataclasses.fields(cls):
         if f.name in skip:
             continue

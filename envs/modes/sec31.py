@@ -128,6 +128,7 @@ add(
         period=4.0,
         episode_cycles=3.0,
         settle_cycles=1.0,
+        metric_groups=("leap",),
         checks=(
             Check("airborne_time", ">", 0.0, paper="leaves the ground"),
             Check("displacement", ">", 0.0, paper="lands forward"),
@@ -163,6 +164,7 @@ add(
         period=4.0,
         episode_cycles=1.0,
         settle_cycles=0.0,
+        metric_groups=("leap",),
         checks=(
             Check("airborne_time", ">", 0.0, paper="leaves the ground"),
             Check("displacement", "<", 0.0, paper="lands backward despite the friction asymmetry"),
@@ -199,6 +201,7 @@ add(
         period=2.0,
         episode_cycles=4.0,
         settle_cycles=1.0,
+        metric_groups=("leap",),
         checks=(
             Check("takeoff_vx", ">", 0.0, paper="forward speed before leaving the ground"),
             Check("takeoff_vz", ">", 0.0, paper="upward speed before leaving the ground"),
@@ -234,6 +237,7 @@ add(
         period=4.0,
         episode_cycles=1.0,
         settle_cycles=0.0,
+        metric_groups=("rotation",),
         checks=(Check("flip", "~", -_PI, tol=0.5, paper="turns over to the left (orientation changes by pi)"),),
         paper_result="turns over to the left",
         notes=_SEC31_MATERIAL
@@ -258,6 +262,7 @@ add(
         period=4.0,
         episode_cycles=1.0,
         settle_cycles=0.0,
+        metric_groups=("rotation",),
         checks=(Check("flip", "~", _PI, tol=0.5, paper="turns over to the right (orientation changes by pi)"),),
         paper_result="turns over to the right",
         notes=_SEC31_MATERIAL
@@ -282,6 +287,7 @@ add(
         period=2.0,
         episode_cycles=20.0,
         settle_cycles=1.0,
+        metric_groups=("plane", "turn"),
         checks=(
             Check("heading_change", "<", 0.0, paper="turns along a curved path (direction not given; here: clockwise, "
                   "toward the convex side of the counter-clockwise arc)"),
@@ -344,6 +350,7 @@ add(
         period=2.0,
         episode_cycles=10.0,
         settle_cycles=1.0,
+        metric_groups=("plane", "turn"),
         checks=(
             Check("heading_change", "<", 0.0, paper="turns (toward the short, slower beam)"),
             Check("turn_rate", "<", -math.radians(90.0 / 24.0), figure=True, paper="turns faster than the curved "
@@ -378,6 +385,7 @@ add(
         period=2.0,
         episode_cycles=15.0,
         settle_cycles=1.0,
+        metric_groups=("plane", "turn"),
         checks=(
             Check("heading_change", "<", 0.0, paper="turns (toward the less loaded, slower lower beam)"),
             Check("turn_rate", "<", -math.radians(90.0 / 24.0), figure=True, paper="turns faster than the curved "
@@ -408,6 +416,7 @@ add(
         period=2.0,
         episode_cycles=1.0,
         settle_cycles=0.0,
+        metric_groups=("rotation",),
         checks=(Check("roll", "~", _PI, tol=0.5, paper="rolls over in the lateral direction (over the lower beam)"),),
         paper_result="rolls over laterally under quick loading of one beam",
         notes=_SLED_NOTES

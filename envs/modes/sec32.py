@@ -37,6 +37,7 @@ add(
         dofs=("yaw", "axial"),
         pattern=TravellingWave(amplitude=0.4, n_waves=2.0, plane="yaw", alpha=0.5),
         episode_cycles=8.0,
+        metric_groups=("turn",),
         checks=(
             Check("steady_turn_rate", "<", -_TURN_RATE_FLOOR, paper="travels along a curved path (direction not "
                   "given; here clockwise, toward the weakly driven right face: the bends convex on the left are "
@@ -67,6 +68,7 @@ add(
         # the head half carries the tail half's field turned by 180 degrees about the middle (TravellingWave.opposed)
         pattern=TravellingWave(amplitude=0.3, n_waves=2.0, plane="yaw", alpha=1.0 / 3.0, opposed=True),
         episode_cycles=8.0,
+        metric_groups=("turn",),
         checks=(
             Check("steady_turn_rate", "<", -_TURN_RATE_FLOOR, paper="spins (direction not given; here clockwise, as "
                   "SlitherTurn: each half turns toward its weakly driven face)"),

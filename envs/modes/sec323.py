@@ -68,6 +68,7 @@ add(
         figure="Fig 8a-b",
         description="helix rolling: the slithering wave plus the same wave on top / bottom P/4 later; the helix rolls",
         pattern=HelixWave(amplitude=0.2, n_waves=2.0),
+        metric_groups=("rotation", "sideways"),
         checks=(
             Check("axial_roll", "<", -math.pi, paper="rolls (about its long axis; direction not given, here the right "
                   "side over the left)"),

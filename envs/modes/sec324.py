@@ -53,9 +53,10 @@ add(
         timestep=0.001,
         frame_skip=20,
         pattern=SquareWave(amplitude=0.24),
+        metric_groups=("rotation",),
         checks=(
             Check("displacement", "<", 0.0, paper="moves opposite to the wave propagation direction"),
-            Check("flip", "<", -0.9 * math.pi * 5.0, paper="stable turnover locomotion, cycle after cycle"),
+            Check("flip", "<", -0.9 * math.pi, per_cycle=True, paper="stable turnover locomotion, cycle after cycle"),
         ),
         paper_result="turns over stably, moving against the wave",
         notes=_MATERIAL

@@ -15,6 +15,7 @@ import math
 from typing import Any, Callable
 
 from beamloco.actuation import HelixWave, disabled_ranges
+from beamloco.envs.modes import metrics
 from beamloco.envs.modes.config import (
     OPTIONAL_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
     bounded, check_fields, choice, flag, parts_needed,
@@ -53,12 +54,30 @@ class Check:
     """Where the measurement behind ``reason`` is: a docs page and section as ``docs/<page>.md#anchor`` (the path
     from the repository root, the anchor MkDocs' slug of the heading; ``tests/test_docs.py`` checks both), then
     optionally ``; <command that measures it>``."""
+    per_cycle: bool = False
+    """True: ``value`` (and ``tol``) are per gait cycle: the check compares the metric's whole-run value divided by
+    the cycles run, so a run shorter (or longer) than the episode is judged on the same outcome, e.g. "turns over
+    once a cycle" (:meth:`measure`)."""
 
     def __post_init__(self) -> None:
         if self.op not in (">", "<", "~"):
             raise ValueError(f"unknown check operator {self.op!r}: use '>', '<' or '~'")
         if self.reason and not self.figure:
             raise ValueError(f"check {self.metric!r}: a reason is only for a paper figure (figure=True)")
+
+    @property
+    def quantity(self) -> str:
+        """What is compared: the metric's name, ``"<metric> per cycle"`` for a per-cycle check."""
+        return f"{self.metric} per cycle" if self.per_cycle else self.metric
+
+    def measure(self, metrics: dict[str, float]) -> float:
+        """The value this check judges in a run's ``metrics`` (NaN where the metric is missing): the metric, per
+        cycle run for a per-cycle check."""
+        value = metrics.get(self.metric, math.nan)
+        if self.per_cycle:
+            cycles = metrics.get("cycles", math.nan)
+            value = value / cycles if cycles and math.isfinite(cycles) else math.nan
+        return value
 
     def passed(self, measured: float) -> bool:
         """Whether ``measured`` meets the check (for a figure: whether it confirms the paper's value)."""
@@ -85,8 +104,8 @@ class Check:
 
     def describe(self) -> str:
         if self.op == "~":
-            return f"{self.metric} = {self.value:g} +- {self.tol:g}"
-        return f"{self.metric} {self.op} {self.value:g}"
+            return f"{self.quantity} = {self.value:g} +- {self.tol:g}"
+        return f"{self.quantity} {self.op} {self.value:g}"
 
 
 def end_segments(n_segments: int, end_fraction: float) -> int:
@@ -241,6 +260,11 @@ class ModeSpec:
     """Weight of the forward-progress term (per m/s of centre-of-mass speed along +x)."""
     ctrl_cost_weight: float = bounded(1e-3, 0.0, 1e6)
     """Weight of the control cost (per squared normalised action)."""
+    metric_groups: tuple[str, ...] = ()
+    """Metric groups (or single metrics) of :data:`~beamloco.envs.modes.metrics.METRICS` the mode's outcome needs
+    shown beyond those its setting brings (:func:`~beamloco.envs.modes.metrics.default_groups`): ``"leap"`` for a
+    jump, ``"turn"`` for a turn, ``"rotation"`` for a turn-over.  ``run``, REPORT.md and results.json show
+    :attr:`shown_metrics`; every metric is still measured (``RunResult.metrics``, ``beamloco run --all-metrics``)."""
     checks: tuple[Check, ...] = ()
     """The paper's expected outcome, checked by ``beamloco reproduce``: qualitative outcomes pass or fail the mode,
     paper figures (``Check.figure``) are measured beside the paper's value and never fail it."""
@@ -265,11 +289,37 @@ class ModeSpec:
         if self.water is not None:
             self._check_water()
         self._check_ends()
+        self._check_metrics()
         if self.contact_timeconst < 2 * self.timestep:
             raise ValueError(
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
                 f"need timestep <= contact_timeconst / 2 (MuJoCo would silently soften the contact to 2 * timestep)"
             )
+
+    def _check_metrics(self) -> None:
+        """``metric_groups`` and the checks name catalogued metrics (:data:`~beamloco.envs.modes.metrics.METRICS`)."""
+        if isinstance(self.metric_groups, str):  # one group given bare
+            object.__setattr__(self, "metric_groups", (self.metric_groups,))
+        try:
+            metrics.expand(self.metric_groups)
+        except ValueError as err:
+            raise ValueError(f"mode {self.name!r}: metric_groups={self.metric_groups!r}: {err}") from None
+        for check in self.checks:
+            if check.metric not in metrics.METRIC_GROUP:
+                raise ValueError(f"mode {self.name!r}: a check on {check.metric!r}, which the runner does not "
+                                 f"measure; metrics: {', '.join(metrics.METRIC_NAMES)}")
+
+    @property
+    def shown_metrics(self) -> tuple[str, ...]:
+        """The metrics ``run``, REPORT.md and results.json show for this mode
+        (:func:`~beamloco.envs.modes.metrics.shown_metrics`: its setting's groups, ``metric_groups``, its checks')."""
+        return metrics.shown_metrics(self)
+
+    def settle_for(self, cycles: float) -> float:
+        """Periods a run of ``cycles`` discards before its steady-state metrics: ``settle_cycles``, shortened where
+        the run is shorter than settling plus one steady cycle, so that its last cycle (the whole run, under one
+        cycle) is measured.  The run then says so (``steady_cycles`` < 1 or settling shortened)."""
+        return min(self.settle_cycles, max(cycles - 1.0, 0.0))
 
     def _fill_parts(self) -> None:
         """The configs the medium and the contact need, at their defaults where the spec gives none."""
@@ -508,7 +558,7 @@ def add_bench(**entries: BenchMode) -> None:
         BENCH[name] = entry
 
 
-FIXED = ("name", "figure", "description", "pattern", "checks", "paper_result", "notes")
+FIXED = ("name", "figure", "description", "pattern", "metric_groups", "checks", "paper_result", "notes")
 """ModeSpec fields that are the mode's identity and expectation, not settings: no override."""
 EDGE_ONLY = {"poisson": "Poisson's ratio acts on the ground through the edge contact (contact='edges')",
              "self_friction": "beam-on-beam friction of the edge contact's boxes (contact='edges')"}
