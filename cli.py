@@ -257,11 +257,13 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
         _print_metrics(others, width)
     elif others:
         print(f"  ({len(others)} more metrics that do not apply to {spec.name}'s setting: --all-metrics)")
-    expected = max((len(c.describe()) for c in spec.checks), default=0)
-    for check, value, ok in res.checks():
+    judged = res.checks()
+    expected = max((len(c.describe()) for c, _, _ in judged), default=0)
+    measured = max((len(format_metric(c.metric, v)) for c, v, _ in judged), default=0)
+    for check, value, ok in judged:
         kind = "paper figure" if check.figure else "check"
-        line = (f"  {kind:<12} {check.describe():<{expected}}  measured {format_metric(check.metric, value):<20} "
-                f"{check.verdict(value)}")
+        line = (f"  {kind:<12} {check.describe():<{expected}}  measured {format_metric(check.metric, value):<{measured}}"
+                f"  {check.verdict(value)}")
         if check.figure and math.isfinite(check.ratio(value)):
             line += f" ({check.ratio(value):.2f}x the paper's)"
         print(line + f"   paper: {check.paper}")

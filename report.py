@@ -126,8 +126,9 @@ def short_run_note(spec: ModeSpec, metrics: dict[str, Any]) -> str | None:
         window = f"its last cycle, cycles {settle:.3g}-{cycles:.3g} (settling shortened from {spec.settle_cycles:g})"
     else:
         window = "the whole run, under one gait cycle (no settling)"
-    return (f"short run ({cycles:.3g} cycles, under settle_cycles + 1 = {spec.settle_cycles + 1:g}): steady state "
-            f"measured over {window}")
+    plural = "" if abs(cycles - 1.0) < 1e-6 else "s"
+    return (f"short run ({cycles:.3g} cycle{plural} < settle_cycles + 1 = {spec.settle_cycles + 1:g}): steady state "
+            f"over {window}")
 
 
 def _md(text: Any) -> str:

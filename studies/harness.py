@@ -211,7 +211,7 @@ def paper_run(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
     run), ``max_height`` (m), ``rt`` (real-time factor) and the physics ``warnings``."""
     r = run_paper_gait(mode, cycles=cycles, **overrides)
     m, spec = r.metrics, r.spec
-    steady = max(m["cycles"] - spec.settle_cycles, 1e-12)
+    steady = max(m["steady_cycles"], 1e-12)  # settling shortened in a run shorter than it plus one cycle
     return dict(
         eta=m["displacement"] / steady / spec.length,
         flip=m["flip"] / m["cycles"],

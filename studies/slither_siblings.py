@@ -57,10 +57,10 @@ def mujoco_row(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
     spec = r.spec
     c = spec.length / spec.pattern.n_waves / spec.period
     steps_per_cycle = int(round(spec.period / spec.control_dt))
-    settle = int(round(spec.settle_cycles * steps_per_cycle))
+    steady_cycles = max(r.metrics["steady_cycles"], 1e-12)  # the runner's settling (shortened in a short run)
+    settle = int(round((r.metrics["cycles"] - r.metrics["steady_cycles"]) * steps_per_cycle))
     xy = r.trajectory[settle::steps_per_cycle, :2]
     path = float(np.sum(np.linalg.norm(np.diff(xy, axis=0), axis=1)))
-    steady_cycles = max(r.metrics["cycles"] - spec.settle_cycles, 1e-12)
     turned = r.metrics["steady_turn_rate"] * steady_cycles
     row = {
         "turn_rate": r.metrics["steady_turn_rate"],

@@ -190,7 +190,7 @@ def test_a_short_run_measures_its_last_cycle_says_so_and_passes_a_beam_that_craw
     cycle (it crawls 0.14 m in it), the output says so, and the verdict is PASS, not "displacement 0 m"."""
     assert cli.main(["run", "Crawl", "--seconds", "2", "--no-progress"]) == 0
     out = capsys.readouterr().out
-    assert "note: short run (1 cycles, under settle_cycles + 1 = 2)" in out and "cycles 0-1" in out
+    assert "note: short run (1 cycle < settle_cycles + 1 = 2): steady state over its last cycle, cycles 0-1" in out
     assert re.search(r"steady cycles measured \(after settling\) +1\n", out)
     displacement = float(re.search(r"displacement \(steady state, \+x\) +([-0-9.e]+) m", out).group(1))
     assert displacement > 0.05

@@ -147,3 +147,22 @@ def test_summary_lines_of_long_and_short_names_align():
     columns = {line.index(" pass " if " pass " in line else " FAIL ") for line in lines}
     assert len(columns) == 1, lines
     assert columns == {max(len(n) for n in MODES)}
+
+
+def test_the_model_page_lists_what_every_mode_shows():
+    """docs/model.md's table of the groups per mode is the registry's (a mode added or changed updates it)."""
+    import pathlib
+
+    import beamloco
+
+    text = (pathlib.Path(beamloco.__file__).resolve().parent / "docs" / "model.md").read_text()
+    table = text.split("| Mode | From its setting | Declared (`metric_groups`) |", 1)[1].split("\n\n", 1)[0]
+    seen = {}
+    for row in table.strip().splitlines()[1:]:
+        modes, setting, declared = (cell.strip() for cell in row.strip("|").split("|"))
+        for name in modes.split(", "):
+            seen[name] = (setting, declared)
+    assert set(seen) == set(MODES)
+    for name, spec in MODES.items():
+        setting = ", ".join(g for g in default_groups(spec) if g != "core")
+        assert seen[name] == (setting, ", ".join(spec.metric_groups) or "-"), name

@@ -18,7 +18,7 @@ RFT = dict(medium="rft")
 def rft_per_cycle(cycles: float = 2.0, **overrides) -> tuple[float, object]:
     r = run_paper_gait("SandSwim", cycles=cycles, **{**RFT, **overrides})
     assert not r.warnings, r.warnings
-    return r.metrics["displacement"] / (cycles - r.spec.settle_cycles) / r.spec.length, r
+    return r.metrics["displacement"] / r.metrics["steady_cycles"] / r.spec.length, r
 
 
 def test_rft_swims_opposite_to_the_wave():

@@ -18,7 +18,7 @@ def per_cycle(cycles: float = 2.0, **overrides) -> float:
     """Body lengths per cycle along +x after the first cycle (signed; - = toward the tail)."""
     r = run_paper_gait("Swim", cycles=cycles, **overrides)
     assert not r.warnings, r.warnings
-    return r.metrics["displacement"] / (cycles - r.spec.settle_cycles) / r.spec.length
+    return r.metrics["displacement"] / r.metrics["steady_cycles"] / r.spec.length
 
 
 def test_swims_opposite_to_the_wave():
