@@ -262,8 +262,8 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
     measured = max((len(format_metric(c.metric, v)) for c, v, _ in judged), default=0)
     for check, value, ok in judged:
         kind = "paper figure" if check.figure else "check"
-        line = (f"  {kind:<12} {check.describe():<{expected}}  measured {format_metric(check.metric, value):<{measured}}"
-                f"  {check.verdict(value)}")
+        line = (f"  {kind:<12} {check.describe():<{expected}}  "
+                f"measured {format_metric(check.metric, value):<{measured}}  {check.verdict(value)}")
         if check.figure and math.isfinite(check.ratio(value)):
             line += f" ({check.ratio(value):.2f}x the paper's)"
         print(line + f"   paper: {check.paper}")

@@ -114,21 +114,21 @@ def format_metric(name: str, value: float) -> str:
 
 
 def short_run_note(spec: ModeSpec, metrics: dict[str, Any]) -> str | None:
-    """What a run shorter than settling plus one steady cycle measured its steady state over (None for a run long
-    enough, or metrics from before ``steady_cycles`` was kept)."""
+    """What a run shorter than settling plus one steady cycle measured its steady state over, and for a run under
+    one gait cycle that its verdict is only indicative (None for a run long enough, one cut short by a physics
+    warning before any steady part, or metrics from before ``steady_cycles`` was kept)."""
     cycles, steady = metrics.get("cycles"), metrics.get("steady_cycles")
-    if cycles is None or steady is None:
+    if cycles is None or steady is None or steady <= 0.0:
         return None
     settle = cycles - steady
-    if settle >= spec.settle_cycles - 1e-9 or steady <= 0.0:  # long enough, or cut short by a physics warning
+    if cycles < 1.0 - 1e-6:
+        return (f"short run ({cycles:.3g} cycles, under one gait cycle): measured over the whole run; the paper's "
+                "outcomes are those of whole cycles, so its verdict is only indicative")
+    if settle >= spec.settle_cycles - 1e-9:
         return None
-    if cycles >= 1.0 - 1e-6:
-        window = f"its last cycle, cycles {settle:.3g}-{cycles:.3g} (settling shortened from {spec.settle_cycles:g})"
-    else:
-        window = "the whole run, under one gait cycle (no settling)"
     plural = "" if abs(cycles - 1.0) < 1e-6 else "s"
     return (f"short run ({cycles:.3g} cycle{plural} < settle_cycles + 1 = {spec.settle_cycles + 1:g}): steady state "
-            f"over {window}")
+            f"over its last cycle, cycles {settle:.3g}-{cycles:.3g} (settling shortened from {spec.settle_cycles:g})")
 
 
 def _md(text: Any) -> str:

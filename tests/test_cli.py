@@ -214,8 +214,10 @@ def test_a_run_long_enough_has_no_note_and_settles_as_the_spec_says():
     assert spec.settle_for(8.0) == spec.settle_for(2.0) == spec.settle_cycles == 1.0
     assert spec.settle_for(1.5) == 0.5 and spec.settle_for(1.0) == 0.0 and spec.settle_for(0.5) == 0.0
     assert report.short_run_note(spec, {"cycles": 2.0, "steady_cycles": 1.0}) is None
-    assert report.short_run_note(spec, {"cycles": 0.5, "steady_cycles": 0.5}).endswith("under one gait cycle "
-                                                                                       "(no settling)")
+    assert "under one gait cycle" in report.short_run_note(spec, {"cycles": 0.5, "steady_cycles": 0.5})
+    turn_over = MODES["TurnOverLeft"]  # no settling, one cycle an episode: a part cycle is still said to be one
+    assert report.short_run_note(turn_over, {"cycles": 1.0, "steady_cycles": 1.0}) is None
+    assert "only indicative" in report.short_run_note(turn_over, {"cycles": 0.5, "steady_cycles": 0.5})
     assert report.short_run_note(spec, {"cycles": 0.5, "steady_cycles": 0.0}) is None  # cut short by a warning
 
 

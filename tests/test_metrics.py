@@ -109,7 +109,8 @@ def _fake_result(name: str) -> RunResult:
 def test_results_json_carries_the_shown_metrics_and_the_others_apart_and_old_files_rejudge_alike():
     runs = [report.ModeRun(MODES[n], {}, MODES[n].episode_cycles, result=_fake_result(n))
             for n in ("Wheel", "SquareTurnOver", "Hop")]
-    doc = json.loads(json.dumps(report.results_document(runs, {"video": False, "seed": 0, "overrides": {}}, 1.0, ["reproduce"])))
+    settings = {"video": False, "seed": 0, "overrides": {}}
+    doc = json.loads(json.dumps(report.results_document(runs, settings, 1.0, ["reproduce"])))
     by = {e["name"]: e for e in doc["modes"]}
     assert list(by["Wheel"]["metrics"]) == list(runs[0].result.shown_metrics)
     assert "takeoff_vx" in by["Wheel"]["other_metrics"] and "takeoff_vx" not in by["Wheel"]["metrics"]

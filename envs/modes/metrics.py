@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Any, Iterable
 
-ModeSpec = Any
+Spec = Any
 """A :class:`~beamloco.envs.modes.spec.ModeSpec` (which imports this module, so it is not imported here)."""
 
 METRICS: dict[str, dict[str, tuple[str, str]]] = {
@@ -101,12 +101,12 @@ FLOOR_METRICS = ("max_clearance", "max_penetration")
 surface the beam could clear or sink into."""
 
 
-def has_floor(spec: ModeSpec) -> bool:
+def has_floor(spec: Spec) -> bool:
     """Whether the beam moves on a floor at z = 0 (``medium="ground"``; walls, a pillar and a pipe stand on one)."""
     return spec.medium == "ground"
 
 
-def default_groups(spec: ModeSpec) -> tuple[str, ...]:
+def default_groups(spec: Spec) -> tuple[str, ...]:
     """The metric groups ``spec``'s physical setting brings: ``core``; ``travel`` unless it climbs a structure;
     ``plane`` where it moves in the horizontal plane (no structure, no ring, a ``yaw`` DOF); ``floor`` on a floor;
     ``climb`` on a structure; ``rotation`` for a ring (it rolls about its axis); ``damage`` for a damaged beam."""
@@ -140,7 +140,7 @@ def expand(entries: Iterable[str]) -> list[str]:
     return [n for n in METRIC_NAMES if n in wanted]
 
 
-def shown_metrics(spec: ModeSpec) -> tuple[str, ...]:
+def shown_metrics(spec: Spec) -> tuple[str, ...]:
     """The metrics ``spec`` shows, in catalogue order: its setting's groups, its declared ``metric_groups`` and every
     metric its checks use."""
     return tuple(expand((*default_groups(spec), *spec.metric_groups, *(c.metric for c in spec.checks))))

@@ -56,7 +56,8 @@ add(
         metric_groups=("rotation",),
         checks=(
             Check("displacement", "<", 0.0, paper="moves opposite to the wave propagation direction"),
-            Check("flip", "<", -0.9 * math.pi, per_cycle=True, paper="stable turnover locomotion, cycle after cycle"),
+            Check("flip", "<", -0.9 * math.pi, per_cycle=True,
+                  paper="stable turnover locomotion, cycle after cycle"),
         ),
         paper_result="turns over stably, moving against the wave",
         notes=_MATERIAL
