@@ -256,7 +256,7 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
         print(f"  other metrics (measured, not shown for {spec.name} by default):")
         _print_metrics(others, width)
     elif others:
-        print(f"  ({len(others)} more metrics that do not apply to {spec.name}'s setting: --all-metrics)")
+        print(f"  ({len(others)} more metrics measured, not shown for {spec.name}: --all-metrics)")
     judged = res.checks()
     expected = max((len(c.describe()) for c, _, _ in judged), default=0)
     measured = max((len(format_metric(c.metric, v)) for c, v, _ in judged), default=0)
