@@ -610,8 +610,10 @@ class BeamEnv(gymnasium.Env):
         return self._view.render(self.data, self.com(), title)
 
     def make_view(self, height: int, width: int) -> BeamView:
-        """A new renderer and tracking camera of this env's model, ``height`` x ``width`` px (close it after use)."""
-        return BeamView(self.model, self.mode, self.all_segment_bodies, self.layout.ds, height, width)
+        """A new renderer, camera and marks of this env's model, ``height`` x ``width`` px, its medium's backdrop
+        (close it after use)."""
+        return BeamView(self.model, self.mode, self.all_segment_bodies, self.layout.ds, height, width,
+                        self.medium.backdrop(self.mode))
 
     def close(self) -> None:
         if self._view is not None:

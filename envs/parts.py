@@ -45,7 +45,16 @@ def grid_material(mj: mujoco.MjSpec, grid: float, rgb1: list[float], rgb2: list[
     return name
 
 
+SKY_TOP = [0.55, 0.68, 0.85]
+"""The sky's colour overhead (RGB): a pale blue, so a view toward the horizon is not black."""
+SKY_HORIZON = [0.88, 0.9, 0.92]
+"""The sky's colour at and below the horizon."""
+
+
 def add_lights(mj: mujoco.MjSpec) -> None:
+    """The sun, the headlight and the sky (a gradient skybox: a texture, visual only) of every scene."""
+    mj.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+                   rgb1=SKY_TOP, rgb2=SKY_HORIZON, width=256, height=256)
     mj.worldbody.add_light(name="sun", pos=[0.0, 0.0, 4.0], dir=[0.0, 0.3, -1.0],
                            type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, castshadow=False)
     mj.visual.headlight.ambient = [0.35, 0.35, 0.35]

@@ -112,11 +112,11 @@ class VideoRecorder:
         self.keyframes: list[tuple[float, np.ndarray]] = []
         """``(time, frame)`` of each contact-sheet frame, in time order (filled by :meth:`close`)."""
         self.keyframe_labels: list[str] = []
-        """Why each of :attr:`keyframes` was picked: ``start``, ``take-off``, ``apex``, ``turn``, ``phase``, ``end``
-        (``time`` for ``keyframe_times``)."""
+        """Why each of :attr:`keyframes` was picked: ``start``, ``take-off``, ``apex``, ``landing``, ``turn``,
+        ``phase``, ``end`` (``time`` for ``keyframe_times``)."""
         self.signals: dict[str, np.ndarray] = {}
         """Per recorded snapshot (filled by :meth:`close`): ``time`` (s), ``com_z`` (m), ``lowest`` (m), ``contacts``,
-        ``airborne``, ``turn`` (rad, :func:`body_turn`)."""
+        ``airborne``, ``turn`` and ``heading`` (rad, :func:`body_turns`)."""
         self.track: CameraTrack | None = None
         """The camera of every recorded snapshot (filled by :meth:`close`)."""
         self.render_seconds = 0.0
@@ -181,8 +181,8 @@ class VideoRecorder:
             "lowest": np.array([s.lowest for s in snapshots]),
             "contacts": np.array([s.contacts for s in snapshots]),
             "airborne": np.array([s.airborne for s in snapshots]),
-            "turn": body_turn(np.array([s.quats for s in snapshots])),
         }
+        self.signals["turn"], self.signals["heading"] = body_turns(np.array([s.quats for s in snapshots]))
         if self._by_time:
             picked = [(i, "time") for i, s in enumerate(snapshots) if s.key]
         else:
@@ -194,9 +194,13 @@ class VideoRecorder:
         model, data = env.model, env.data
         draw = [i for i, s in enumerate(snapshots) if s.repeat or i in labels]
         try:
-            tracker = view.tracker
+            tracker, marks = view.tracker, view.marks
             points = np.array([s.points for s in snapshots])
-            lookats, distances = tracker.plan(times, [s.com for s in snapshots], points, self._radii)
+            _restore(model, data, snapshots[0])
+            marks.begin(data, snapshots[0].com)
+            marks.place_ruler(points)
+            lookats, distances = tracker.plan(times, [s.com for s in snapshots], points, self._radii,
+                                              extra=marks.frame_points())
             self.track = CameraTrack(
                 times, lookats, distances, float(tracker.camera.azimuth), float(tracker.camera.elevation), points,
                 self._radii.copy(),
@@ -213,13 +217,13 @@ class VideoRecorder:
                     ffmpeg_log_level="error",
                     output_params=["-movflags", "+faststart"],
                 )
-            for done, i in enumerate(draw):
-                snap = snapshots[i]
-                data.time = snap.time
-                data.qpos[:] = snap.qpos
-                data.mocap_pos[:] = snap.mocap_pos
-                data.mocap_quat[:] = snap.mocap_quat
-                mujoco.mj_fwdPosition(model, data)  # kinematics of the recorded state
+            done = 0
+            for i, snap in enumerate(snapshots):
+                marks.extend(snap.com)  # the trail grows with every snapshot, drawn or not
+                if not (snap.repeat or i in labels):
+                    continue
+                done += 1
+                _restore(model, data, snap)
                 tracker.set(lookats[i], distances[i])
                 frame = view.draw(data, overlay_title(self.spec, snap.time))
                 if i in labels:
@@ -229,7 +233,7 @@ class VideoRecorder:
                     writer.append_data(frame)
                     self.n_frames += 1
                 if progress is not None:
-                    progress(done + 1, len(draw))
+                    progress(done, len(draw))
         finally:
             try:
                 if writer is not None:
@@ -243,53 +247,88 @@ class VideoRecorder:
                 self.render_seconds += time.perf_counter() - t0
 
 
+def _restore(model: mujoco.MjModel, data: mujoco.MjData, snap: _Snapshot) -> None:
+    """Put the recorded state ``snap`` into ``data``, with its kinematics."""
+    data.time = snap.time
+    data.qpos[:] = snap.qpos
+    data.mocap_pos[:] = snap.mocap_pos
+    data.mocap_quat[:] = snap.mocap_quat
+    mujoco.mj_fwdPosition(model, data)
+
+
 RISE_HEIGHTS = 2.0
 """A centre of mass that rose more than this many beam heights above its start has an ``apex`` keyframe."""
 TURN_ANGLE = math.radians(90.0)
-"""A body that turned (:func:`body_turn`) more than this has a ``turn`` keyframe (mid-turn)."""
+"""A body that turned (:func:`body_turns`) more than this has a ``turn`` keyframe (mid-turn)."""
 
 
-def body_turn(quats: np.ndarray) -> np.ndarray:
-    """How far (rad) the body has turned about horizontal axes since the first snapshot, per snapshot, from segment
-    orientations ``quats`` (snapshots, segments, 4): the rotation of each segment between snapshots, averaged over the
-    segments and summed (so bending, which turns the two halves of an arch opposite ways, cancels, and whole turns
-    add up: about pi after a turn-over or a roll-over), its horizontal part's length.  Turning in the ground plane
-    (yaw) is left out."""
+def body_turns(quats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How far (rad) the body has turned since the first snapshot, per snapshot, from segment orientations
+    ``quats`` (snapshots, segments, 4): the rotation of each segment between snapshots, averaged over the segments
+    and summed (so bending, which turns the two halves of an arch opposite ways, cancels, and whole turns add up:
+    about pi after a turn-over or a roll-over).  Returned apart: about horizontal axes (the length of that part: a
+    turn-over, a roll, a flip) and about the vertical (signed, + = counter-clockwise seen from above: a turn or a
+    spin on the ground)."""
 
     quats = np.asarray(quats, dtype=np.float64)
     total = np.zeros((len(quats), 3))
     for i in range(1, len(quats)):
         step = quat_rotvec(quat_mul(quats[i], quats[i - 1] * CONJ)).mean(axis=0)
         total[i] = total[i - 1] + step
-    return np.linalg.norm(total[:, :2], axis=1)
+    return np.linalg.norm(total[:, :2], axis=1), total[:, 2]
+
+
+def flights(airborne: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of consecutive airborne snapshots, as ``(first, after_last)`` index pairs."""
+    air = np.concatenate([[False], np.asarray(airborne, dtype=bool), [False]])
+    edges = np.flatnonzero(np.diff(air.astype(int)))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def mode_events(spec: ModeSpec, signals: dict[str, np.ndarray]) -> list[tuple[int, str]]:
+    """A run's own events, most telling first, as ``(snapshot index, label)``: of its highest flight (the airborne
+    run whose lowest point rose highest) the ``apex`` (the lowest point at its highest), the ``landing`` (the first
+    snapshot back on the ground) and the ``take-off`` (the first airborne snapshot); a ``turn`` (the first snapshot
+    turned by half the largest turn, about horizontal axes or the vertical, if that exceeds :data:`TURN_ANGLE`:
+    mid-flip of a turn-over, a roll-over, a jump end over end, mid-turn of a turn or a spin on the ground); without
+    a flight, the ``apex`` of a centre of mass that rose more than :data:`RISE_HEIGHTS` beam heights (a crawl's or a
+    rise's highest arch)."""
+    times = np.asarray(signals["time"], dtype=np.float64)
+    k = len(times)
+    events: list[tuple[int, str]] = []
+    runs = flights(signals["airborne"])
+    clearance = np.asarray(signals.get("lowest", signals["com_z"]), dtype=np.float64)
+    if runs:
+        first, after = max(runs, key=lambda r: float(clearance[r[0]:r[1]].max()))
+        events.append((first + int(np.argmax(clearance[first:after])), "apex"))
+        if after < k:
+            events.append((after, "landing"))
+        events.append((first, "take-off"))
+    for turn in (np.asarray(signals["turn"], dtype=np.float64), np.abs(signals.get("heading", np.zeros(k)))):
+        if turn.max() > TURN_ANGLE:
+            events.append((int(np.flatnonzero(turn >= 0.5 * turn.max())[0]), "turn"))
+            break
+    rise = np.asarray(signals["com_z"]) - signals["com_z"][0]
+    if not runs and rise.max() > RISE_HEIGHTS * spec.height:
+        events.append((int(np.argmax(rise)), "apex"))
+    return events
 
 
 def pick_keyframes(
     spec: ModeSpec, signals: dict[str, np.ndarray], n: int, min_gap: float = 0.1
 ) -> list[tuple[int, str]]:
     """``n`` snapshot indices (time order) with a label each, chosen from a run's recorded ``signals`` (``time``,
-    ``com_z``, ``airborne``, ``turn``; see :attr:`VideoRecorder.signals`) with no per-mode code:
-
-    ``start`` and ``end``; then, as far as there are slots and in this order, the mode's own events: ``turn`` (the
-    first snapshot turned by half the largest turn, if that exceeds :data:`TURN_ANGLE`: mid-flip of a turn-over, a
-    roll-over, a jump end over end), ``take-off`` (the first airborne snapshot), ``apex`` (the highest centre of mass,
-    if it rose more than :data:`RISE_HEIGHTS` beam heights: a jump's top, a crawl's or a rise's highest arch); the
-    rest ``phase`` frames at distinct gait phases (:func:`keyframe_times`), farthest from those already picked.
-    Picks closer than ``min_gap`` (s) to another are skipped."""
+    ``com_z``, ``lowest``, ``airborne``, ``turn``, ``heading``; see :attr:`VideoRecorder.signals`) with no per-mode
+    code: ``start``; the mode's own events (:func:`mode_events`: a leap's apex, landing and take-off, mid-turn, the
+    highest arch), as far as there are slots; ``end``; the rest ``phase`` frames at distinct gait phases
+    (:func:`keyframe_times`), farthest from those already picked.  So a hop's four frames are its start, take-off,
+    apex and landing, a crawl's its start, two gait phases and its end.  Picks closer than ``min_gap`` (s) to
+    another are skipped."""
     times = np.asarray(signals["time"], dtype=np.float64)
     k = len(times)
     if n <= 0 or k == 0:
         return []
-    events: list[tuple[int, str]] = []
-    turn = np.asarray(signals["turn"], dtype=np.float64)
-    if turn.max() > TURN_ANGLE:
-        events.append((int(np.flatnonzero(turn >= 0.5 * turn.max())[0]), "turn"))
-    airborne = np.flatnonzero(np.asarray(signals["airborne"], dtype=bool))
-    if airborne.size:
-        events.append((int(airborne[0]), "take-off"))
-    rise = np.asarray(signals["com_z"]) - signals["com_z"][0]
-    if rise.max() > RISE_HEIGHTS * spec.height:
-        events.append((int(np.argmax(rise)), "apex"))
+    events = mode_events(spec, signals)
     chosen: dict[int, str] = {}
 
     def add(i: int, label: str, gap: float = min_gap) -> None:
@@ -300,9 +339,9 @@ def pick_keyframes(
         add(*(events[0] if events else (0, "start")))
         return sorted(chosen.items())
     add(0, "start")
-    add(k - 1, "end", 0.0)
     for i, label in events:
         add(i, label)
+    add(k - 1, "end", 0.0)
     duration = float(times[-1] - times[0])
     phases = {int(np.argmin(np.abs(times - times[0] - t))) for t in keyframe_times(spec, duration, n)[1:]}
 

@@ -22,7 +22,7 @@ def _settings(cls: type) -> list[dataclasses.Field]:
 @pytest.mark.parametrize("cls", [ModeSpec, *PARTS.values()], ids=lambda c: c.__name__)
 def test_every_numeric_setting_carries_its_range(cls: type) -> None:
     """A number a user may set has its range beside it (``bounded``), so validation cannot drift from the field."""
-    skip = {"name", "figure", "description", "pattern", "checks", "paper_result", "notes", "dofs", "disabled",
+    skip = {"name", "figure", "description", "shot", "pattern", "checks", "paper_result", "notes", "dofs", "disabled",
             "fluid_coef", *PARTS}
     for f in dataclasses.fields(cls):
         if f.name in skip:

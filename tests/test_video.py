@@ -103,7 +103,7 @@ def test_tracking_camera_follows_with_a_lag():
 def test_every_mode_gets_a_camera_and_title(name):
     spec = MODES[name]
     cam = view.TrackingCamera(spec)
-    assert cam.camera.distance > spec.length and -90 < cam.camera.elevation < 0
+    assert cam.camera.distance > spec.length and -90 <= cam.camera.elevation < 0
     assert view.overlay_title(spec, 0.0).startswith(f"{spec.name} ({spec.figure})")
     times = render.keyframe_times(spec, spec.episode_seconds, 4)
     assert times[0] == 0 and times[-1] < spec.episode_seconds and np.all(np.diff(times) > 0)
@@ -170,9 +170,11 @@ def test_renderer_failure_names_the_packages(monkeypatch):
 # ----------------------------------------------------------------------------------------- framing the whole beam
 def saturated_border_pixels(frame: np.ndarray, border: int = 2) -> int:
     """Pixels of a coloured (beam) surface on the frame's outer ``border`` rows and columns (floor, sky and overlay
-    are grey)."""
+    are grey or pale; the trail, magenta, and the start ring, green, are not the beam's cyan to orange)."""
     f = frame.astype(int)
-    sat = f.max(axis=-1) - f.min(axis=-1) > 60
+    r, g, b = f[..., 0], f[..., 1], f[..., 2]
+    marks = ((r > g + 40) & (b > g + 20)) | ((g > r + 40) & (g > b + 40))
+    sat = (f.max(axis=-1) - f.min(axis=-1) > 60) & ~marks
     edge = np.zeros(sat.shape, dtype=bool)
     edge[:border], edge[-border:], edge[:, :border], edge[:, -border:] = True, True, True, True
     return int((sat & edge).sum())
@@ -254,12 +256,18 @@ def test_keyframes_are_picked_from_the_runs_events():
     assert len(phases) == 2 and 0 not in phases, "steady gait: frames at distinct gait phases"
     jump = dict(flat, com_z=0.025 + 0.5 * np.exp(-((t - 5.5) / 0.3) ** 2), airborne=(t > 5.0) & (t < 6.0))
     labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, jump, 4))
-    assert set(labels) == {"start", "take-off", "apex", "end"}
+    assert set(labels) == {"start", "take-off", "apex", "landing"}, "a leap's own events before the end"
     assert labels["take-off"] == pytest.approx(5.0, abs=0.05) and labels["apex"] == pytest.approx(5.5, abs=0.05)
+    assert labels["landing"] == pytest.approx(6.0, abs=0.05)
+    labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, jump, 5))
+    assert set(labels) == {"start", "take-off", "apex", "landing", "end"}
     flip = dict(flat, turn=np.pi * np.clip((t - 2.0) / 2.0, 0, 1))
     labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, flip, 4))
     assert labels["turn"] == pytest.approx(3.0, abs=0.05), "mid-turn"
-    assert [label for _, label in render.pick_keyframes(spec, jump, 1)] == ["take-off"]
+    assert [label for _, label in render.pick_keyframes(spec, jump, 1)] == ["apex"]
+    spin = dict(flat, heading=-0.3 * t)
+    labels = dict((label, t[i]) for i, label in render.pick_keyframes(spec, spin, 4))
+    assert labels["turn"] == pytest.approx(8.0, abs=0.05), "mid-turn of a turn on the ground"
 
 
 def test_hop_keyframes_show_it_in_the_air(gl):
@@ -281,7 +289,7 @@ def test_hop_keyframes_show_it_in_the_air(gl):
     assert all(f.shape == (120, 160, 3) for _, f in rec.keyframes) and rec.n_frames == 0
     in_air = [t for t in times if min(abs(t - a) for a in airborne) < 0.5 * spec.control_dt]
     assert in_air, f"no keyframe in the air: keyframes at {times}, airborne {airborne[0]:.2f}-{airborne[-1]:.2f} s"
-    assert "take-off" in rec.keyframe_labels
+    assert {"apex", "landing"} <= set(rec.keyframe_labels)
 
 
 # ------------------------------------------------------------------------------------------- frame count

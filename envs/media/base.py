@@ -3,7 +3,7 @@
 A medium is one small object (:class:`Medium`) that the model builder and the environment ask, and that neither
 names: what it adds to the scene (:meth:`~Medium.add_scene`), the options it needs (:meth:`~Medium.configure`),
 what it adds to each segment and to the finished beam (:meth:`~Medium.dress_segment`, :meth:`~Medium.finish_beam`),
-the beam's rest height in it (:meth:`~Medium.rest_height`) and the forces it applies between control steps where
+the beam's rest height in it (:meth:`~Medium.rest_height`), what a picture shows of it (:meth:`~Medium.backdrop`) and the forces it applies between control steps where
 MuJoCo has no native model of them (:meth:`~Medium.between_steps`: once per control step, vectorised, never per
 physics step, since ``mujoco.rollout`` and ``Batch`` cannot call Python inside a step).
 """
@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from beamloco.envs.modes import ModeSpec
+from beamloco.envs.view import Backdrop
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,6 +75,11 @@ class Medium(abc.ABC):
     def between_steps(self, beam: BeamHandles) -> BetweenSteps | None:
         """The medium's between-step model for a built environment, or None when MuJoCo models it alone."""
         return None
+
+    def backdrop(self, spec: ModeSpec) -> Backdrop:
+        """What the medium shows around the beam in a picture, drawn at render time and never simulated: the
+        ground the marks lie on (z = 0 by default: the floor), a water surface, a tint, shadows."""
+        return Backdrop()
 
 
 def segment_velocities(model: mujoco.MjModel, data: mujoco.MjData, bodies: np.ndarray) -> np.ndarray:

@@ -17,9 +17,10 @@ from beamloco.envs.constants import FLUID_GROUP, GRAVITY
 from beamloco.envs.media.base import BeamHandles, BetweenSteps, Medium, segment_velocities
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.parts import grid_material
+from beamloco.envs.view import Backdrop
 
 SUBMERGED_DEPTH = 0.5
-"""``immersion="submerged"``: depth (m) of the beam's centre line below the (undrawn) water surface z = 0."""
+"""``immersion="submerged"``: depth (m) of the beam's centre line below the water surface z = 0."""
 
 
 class Water(Medium):
@@ -31,19 +32,21 @@ class Water(Medium):
         mj.option.viscosity = spec.water.fluid_viscosity
 
     def add_scene(self, mj: mujoco.MjSpec, spec: ModeSpec) -> None:
-        """Open water: nothing collides.  Drawn: a grid 0.5 m below the beam as a reference for its motion, and for
-        ``immersion="surface"`` a translucent water surface at z = 0 (neither takes part in the physics)."""
+        """Open water: nothing collides.  Drawn: a grid 0.5 m below the beam as a reference for its motion (it takes
+        no part in the physics), and the material of the water surface that pictures draw at z = 0
+        (:meth:`backdrop`)."""
         material = grid_material(mj, 0.1, [0.55, 0.70, 0.80], [0.45, 0.60, 0.72], name="seabed")
         below = -SUBMERGED_DEPTH - 0.5 if spec.water.immersion == "submerged" else -0.5
         mj.worldbody.add_geom(
             name="seabed", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 0.05], pos=[0.0, 0.0, below],
             material=material, contype=0, conaffinity=0,
         )
-        if spec.water.immersion == "surface":
-            mj.worldbody.add_geom(
-                name="water_surface", type=mujoco.mjtGeom.mjGEOM_BOX, size=[20.0, 20.0, 1e-4],
-                rgba=[0.2, 0.45, 0.85, 0.25], contype=0, conaffinity=0,
-            )
+        surface_material(mj)
+
+    def backdrop(self, spec: ModeSpec) -> Backdrop:
+        """The water seen: its surface at z = 0 (a translucent sheet with ripples), a blue-green tint growing with
+        distance, the trail and the start level with the beam's underside (no ground under it), no shadows."""
+        return Backdrop(ground=self.rest_height(spec) - spec.height / 2, surface=0.0, tint=WATER_TINT, shadows=False)
 
     def rest_height(self, spec: ModeSpec) -> float:
         """In deep water at -SUBMERGED_DEPTH; at the surface floating at its buoyant equilibrium (the immersed
@@ -61,6 +64,21 @@ class Water(Medium):
 
     def between_steps(self, beam: BeamHandles) -> BetweenSteps | None:
         return SurfaceBuoyancy(beam) if beam.spec.water.immersion == "surface" else None
+
+
+WATER_TINT = (0.16, 0.42, 0.52)
+"""The colour (RGB) the water mixes into a picture with distance."""
+
+
+def surface_material(mj: mujoco.MjSpec) -> None:
+    """Material ``water_surface``: soft ripples (MuJoCo's builtin gradient texture, repeated every 0.25 m), the
+    look of the sheet pictures draw at the surface (a material is visual only)."""
+    tex = mj.add_texture(
+        name="water_surface", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        rgb1=[0.75, 0.88, 0.95], rgb2=[0.25, 0.5, 0.75], width=128, height=128,
+    )
+    mat = mj.add_material(name="water_surface", texrepeat=[4.0, 4.0], texuniform=True, reflectance=0.0)
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
 
 
 def _add_fluid_slice(body: mujoco.MjsBody, spec: ModeSpec, ds: float, prefix: str, i: int) -> mujoco.MjsGeom:

@@ -261,6 +261,47 @@ MEDIUM_PARTS: dict[str, tuple[str, ...]] = {"ground": (), "water": ("water",), "
 """The configs each medium needs (a medium's defaults fill one that is missing)."""
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Shot:
+    """How a mode's video is filmed: where the camera stands and what is drawn beside the beam to show the outcome.
+
+    Drawn at render time only (extra geoms in the frame, :mod:`beamloco.envs.view`): none of it is in the physics.
+    A mode that declares none is filmed by :attr:`~beamloco.envs.modes.spec.ModeSpec.filming`'s default, derived
+    from the spec.  Angles are MuJoCo's free-camera angles, in radians."""
+
+    framing: str = choice("track", "track", "fixed")
+    """``"track"``: the camera follows the centre of mass over the ground (never in height, so a leap rises in the
+    frame), the path drawn as a trail; ``"fixed"``: one world-anchored camera frames everything the beam reaches in
+    the run (its start, its whole path, the top of a climb), so the motion shows as the beam's image moving."""
+    elevation: float = bounded(math.radians(-50.0), -math.pi / 2, 0.0, hi_open=True)
+    """Camera elevation (rad): 0 looks level, -pi/2 straight down (an overhead view)."""
+    azimuth: float = bounded(math.pi / 2, -2 * math.pi, 2 * math.pi)
+    """Camera azimuth (rad) about the vertical: pi/2 looks along +y, so the beam's initial axis (+x, toward the
+    head) runs left to right in the frame."""
+    trail: bool = flag(True)
+    """Draw the centre of mass's path so far as a line on the ground."""
+    start: bool = flag(True)
+    """Mark the start: a ring on the ground under the starting centre of mass and a translucent ghost of the start
+    pose, which the beam leaves behind as it moves."""
+    ground_scale: bool = flag(True)
+    """Draw a labelled scale bar on the ground (a round length, about a sixth of the frame's width)."""
+    height_scale: bool = flag(False)
+    """Draw a labelled vertical ruler beside the beam from the ground up (a climb's scale)."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+OVERHEAD = Shot(framing="fixed", elevation=-math.pi / 2)
+"""Straight down on the whole path, world-anchored: an in-plane turn's curve, a spin's fixed centre."""
+FROM_ABOVE = Shot(framing="fixed", elevation=math.radians(-60.0))
+"""Steeply from above on the whole path, world-anchored: the curve of a turn made by out-of-plane arches, which still
+show."""
+ALONGSIDE = Shot(framing="fixed", elevation=math.radians(-25.0))
+"""From the side on the whole path, world-anchored: slow progress shows as the beam moving across a still frame,
+away from the ghost of its start."""
+
+
 @dataclasses.dataclass(frozen=True)
 class BenchMode:
     """How a mode is benchmarked (``beamloco study speed-error``, ``overhead``): its key metric, the run length, the

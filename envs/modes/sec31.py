@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from beamloco.actuation import BendPattern, crawl_bend
-from beamloco.envs.modes.config import SledConfig, from_rest
+from beamloco.envs.modes.config import FROM_ABOVE, SledConfig, from_rest
 from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 # ------------------------------------------------------------------------------------------------------------------
@@ -277,6 +277,7 @@ add(
         frame_skip=20,
         figure="Fig 5a-b",
         description="turning of a beam with in-plane (horizontal) initial curvature under out-of-plane bending",
+        shot=FROM_ABOVE,
         rest_curvature_yaw=1.0,
         pattern=crawl_bend(2 * _PI / 3, height=_H, length=1.0),
         period=2.0,
@@ -339,6 +340,7 @@ add(
         frame_skip=10,
         figure="Fig 5c-d",
         description="sled of a long (1 m) and a short (0.5 m) parallel beam, both bent to theta = pi: turns",
+        shot=FROM_ABOVE,
         pattern=crawl_bend(_PI, height=_H, length=1.0),
         sled=SledConfig(beam2_length=0.5, beam2_load=1.0, **_SLED_LINK),
         period=2.0,
@@ -373,6 +375,7 @@ add(
         frame_skip=40,
         figure="Fig 5e-f",
         description="sled of two equal beams bent to theta_Upper = pi and theta_Lower = 2pi/3: turns",
+        shot=FROM_ABOVE,
         pattern=crawl_bend(_PI, height=_H, length=1.0),
         sled=SledConfig(beam2_length=1.0, beam2_load=2.0 / 3.0, **_SLED_LINK),
         period=2.0,

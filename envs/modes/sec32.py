@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 
 from beamloco.actuation import TravellingWave
-from beamloco.envs.modes.config import BenchMode
+from beamloco.envs.modes.config import OVERHEAD, BenchMode
 from beamloco.envs.modes.sec2 import SLITHER_VARIANTS
 from beamloco.envs.modes.spec import MODES, Check, add, add_bench
 
@@ -29,6 +29,7 @@ add(
         name="SlitherTurn",
         figure="Fig 6c",
         description="turning on a curved path: the slithering wave with the second lateral face at alpha = 1/2",
+        shot=OVERHEAD,
         # N = 40 (Slither's dt = 1 ms, CG <= 20): the curvature (1 + alpha) T_max / d = 12 / m turns a joint by
         # kappa ds = 1.2 rad at N = 20, where the turn rate is unresolved (-0.24 .. -0.41 rad per cycle over dt and
         # solver settings, a converged Newton solve -0.27); at N = 40 every setting lies within 1-7 % of the finest
@@ -60,6 +61,7 @@ add(
         name="Spin",
         figure="Fig 6d-e",
         description="spinning in place: opposite waves on the two halves, alpha = 1/3",
+        shot=OVERHEAD,
         # Slither's numerics: at N = 20 (kappa ds = 0.8 rad) the spin rate was within 0.1-8 % of the finest (N = 80,
         # dt = 0.5 ms, Newton) over dt and solver settings (results/speed_error_spin/, measured before the edge
         # contact fix of 2026-12-17 and not re-run since: README Known gaps)

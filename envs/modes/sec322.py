@@ -19,7 +19,7 @@ import math
 
 from beamloco.actuation import TravellingWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
-from beamloco.envs.modes.config import BenchMode, StructureConfig
+from beamloco.envs.modes.config import ALONGSIDE, BenchMode, StructureConfig
 from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 _MATERIAL = (
@@ -53,6 +53,7 @@ add(
         name="Wheel",
         figure="Fig 7a-b",
         description="wheeling: the slithering wave on the top/bottom faces, the troughs roll the beam along",
+        shot=ALONGSIDE,
         # N = 20 (0.2 % from the finest at 1 ms); 2 ms (0.3 %, ~35x) outruns even 2 ms / 16 within 5-17 s of bang-bang
         # random actions (|qvel| 206-241 rad/s, tests/test_stability.py --long), 1 ms runs them clean
         n_segments=20,

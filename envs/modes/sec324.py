@@ -16,7 +16,7 @@ import math
 
 from beamloco.actuation import SquareWave
 from beamloco.envs.modes.sec2 import CRAWL_BEAM
-from beamloco.envs.modes.config import BenchMode, EdgeFeet
+from beamloco.envs.modes.config import ALONGSIDE, BenchMode, EdgeFeet
 from beamloco.envs.modes.spec import Check, add, add_bench, family
 
 _MATERIAL = (
@@ -69,6 +69,7 @@ add(
         name="Squirm",
         figure="Fig 9c-d",
         description="square-wave axial extension (both faces +T) sweeping the beam, Poisson contact: 1-D squirming",
+        shot=ALONGSIDE,
         pattern=SquareWave(amplitude=0.24, surfaces="same"),
         poisson=-0.3,
         # the Poisson edge contact with the axial strain: an extended segment's edges drop by -nu T h / 2 = 1.8 mm
@@ -101,6 +102,7 @@ add(
         name="Creep",
         figure="Fig 9f-h",
         description="square-wave bump (top face: extension in the middle, contraction on both sides) creeping forward",
+        shot=ALONGSIDE,
         # read from Fig 9f-g: on the top face +T over the region's middle half and -T over its two outer quarters,
         # the bottom face the opposite: a bump with zero net turning angle that runs along the beam like a ruck in
         # a rug (make_spec("Creep", surfaces="same") is the other reading, axial extension and contraction)

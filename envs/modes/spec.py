@@ -16,8 +16,8 @@ from typing import Any, Callable
 
 from beamloco.actuation import HelixWave, disabled_ranges
 from beamloco.envs.modes.config import (
-    OPTIONAL_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, SledConfig, StructureConfig, WaterConfig,
-    bounded, check_fields, choice, flag, parts_needed,
+    OPTIONAL_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, Shot, SledConfig, StructureConfig,
+    WaterConfig, bounded, check_fields, choice, flag, parts_needed,
 )
 
 MEDIA = ("ground", "water", "sand", "rft")
@@ -104,6 +104,9 @@ class ModeSpec:
     """The paper figure it reproduces, e.g. ``"Fig 2"``."""
     description: str
     """One line for ``beamloco list``."""
+    shot: Shot | None = None
+    """How its video is filmed (:class:`~beamloco.envs.modes.config.Shot`: the camera, the trail, the scales);
+    None = derived from the spec (:attr:`filming`).  Identity, not a setting: no override."""
 
     # --- beam geometry and material -------------------------------------------------------------------------------
     length: float = bounded(1.0, 0.0, 100.0, lo_open=True)
@@ -253,6 +256,8 @@ class ModeSpec:
         object.__setattr__(self, "disabled", disabled_ranges(self.disabled))  # normalised: a tuple of ranges
         self._fill_parts()
         check_fields(self)
+        if self.shot is not None and not isinstance(self.shot, Shot):
+            raise ValueError(f"shot={self.shot!r} must be a Shot or None")
         self._check_parts()
         self._check_dofs_and_pattern()
         self._check_shape()
@@ -439,6 +444,19 @@ class ModeSpec:
             )
 
     @property
+    def filming(self) -> Shot:
+        """The :attr:`shot`, or the one derived from the spec: a climb (walls, a pillar, a pipe) from the side,
+        nearly level, world-anchored so that the climb shows as the beam moving up the frame, with a height ruler; an
+        in-plane mode (the ``yaw`` DOF) tracked from higher up, so the body's shape shows; any other tracked from
+        the side and above.  Tracked views draw the trail and a ground scale."""
+        if self.shot is not None:
+            return self.shot
+        if self.structure is not None:
+            return Shot(framing="fixed", elevation=math.radians(-8.0), trail=False, ground_scale=False,
+                        height_scale=True)
+        return Shot(elevation=math.radians(-50.0 if "yaw" in self.dofs else -25.0))
+
+    @property
     def joints_per_dof(self) -> int:
         """Joints of each DOF: N - 1 along an open beam, N round a ring (the closing joint)."""
         return self.n_segments if self.ring else self.n_segments - 1
@@ -508,7 +526,7 @@ def add_bench(**entries: BenchMode) -> None:
         BENCH[name] = entry
 
 
-FIXED = ("name", "figure", "description", "pattern", "checks", "paper_result", "notes")
+FIXED = ("name", "figure", "description", "shot", "pattern", "checks", "paper_result", "notes")
 """ModeSpec fields that are the mode's identity and expectation, not settings: no override."""
 EDGE_ONLY = {"poisson": "Poisson's ratio acts on the ground through the edge contact (contact='edges')",
              "self_friction": "beam-on-beam friction of the edge contact's boxes (contact='edges')"}
