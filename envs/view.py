@@ -411,6 +411,9 @@ STRETCHES: tuple[tuple[str, tuple[float, float, float, float]], ...] = (
 """Stretches of the beam drawn in a colour of their own: the :class:`ModeSpec` field holding their ``(s0, s1)``
 ranges (fractions of the length, tail 0, head 1) and the colour (``disabled``: grey, the unexcited stretch of a
 damaged beam).  A field the spec lacks is skipped, so a new kind of stretch is one line here."""
+LINE_WIDTH = 0.004
+"""Radius of the drawn lines (trail, scales) per metre of camera distance: about 2 px at 320 x 240, 4 at 640 x
+480."""
 TITLE_CLEAR = 0.65
 """Share of the upper half-height a fixed view may fill: the title's two lines take the top ~16 % of the frame."""
 LIFT = 1e-3
@@ -559,7 +562,7 @@ class Marks:
     def add(self, scene: mujoco.MjvScene, data: mujoco.MjData, camera: TrackingCamera) -> None:
         """Add the marks to ``scene`` (after ``mjv_updateScene`` of ``data``, viewed by ``camera``)."""
         self._colour_stretches(scene)
-        width = 0.0025 * camera.camera.distance  # lines a few pixels wide whatever the zoom
+        width = LINE_WIDTH * camera.camera.distance  # lines a few pixels wide whatever the zoom
         shot = self.shot
         if self.backdrop.shadows:
             self._add_shadows(scene, data)
