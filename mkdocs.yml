@@ -34,6 +34,7 @@ nav:
       - Square waves: modes/square-waves.md
       - Swimming in water and sand: modes/swimming.md
   - Gallery: gallery.md
+  - What the videos show: videos.md
   - Learning: learning.md
   - Benchmarks: benchmarks.md
   - MuJoCo versions: mujoco-versions.md

@@ -1,10 +1,11 @@
 """Videos of a :class:`~beamloco.envs.beam_env.BeamEnv` run: recorded states, keyframes, MP4, contact sheet.
 
-Everything here is generic over modes: the camera (:class:`~beamloco.envs.view.TrackingCamera`) reads the beam's
-length and plane of motion from the :class:`~beamloco.envs.modes.ModeSpec` and widens from the beam's recorded
-segment positions whenever it would not fit, and the contact sheet's keyframes are picked from the run's own events
--- take-off, apex, mid-turn -- or gait phases (:func:`pick_keyframes`), so a mode added to the registry is filmed
-with no extra code.  Drawing a frame (backend, renderer, camera) is :mod:`beamloco.envs.view`.
+Everything here is generic over modes: the camera (:class:`~beamloco.envs.view.TrackingCamera`) takes its angles
+and framing from the spec's shot (:attr:`~beamloco.envs.modes.ModeSpec.filming`: tracked or world-anchored) and
+frames the beam's recorded segment positions, the marks (:class:`~beamloco.envs.view.Marks`: trail, start, scales)
+follow the recorded centre of mass, and the contact sheet's keyframes are picked from the run's own events --
+take-off, apex, landing, mid-turn -- or gait phases (:func:`pick_keyframes`), so a mode added to the registry is
+filmed with no extra code.  Drawing a frame (backend, renderer, camera, marks) is :mod:`beamloco.envs.view`.
 
 A run without video never creates a GL context; a filmed run records states while it steps and draws them afterwards
 (:class:`VideoRecorder`), so filming does not change the measured simulation speed.
@@ -76,7 +77,8 @@ class VideoRecorder:
     During the run it only *records* the state (``qpos``, mocap poses, time) and a few scalars (centre of mass, lowest
     point, ground contacts, segment positions and orientations) when a frame is due, which costs microseconds;
     :meth:`close` (after the run) picks the keyframes, plans the camera (:meth:`TrackingCamera.plan`, which needs the
-    whole run to widen ahead of a jump), draws and encodes.  So filming never competes with the simulation for the
+    whole run to widen ahead of a jump or to frame all a fixed view must hold), gives the marks the start and the
+    growing trail, draws and encodes.  So filming never competes with the simulation for the
     CPU (on two cores, rendering and encoding alongside the stepping halved the measured simulation speed), and the
     real-time factor of a filmed run is the same as without video.  Pass it with ``frame_every=1``: it is then asked
     every step, and each frame (the last included) is the first step at or after its time.  Everything drawn must

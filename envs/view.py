@@ -1,4 +1,4 @@
-"""Drawing one frame of a beam off-screen: the GL backend, the renderer, the tracking camera.
+"""Drawing one frame of a beam off-screen: the GL backend, the renderer, the camera, the marks.
 
 The layer below the environment (``BeamEnv.render`` uses :class:`BeamView`); videos, keyframes and contact sheets,
 which run an environment, are :mod:`beamloco.envs.render`.
@@ -9,7 +9,9 @@ fails, :class:`FrameRenderer` raises :class:`RenderBackendError` with the packag
 backend is made when ``mujoco`` is first imported and cannot be changed in the same process: the command line
 (``beamloco.cli``) therefore re-runs itself under ``MUJOCO_GL=osmesa`` when EGL fails (see :func:`probe_backend`).
 
-Cost (Mesa llvmpipe, 2 shared CPU cores, 640x480, no shadows): 20-50 ms per frame to draw, ~2-9 ms to encode.
+What is drawn beside the beam (the trail, the start, scales, shadows, a water surface, coloured stretches) is
+:class:`Marks`: geoms added to the scene at render time, never to the model.  What a frame costs with and without
+them: docs/videos.md (``python scripts/frame_cost.py``).
 """
 
 from __future__ import annotations
@@ -401,6 +403,9 @@ GHOST_RGBA = (0.25, 0.3, 0.45, 0.3)
 GHOST_SHRINK = 0.94
 """The ghost's boxes are the beam's, scaled by this."""
 SHADOW_RGBA = (0.0, 0.0, 0.0, 0.3)
+"""A segment's shadow on the ground (translucent black)."""
+SHADOW_CLEARANCE = 2e-3
+"""A box whose lowest corner is less than this (m) above the ground casts no drawn shadow (it would be hidden)."""
 SCALE_RGBA = (0.1, 0.1, 0.12, 1.0)
 """Scale bars and rulers (near black)."""
 SURFACE_RGBA = (0.3, 0.55, 0.85, 0.35)
@@ -411,9 +416,11 @@ STRETCHES: tuple[tuple[str, tuple[float, float, float, float]], ...] = (
 """Stretches of the beam drawn in a colour of their own: the :class:`ModeSpec` field holding their ``(s0, s1)``
 ranges (fractions of the length, tail 0, head 1) and the colour (``disabled``: grey, the unexcited stretch of a
 damaged beam).  A field the spec lacks is skipped, so a new kind of stretch is one line here."""
-LINE_WIDTH = 0.004
-"""Radius of the drawn lines (trail, scales) per metre of camera distance: about 2 px at 320 x 240, 4 at 640 x
-480."""
+TICK = 0.004
+"""Size unit of the marks (m per m of camera distance): ticks are 4 of it long, so they look the same at any
+zoom."""
+LINE_PIXELS = 1 / 120
+"""Width of the drawn lines (trail, scales) per pixel of frame height: 4 px at 640 x 480, at least 2."""
 TITLE_CLEAR = 0.65
 """Share of the upper half-height a fixed view may fill: the title's two lines take the top ~16 % of the frame."""
 LIFT = 1e-3
@@ -443,6 +450,26 @@ def stretch_segments(ranges: Sequence[tuple[float, float]], n: int) -> np.ndarra
     return np.array(out, dtype=int)
 
 
+def merged_boxes(pos: np.ndarray, mat: np.ndarray, size: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Boxes (centres (n, 3), rotation matrices (n, 9), half sizes (n, 3), in chain order) with runs of neighbours
+    that continue each other end to end (the same section, orientations within ~0.01 rad, touching along their x
+    axis to within 5 % of a box's length) merged into one box each, as ``(centre, matrix, half size)``: a straight
+    beam's start pose is one box to draw (and to depth-sort, being translucent), not N."""
+    out: list[list[np.ndarray]] = []
+    for p, m, h in zip(np.asarray(pos, dtype=np.float64), np.asarray(mat, dtype=np.float64),
+                       np.asarray(size, dtype=np.float64)):
+        if out:
+            p0, m0, h0 = out[-1]
+            axis = m0.reshape(3, 3)[:, 0]
+            # within what a picture can tell: reset noise bends a straight start by ~1e-3 rad per joint
+            if (np.allclose(m, m0, atol=0.01) and np.allclose(h[1:], h0[1:])
+                    and np.allclose(p - p0, (h0[0] + h[0]) * axis, atol=0.05 * h[0])):
+                out[-1] = [p0 + h[0] * axis, m0, np.array([h0[0] + h[0], *h0[1:]])]
+                continue
+        out.append([p.copy(), m.copy(), h.copy()])
+    return [(p, m, h) for p, m, h in out]
+
+
 def _add_geom(scene: mujoco.MjvScene, kind: int, size: Sequence[float], pos: Sequence[float],
               mat: np.ndarray | None = None, rgba: Sequence[float] = SCALE_RGBA, label: str = "") -> Any:
     """Append one decorative geom to ``scene`` (None when the scene is full)."""
@@ -459,12 +486,13 @@ def _add_geom(scene: mujoco.MjvScene, kind: int, size: Sequence[float], pos: Seq
     return geom
 
 
-def _add_line(scene: mujoco.MjvScene, a: np.ndarray, b: np.ndarray, width: float,
+def _add_line(scene: mujoco.MjvScene, a: np.ndarray, b: np.ndarray, pixels: float,
               rgba: Sequence[float] = SCALE_RGBA, label: str = "") -> None:
-    """A capsule of radius ``width`` (m) from ``a`` to ``b`` (m)."""
-    geom = _add_geom(scene, mujoco.mjtGeom.mjGEOM_CAPSULE, (width, 0, 0), a, rgba=rgba, label=label)
+    """A line ``pixels`` wide from ``a`` to ``b`` (m).  An OpenGL line, not a capsule: a hundred capsules doubled
+    the cost of a frame under llvmpipe, lines cost nothing measurable (docs/videos.md)."""
+    geom = _add_geom(scene, mujoco.mjtGeom.mjGEOM_LINE, (pixels, 0, 0), a, rgba=rgba, label=label)
     if geom is not None:
-        mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, width, np.asarray(a, dtype=np.float64),
+        mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_LINE, pixels, np.asarray(a, dtype=np.float64),
                              np.asarray(b, dtype=np.float64))
 
 
@@ -478,8 +506,10 @@ class Marks:
     beam's geoms in the scene, never the model: the physics cannot see them.  Everything follows from the recorded
     states: :meth:`begin` takes the start from a state, :meth:`extend` adds a centre of mass to the trail."""
 
-    def __init__(self, model: mujoco.MjModel, spec: ModeSpec, bodies: np.ndarray, backdrop: Backdrop) -> None:
+    def __init__(self, model: mujoco.MjModel, spec: ModeSpec, bodies: np.ndarray, backdrop: Backdrop,
+                 height: int = DEFAULT_HEIGHT) -> None:
         self.spec, self.shot, self.backdrop = spec, spec.filming, backdrop
+        self._pixels = max(2.0, round(LINE_PIXELS * height))
         bodies = np.asarray(bodies, dtype=int)
         boxes = [[g for g in range(int(model.body_geomadr[b]), int(model.body_geomadr[b] + model.body_geomnum[b]))
                   if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX] for b in bodies]
@@ -511,8 +541,7 @@ class Marks:
         self.start_com = np.array(com, dtype=np.float64)
         self.com = self.start_com.copy()
         self.path = [self.start_com.copy()]
-        self._ghost = [(data.geom_xpos[g].copy(), data.geom_xmat[g].copy(), size)
-                       for g, size in zip(self._boxes, self._sizes)]
+        self._ghost = merged_boxes(data.geom_xpos[self._boxes], data.geom_xmat[self._boxes], self._sizes)
 
     def extend(self, com: np.ndarray) -> None:
         """The centre of mass ``com`` (m) of the next state drawn: the trail grows once it moved on."""
@@ -562,17 +591,15 @@ class Marks:
     def add(self, scene: mujoco.MjvScene, data: mujoco.MjData, camera: TrackingCamera) -> None:
         """Add the marks to ``scene`` (after ``mjv_updateScene`` of ``data``, viewed by ``camera``)."""
         self._colour_stretches(scene)
-        width = LINE_WIDTH * camera.camera.distance  # lines a few pixels wide whatever the zoom
+        width = TICK * camera.camera.distance
         shot = self.shot
         if self.backdrop.shadows:
             self._add_shadows(scene, data)
-        if shot.start and self._ghost:
-            # a box shows once its segment has left it; a little smaller than the beam, so that where the beam
-            # lies over its ghost the ghost is inside it, hidden, and the two never fight for the same pixels
-            gone = 0.5 * min(self.spec.height, self.spec.width)
-            for g, (pos, mat, size) in zip(self._boxes, self._ghost):
-                if np.linalg.norm(data.geom_xpos[g] - pos) > gone:
-                    _add_geom(scene, mujoco.mjtGeom.mjGEOM_BOX, GHOST_SHRINK * size, pos, mat, GHOST_RGBA)
+        if shot.start:
+            # a little smaller than the beam: where the beam still lies over its ghost the ghost is inside it,
+            # hidden, and the two never fight for the same pixels
+            for pos, mat, size in self._ghost:
+                _add_geom(scene, mujoco.mjtGeom.mjGEOM_BOX, GHOST_SHRINK * size, pos, mat, GHOST_RGBA)
         if shot.start and self.start_com is not None:
             ring = max(0.04 * self.spec.length, 3 * width)
             _add_geom(scene, mujoco.mjtGeom.mjGEOM_CYLINDER, (ring, LIFT / 2, 0), self._on_ground(self.start_com),
@@ -581,7 +608,7 @@ class Marks:
             pts = [self._on_ground(p) for p in self.path] + ([self._on_ground(self.com)] if self.com is not None else [])
             for a, b in zip(pts[:-1], pts[1:]):
                 if np.linalg.norm(b - a) > 1e-9:
-                    _add_line(scene, a, b, width, TRAIL_RGBA)
+                    _add_line(scene, a, b, self._pixels, TRAIL_RGBA)
         if shot.ground_scale:
             self._add_ground_scale(scene, camera, width)
         if self.ruler is not None:
@@ -605,6 +632,8 @@ class Marks:
         """Each box's footprint on the ground (the rectangle round its vertical projection), drawn dark."""
         for g, half in zip(self._boxes, self._sizes):
             mat = data.geom_xmat[g].reshape(3, 3)
+            if data.geom_xpos[g][2] - np.abs(mat[2]) @ half < self.backdrop.ground + SHADOW_CLEARANCE:
+                continue  # on the ground: its shadow would be under it, hidden (and cost a translucent geom)
             axis = mat[:2, 0]
             norm = float(np.linalg.norm(axis))
             u = axis / norm if norm > 1e-9 else np.array([1.0, 0.0])
@@ -630,10 +659,10 @@ class Marks:
         view_width = 2.0 * float(np.linalg.norm(hit - eye)) * camera.aspect * half
         bar = nice_length(0.2 * view_width)
         a, b = self._on_ground(hit), self._on_ground(hit + bar * along)
-        _add_line(scene, a, b, width)
+        _add_line(scene, a, b, self._pixels)
         tick = np.array([0.0, 0.0, 4 * width])
         for end in (a, b):
-            _add_line(scene, end, end + tick, width)
+            _add_line(scene, end, end + tick, self._pixels)
         # the label (drawn from its point rightward) over the bar's left half, raised in the frame
         lift = 0.06 * float(np.linalg.norm(hit - eye)) * half * up
         _add_geom(scene, mujoco.mjtGeom.mjGEOM_SPHERE, (width, 0, 0), 0.75 * a + 0.25 * b + lift, rgba=(0, 0, 0, 0),
@@ -642,16 +671,16 @@ class Marks:
     def _add_ruler(self, scene: mujoco.MjvScene, width: float) -> None:
         """The height ruler: a post from the ground, a tick and a label at every round height."""
         foot, top = self.ruler
-        _add_line(scene, foot, foot + [0.0, 0.0, top], width)
+        _add_line(scene, foot, foot + [0.0, 0.0, top], self._pixels)
         step, labelled = nice_length(top / 4), nice_length(top / 2)
         for k in range(int(round(top / step)) + 1):
             z = foot + [0.0, 0.0, k * step]
             label = k > 0 and abs(k * step / labelled - round(k * step / labelled)) < 1e-6
-            _add_line(scene, z, z + [4 * width, 0.0, 0.0], width, label=metres(k * step) if label else "")
+            _add_line(scene, z, z + [4 * width, 0.0, 0.0], self._pixels, label=metres(k * step) if label else "")
         if self.start_com is not None and self.com is not None:  # the centre of mass's height, start and now
             for p, rgba in ((self.start_com, START_RGBA), (self.com, TRAIL_RGBA)):
                 z = np.array([foot[0], foot[1], p[2]])
-                _add_line(scene, z - [3 * width, 0.0, 0.0], z + [3 * width, 0.0, 0.0], 1.5 * width, rgba)
+                _add_line(scene, z - [3 * width, 0.0, 0.0], z + [3 * width, 0.0, 0.0], 2 * self._pixels, rgba)
 
 
 class BeamView:
@@ -676,7 +705,7 @@ class BeamView:
         if backdrop.tint is not None:
             self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_FOG] = True
         self.bodies, self.radii = beam_bodies(model, spec, bodies, ds)
-        self.marks = Marks(model, spec, bodies, backdrop)
+        self.marks = Marks(model, spec, bodies, backdrop, height)
         self._time: float | None = None
 
     def render(self, data: mujoco.MjData, com: np.ndarray, title: str | None = None) -> np.ndarray:

@@ -1,0 +1,72 @@
+#!/usr/bin/env python
+"""What a video frame costs to draw and encode, with and without the marks beside the beam (docs/videos.md).
+
+    python scripts/frame_cost.py                       # Crawl, JumpForward, Swim at 640 x 480
+    python scripts/frame_cost.py Hop --seconds 2 --width 320 --height 240
+
+Each case films the mode's paper gait for ``--seconds`` at 30 fps with :class:`beamloco.envs.render.VideoRecorder`
+and times every frame it draws and encodes (its ``progress`` callback); printed is the median.  Cases: ``no marks``
+(:meth:`beamloco.envs.view.Marks.add` replaced by nothing), ``marks`` (what the videos draw) and ``shadow maps``
+(the marks plus MuJoCo's own shadows: every light's ``castshadow`` on, which the videos do not use).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+
+import beamloco  # noqa: F401  first: picks the off-screen GL backend before mujoco is imported
+import numpy as np
+
+from beamloco.envs import render, view
+from beamloco.envs.modes import MODES
+from beamloco.envs.runner import run_paper_gait
+
+CASES = ("no marks", "marks", "shadow maps")
+
+
+def frame_cost(name: str, case: str, seconds: float, width: int, height: int) -> tuple[float, int]:
+    """Median seconds per drawn and encoded frame of ``name``'s paper gait under ``case``, and the frame count."""
+    spec = MODES[name]
+    add, init = view.Marks.add, view.FrameRenderer.__init__
+    if case == "no marks":
+        view.Marks.add = lambda self, scene, data, camera: None
+    elif case == "shadow maps":
+        def with_shadows(self, model, *args, **kwargs):
+            model.light_castshadow[:] = 1
+            init(self, model, *args, **kwargs)
+
+        view.FrameRenderer.__init__ = with_shadows
+    stamps: list[float] = []
+    try:
+        with tempfile.TemporaryDirectory() as folder:
+            rec = render.VideoRecorder(os.path.join(folder, "cost.mp4"), spec, fps=30.0)
+            run_paper_gait(name, cycles=seconds / spec.period, on_frame=rec, frame_every=1, render_width=width,
+                           render_height=height)
+            rec.close(progress=lambda done, total: stamps.append(time.perf_counter()))
+    finally:
+        view.Marks.add, view.FrameRenderer.__init__ = add, init
+    return float(np.median(np.diff(stamps))), rec.n_frames
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("modes", nargs="*", default=["Crawl", "JumpForward", "Swim"])
+    parser.add_argument("--seconds", type=float, default=4.0)
+    parser.add_argument("--width", type=int, default=640)
+    parser.add_argument("--height", type=int, default=480)
+    args = parser.parse_args()
+    print(f"| mode (segments) | {' | '.join(CASES)} |")
+    print(f"|---|{'---|' * len(CASES)}")
+    for name in args.modes:
+        cells = []
+        for case in CASES:
+            seconds, frames = frame_cost(name, case, args.seconds, args.width, args.height)
+            cells.append(f"{seconds * 1000:.0f} ms")
+        print(f"| {name} ({MODES[name].n_segments}) | {' | '.join(cells)} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
