@@ -19,7 +19,7 @@ from beamloco.envs.model import build_model
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.modes.config import OVERHEAD, Shot
 from beamloco.envs.runner import run_paper_gait
-from test_video import beam_pixels, gl, outside_frustum  # noqa: F401  (gl: the fixture)
+from test_video import gl, outside_frustum  # noqa: F401  (gl: the fixture)
 
 import beamloco
 

@@ -284,7 +284,7 @@ class Shot:
     """Mark the start: a ring on the ground under the starting centre of mass and a translucent ghost of the start
     pose, which the beam leaves behind as it moves."""
     ground_scale: bool = flag(True)
-    """Draw a labelled scale bar on the ground (a round length, about a sixth of the frame's width)."""
+    """Draw a labelled scale bar on the ground (a round length, at most a fifth of the frame's width)."""
     height_scale: bool = flag(False)
     """Draw a labelled vertical ruler beside the beam from the ground up (a climb's scale)."""
 
