@@ -9,6 +9,9 @@ GROUND_BITS = 1
 BOX_BITS = 2
 FLUID_GROUP = 3
 """Geom group of the fluid slices (hidden in the default render)."""
+HIDDEN_GROUP = 5
+"""Geom group a view moves geoms to that no viewer could see in the frame at hand (MuJoCo's default ``mjvOption``
+leaves groups 3-5 out of a picture): drawing only, no physics reads a geom's group."""
 
 AIRBORNE_CLEARANCE = 1e-3
 """Clearance (m) above which a body without scene contact counts as airborne: the soft contact lets a crawling beam

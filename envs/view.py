@@ -392,6 +392,10 @@ class Backdrop:
     """The medium's colour (RGB, 0-1), mixed into the picture with distance (OpenGL fog); None = clear air."""
     shadows: bool = True
     """Draw a dark footprint on the ground under each segment, so a leap shows as the beam over its shadow."""
+    cull: Callable[[mujoco.MjModel, mujoco.MjData, np.ndarray], None] | None = None
+    """Called before each frame with the model, the state and the beam's segment centres (m, (n, 3)): moves the
+    geoms no viewer could see in this frame into :data:`~beamloco.envs.constants.HIDDEN_GROUP` (and back), so they
+    cost nothing to draw (the grains buried away from the beam); None = draw everything."""
 
 
 TRAIL_RGBA = (0.85, 0.1, 0.55, 1.0)
@@ -701,6 +705,7 @@ class BeamView:
             model.vis.rgba.fog[:] = (*backdrop.tint, 1.0)
             model.vis.map.fogstart = 0.6 * self.tracker.base_distance / extent
             model.vis.map.fogend = 4.0 * self.tracker.base_distance / extent
+        self.model = model
         self.renderer = FrameRenderer(model, height, width)
         if backdrop.tint is not None:
             self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_FOG] = True
@@ -728,6 +733,8 @@ class BeamView:
         return self._draw(data, self.tracker.camera, title)
 
     def _draw(self, data: mujoco.MjData, camera: mujoco.MjvCamera, title: str | None) -> np.ndarray:
+        if self.marks.backdrop.cull is not None:
+            self.marks.backdrop.cull(self.model, data, data.xpos[self.bodies])
         return self.renderer.render(data, camera, title, lambda scene: self.marks.add(scene, data, self.tracker),
                                     self.marks.footer())
 

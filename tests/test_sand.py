@@ -122,3 +122,46 @@ def test_the_registered_beds_are_shipped(registered) -> None:
     default = registered("SandSwim")
     for spec in (default, make_spec(default, grain_radius=0.03, bed_below=0.07, bed_width=0.7)):
         assert (sand.SHIPPED / sand.bed_file_name(spec)).exists(), sand.bed_key(spec)
+
+
+def test_every_grain_of_the_shipped_beds_lies_inside_its_bed():
+    """Grains that jumped the walls while a bed settled are no part of it (``sand.inside_bed``): the default bed had
+    two on the floor outside, in every frame of its video."""
+    from beamloco.envs.media import sand
+    from beamloco.envs.modes import make_spec
+    from beamloco.studies.sand_bed import TEST_BED
+
+    for spec in (MODES["SandSwim"], make_spec("SandSwim", **TEST_BED)):
+        grains = sand.settled_grains(spec)
+        x0, x1, y0, y1 = sand.bed_extent(spec)
+        assert len(grains) > 1000
+        assert np.all((grains[:, 0] > x0) & (grains[:, 0] < x1) & (grains[:, 1] > y0) & (grains[:, 1] < y1))
+
+
+def test_a_frame_draws_the_top_layer_and_the_grains_by_the_beam_only():
+    """What a viewer sees of the bed: its top layer and the grains beside the beam; the rest is hidden from the
+    frame (drawing is most of a filmed run's time in the bed) and drawing leaves the physics alone."""
+    from beamloco.envs.constants import HIDDEN_GROUP
+    from beamloco.envs.media.sand import VisibleGrains, bed_surface
+    from beamloco.studies.sand_bed import TEST_BED
+
+    env, twin = BeamEnv("SandSwim", **TEST_BED), BeamEnv("SandSwim", **TEST_BED)
+    for e in (env, twin):
+        e.reset(seed=0)
+    backdrop = env.medium.backdrop(env.mode)
+    assert isinstance(backdrop.cull, VisibleGrains) and backdrop.ground == pytest.approx(bed_surface(env.mode))
+    segments = env.data.xpos[env.segment_bodies]
+    backdrop.cull(env.model, env.data, segments)
+    grains = np.array([g for g in range(env.model.ngeom) if env.model.geom(g).name.startswith("grain")])
+    shown = env.model.geom_group[grains] == 0
+    assert np.all((env.model.geom_group[grains] == 0) | (env.model.geom_group[grains] == HIDDEN_GROUP))
+    p = env.data.geom_xpos[grains]
+    near = np.min(np.linalg.norm(p[:, None, :2] - segments[None, :, :2], axis=2), axis=1) < env.mode.width / 2
+    assert np.all(shown[p[:, 2] > backdrop.cull.top]) and np.all(shown[near])
+    assert 0.2 < shown.mean() < 0.9, shown.mean()  # the buried grains away from the beam are left out
+    policy, twin_policy = beamloco.paper_gait(env), beamloco.paper_gait(twin)
+    for _ in range(3):
+        env.step(policy(None))
+        twin.step(twin_policy(None))
+        backdrop.cull(env.model, env.data, env.data.xpos[env.segment_bodies])
+    assert np.array_equal(env.data.qpos, twin.data.qpos)

@@ -28,10 +28,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from beamloco.envs.constants import HIDDEN_GROUP
 from beamloco.envs.media.base import Medium
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.options import configure_options
 from beamloco.envs.parts import add_floor
+from beamloco.envs.view import Backdrop
 
 BED_VERSION = 5
 """Bumped when the settling procedure changes (part of the cache key)."""
@@ -46,6 +48,12 @@ SETTLE_MAX_SECONDS = 3.0
 """Simulated seconds of settling at most, per stage."""
 GRAIN_RGBA = (0.85, 0.72, 0.45, 0.35)
 """Grains are drawn translucent so that the buried beam shows through (Fig 10b's video must show both)."""
+BED_FLOOR_RGBA = (0.74, 0.62, 0.39, 1.0)
+"""The bed's floor is drawn in the colour of the sand seen through several layers of translucent grains: a frame
+draws only the grains a viewer can see (:class:`VisibleGrains`), and the floor stands in for the buried rest."""
+VISIBLE_BAND = 4.0
+"""Grains whose centre lies within this many largest grain radii of the beam's side, horizontally, are drawn at any
+depth (the disturbance the swimming beam leaves), besides the top layer."""
 GRAIN_SLICES, GRAIN_STACKS = 8, 6
 """Tessellation of the drawn spheres in a bed's model (``<visual><quality numslices numstacks>``; MuJoCo's defaults
 28 and 16).  A grain is a few pixels across in a frame of the bed, where the default's ~900 triangles a sphere times
@@ -280,9 +288,42 @@ class Sand(Medium):
     def add_scene(self, mj: mujoco.MjSpec, spec: ModeSpec) -> None:
         mj.visual.quality.numslices, mj.visual.quality.numstacks = GRAIN_SLICES, GRAIN_STACKS
         add_bed_box(mj, spec)
+        x0, x1, y0, y1 = bed_extent(spec)
+        mj.worldbody.add_geom(name="bed_floor", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1),
+                              5e-4], size=[0.5 * (x1 - x0), 0.5 * (y1 - y0), 5e-4], rgba=list(BED_FLOOR_RGBA),
+                              contype=0, conaffinity=0)  # drawn only
         add_grains(mj, spec, settled_grains(spec))
+
+    def backdrop(self, spec: ModeSpec) -> Backdrop:
+        """The marks (trail, start, scale) lie on the sand's surface; only the grains a viewer sees are drawn."""
+        return Backdrop(ground=bed_surface(spec), cull=VisibleGrains(spec))
 
     def rest_height(self, spec: ModeSpec) -> float:
         """Where the beam came to rest when the bed settled around it (a few mm below nominal: its weight presses
         into the soft grain contacts)."""
         return float(settled_bed(spec)["beam_z"])
+
+
+class VisibleGrains:
+    """The grains a frame draws (:attr:`~beamloco.envs.view.Backdrop.cull`): the top layer (centres within two
+    largest radii of the surface), which is what a viewer sees of the bed, and, at any depth, those within
+    :data:`VISIBLE_BAND` largest radii of the beam's side (horizontally: the grains it pushes, which show through the
+    translucent top layer); the others, buried under the top layer away from the beam, are hidden
+    (:data:`~beamloco.envs.constants.HIDDEN_GROUP`) and the bed's floor shows their colour.  Drawing only: a grain's
+    geom group is read by no physics."""
+
+    def __init__(self, spec: ModeSpec) -> None:
+        r_max = spec.sand.largest_grain
+        self.top = bed_surface(spec) - 2.0 * r_max
+        """Height (m) above which a grain's centre is in the top layer."""
+        self.band = spec.width / 2 + VISIBLE_BAND * r_max
+        """Horizontal distance (m) from a segment's centre within which a grain is drawn at any depth."""
+        self._grains: np.ndarray | None = None
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData, segments: np.ndarray) -> None:
+        if self._grains is None:
+            self._grains = np.array([g for g in range(model.ngeom) if model.geom(g).name.startswith("grain")])
+        p = data.geom_xpos[self._grains]
+        d2 = ((p[:, None, :2] - np.asarray(segments)[None, :, :2]) ** 2).sum(axis=2).min(axis=1)
+        seen = (p[:, 2] > self.top) | (d2 < self.band**2)
+        model.geom_group[self._grains] = np.where(seen, 0, HIDDEN_GROUP)
