@@ -5,7 +5,7 @@
 
     beamloco list [-v]
     beamloco run MODE [--cycles C | --seconds S] [--video out.mp4] [--set key=value ...]
-    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--no-video] [--set key=value ...]
+    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--resume] [--no-video] [--set key=value ...]
     beamloco readme [--results DIR] [--rejudge]
     beamloco study [--list | NAME [--help | options]]      (beamloco.studies)
 
@@ -294,7 +294,7 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
     doc = reproduce(specs, cycles, pathlib.Path(args.out), overrides, settings, argv, seed=args.seed,
                     video=not args.no_video, keyframes=args.keyframes, width=args.width, height=args.height,
                     fps=args.fps, playback=args.playback, no_progress=args.no_progress,
-                    jobs=args.jobs or default_jobs())
+                    jobs=args.jobs or default_jobs(), resume=args.resume)
     return EXIT_OK if doc["passed"] else EXIT_FAIL
 
 
@@ -353,6 +353,9 @@ def build_parser() -> argparse.ArgumentParser:
     p_rep.add_argument("--jobs", type=_positive(int, "--jobs", 4096), default=None, metavar="N",
                        help=f"modes run at once, each in its own process (default: every core, {default_jobs()} "
                        "here); the outputs are those of a serial run (--jobs 1)")
+    p_rep.add_argument("--resume", action="store_true",
+                       help="keep the modes an earlier, stopped run in --out finished with the same settings and "
+                       "versions (OUT/modes/), run the others")
     common(p_rep)
 
     p_readme = sub.add_parser("readme", help="after 'reproduce': rewrite README.md's generated results table and "

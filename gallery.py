@@ -8,7 +8,7 @@
 Each mode plays its paper gait for the first :data:`CYCLES` cycles of its paper run (the spec's ``episode_cycles``;
 all of it where it is shorter) through the reproduce run's own loop
 (:func:`~beamloco.envs.runner.run_paper_gait`) and is filmed by the same machinery as the MP4s of ``beamloco
-reproduce`` (:class:`~beamloco.envs.render.VideoRecorder`: states recorded while stepping, the tracking camera
+reproduce`` (:class:`~beamloco.envs.render.VideoRecorder`: states recorded while stepping, each mode's camera
 planned over the whole run, mode, time and cycle burned in), here at :data:`FRAMES` fixed times spread over those cycles.
 The frames are drawn at twice the preview's size, shrunk (:func:`~beamloco.envs.render.downscale`) and written as one
 looping animated WebP (Pillow): the cycles compressed (or a single quick one stretched) to :data:`SECONDS` s.
@@ -133,7 +133,8 @@ def page(folder: pathlib.Path, command: str) -> str:
         f"Each preview is the start of the mode's paper run (the spec's `episode_cycles`, what `beamloco reproduce` "
         f"films), at most {CYCLES:g} gait cycles, played in {SECONDS:g} s: {FRAMES} frames, {WIDTH}x{HEIGHT}, "
         "looping, drawn by the reproduce run's "
-        "tracking camera with the mode, the simulated time and the gait cycle burned in. The beam is coloured cyan "
+        "camera and marks (each mode's shot: [Videos](videos.md)) with the mode, the simulated time and the gait "
+        "cycle burned in. The beam is coloured cyan "
         "at the tail (s = 0) to orange at the head (s = L). The full-size, real-time videos are `results/<Mode>.mp4` "
         "after `make reproduce`.",
         "",

@@ -82,7 +82,7 @@ def pattern_summary(pattern: Any) -> str:
 def headline_settings(spec: ModeSpec) -> str:
     """One line of the settings that define a mode, e.g. ``L = 1 m, N = 20, E = 1e+07 Pa, ...``."""
     parts = []
-    for field, symbol, unit in HEADLINE_SETTINGS:
+    for field, symbol, units in HEADLINE_SETTINGS:
         value = spec
         for name in field.split("."):  # a nested config's field: "structure.walls_gap"
             value = getattr(value, name, None)
@@ -93,7 +93,7 @@ def headline_settings(spec: ModeSpec) -> str:
         if field == "length" and spec.ring:
             parts.append(f"ring of circumference L = {format_value(value)} m")
             continue
-        parts.append(f"{symbol} = {format_value(value)}{' ' + unit if unit else ''}")
+        parts.append(f"{symbol} = {format_value(value)}{' ' + units if units else ''}")
     return ", ".join(parts) + f"; pattern {pattern_summary(spec.pattern)}"
 
 
@@ -184,13 +184,15 @@ def summary_line(run: ModeRun) -> str:
             f"({res.real_time_factor:.3g}x real time, {run.wall_seconds_total:.1f} s wall)")
 
 
-def _jsonable(value: Any) -> Any:
+def jsonable(value: Any) -> Any:
+    """``value`` as JSON can hold it: dict keys as strings, tuples as lists, numpy scalars and arrays as numbers and
+    lists, non-finite floats as None."""
     if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
+        return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
+        return [jsonable(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
+        return jsonable(value.tolist())
     if isinstance(value, (np.floating, np.integer, np.bool_)):
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
@@ -198,14 +200,14 @@ def _jsonable(value: Any) -> Any:
     if value is None or isinstance(value, (bool, int, float, str)):
         return value
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        fields = {f.name: _jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        fields = {f.name: jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
         return {"type": type(value).__name__, **fields}
     return repr(value)
 
 
 def spec_settings(spec: ModeSpec) -> dict[str, Any]:
     """Every field of the spec (the pattern with its type), for results.json; the checks are reported apart."""
-    return {f.name: _jsonable(getattr(spec, f.name)) for f in dataclasses.fields(spec) if f.name != "checks"}
+    return {f.name: jsonable(getattr(spec, f.name)) for f in dataclasses.fields(spec) if f.name != "checks"}
 
 
 def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict[str, Any]]:
@@ -241,7 +243,7 @@ def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
         ran = not entry["error"]
         stored = {**entry.get("other_metrics", {}), **entry["metrics"]}  # results.json before the split: all in one
         metrics = {k: (math.nan if v is None else v) for k, v in stored.items()} if ran else None
-        entry["checks"] = _jsonable(check_entries(spec, metrics))
+        entry["checks"] = jsonable(check_entries(spec, metrics))
         entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
     doc["passed"] = all(e["passed"] for e in doc["modes"])
     doc["n_passed"] = sum(e["passed"] for e in doc["modes"])
@@ -253,7 +255,7 @@ def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
 def mode_entry(run: ModeRun) -> dict[str, Any]:
     spec, res = run.spec, run.result
     checks = check_entries(spec, res.metrics if res else None)
-    return _jsonable({
+    return jsonable({
         "id": spec.env_id,
         "name": spec.name,
         "figure": spec.figure,
@@ -284,7 +286,7 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
 
 def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: float, argv: list[str]) -> dict:
     """The content of results.json."""
-    return _jsonable({
+    return jsonable({
         "generated": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "command": ["beamloco", *argv],
         "beamloco": beamloco.__version__,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import json
+import math
 import multiprocessing
 import os
 import pathlib
@@ -17,13 +18,18 @@ import time
 import traceback
 from typing import Any, Callable, Sequence
 
+import numpy as np
 from tqdm import tqdm
 
+from beamloco import versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import ModeSpec
-from beamloco.envs.runner import run_paper_gait
+from beamloco.envs.runner import RunResult, run_paper_gait
 from beamloco.progress import LOG_EVERY
-from beamloco.report import ModeRun, readme_link, report_markdown, results_document, summary_line, verdict_summary
+from beamloco.report import (
+    ModeRun, jsonable, mode_entry, readme_link, report_markdown, results_document, spec_settings, summary_line,
+    verdict_summary,
+)
 
 class _StepHook:
     """``on_frame`` for the runner: feeds the video recorder (if any), advances the progress bar (if any) and, with
@@ -168,17 +174,27 @@ def _order(specs: Sequence[ModeSpec], cycles: Sequence[float]) -> list[int]:
     return sorted(range(len(specs)), key=lambda i: (specs[i].medium != "sand", -cycles[i] * specs[i].period))
 
 
+RUNS = "modes"
+"""Folder of ``reproduce``'s output where every finished mode's entry (``<Mode>.json``) and keyframes
+(``<Mode>.keyframes.npz``) are kept as it finishes: what ``--resume`` reads."""
+
+
 def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.Path, overrides: dict[str, Any],
               settings: dict[str, Any], argv: Sequence[str], *, seed: int = 0, video: bool = True, keyframes: int = 4,
               width: int = view.DEFAULT_WIDTH, height: int = view.DEFAULT_HEIGHT, fps: float = view.DEFAULT_FPS,
-              playback: float = 1.0, no_progress: bool = False, jobs: int = 1) -> dict[str, Any]:
+              playback: float = 1.0, no_progress: bool = False, jobs: int = 1, resume: bool = False) -> dict[str, Any]:
     """Run every spec's paper gait (``cycles`` periods each), filmed to ``out/<Mode>.mp4`` if ``video``; write
     ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a line per mode and a
     summary.  Returns the results document.
 
     ``jobs`` > 1 runs the modes in that many worker processes (spawned: each has its own MuJoCo and GL context), a
     mode per task: every mode's run is deterministic and independent of the others, so the table, the videos and the
-    contact sheet are those of a serial run; only the wall times differ (modes share the cores)."""
+    contact sheet are those of a serial run; only the wall times differ (modes share the cores).
+
+    Every mode that finishes is kept at once in ``out/modes/`` (:data:`RUNS`).  ``resume``: a mode kept there from
+    an earlier call with the same spec, run settings and versions, that finished without error and whose video is
+    in ``out``, is taken from there and not run again (a run killed part-way goes on where it stopped); the others
+    run."""
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs={jobs!r} must be a whole number >= 1")
     out.mkdir(parents=True, exist_ok=True)
@@ -186,56 +202,125 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
     kwargs = dict(seed=seed, keyframes=keyframes if video else 0, width=width, height=height, fps=fps,
                   playback=playback)
     videos = [out / f"{spec.name}.mp4" if video else None for spec in specs]
-    jobs = min(jobs, len(specs)) if specs else 1
+    keys = [_resume_key(spec, c, {**kwargs, "video": video}) for spec, c in zip(specs, cycles)]
+    runs: dict[int, ModeRun] = {}
+    if resume:
+        for i, spec in enumerate(specs):
+            kept = _load_run(out, spec, overrides, cycles[i], keys[i])
+            if kept is not None:
+                runs[i] = kept
+                print(f"{summary_line(kept)}  [kept from an earlier run: {out / RUNS / (spec.name + '.json')}]")
+    todo = [i for i in range(len(specs)) if i not in runs]
+
+    def finished(i: int, run: ModeRun) -> None:
+        runs[i] = run
+        _save_run(out, run, keys[i])
+
+    jobs = min(jobs, len(todo)) if todo else 1
     if jobs == 1:
-        runs = _serial(specs, cycles, overrides, videos, kwargs, no_progress)
+        _serial(specs, cycles, overrides, videos, kwargs, no_progress, todo, finished)
     else:
-        runs = _parallel(specs, cycles, overrides, videos, kwargs, jobs, no_progress)
+        _parallel(specs, cycles, overrides, videos, kwargs, jobs, no_progress, todo, finished)
+    ordered = [runs[i] for i in range(len(specs))]
     wall = time.perf_counter() - t_start
-    sheet = _write_frames(runs, out) if video else None
-    doc = results_document(runs, {**settings, "jobs": jobs}, wall, list(argv))
+    sheet = _write_frames(ordered, out) if video else None
+    doc = results_document(ordered, {**settings, "jobs": jobs, "resumed": len(specs) - len(todo)}, wall, list(argv))
     (out / "results.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
     (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None, readme_link(out)))
     print(f"{verdict_summary(doc)}; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
-          + (f", {sum(r.video is not None for r in runs)} videos and {sheet}" if sheet else "")
-          + f" in {wall:.1f} s ({jobs} process{'es' if jobs > 1 else ''})")
+          + (f", {sum(r.video is not None for r in ordered)} videos and {sheet}" if sheet else "")
+          + f" in {wall:.1f} s ({jobs} process{'es' if jobs > 1 else ''}"
+          + (f", {_count(len(specs) - len(todo), 'mode')} kept from an earlier run" if len(todo) < len(specs) else "")
+          + ")")
     return doc
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def _resume_key(spec: ModeSpec, cycles: float, run_settings: dict[str, Any]) -> dict[str, Any]:
+    """What a kept run must have been made with to stand for a new one: the spec's settings, the run's length, seed
+    and filming, beamloco and the versions it ran under."""
+    return jsonable({"settings": spec_settings(spec), "cycles": cycles, "run": run_settings,
+                      "versions": versions.versions_record()})
+
+
+def _save_run(out: pathlib.Path, run: ModeRun, key: dict[str, Any]) -> None:
+    """Keep a finished mode in ``out/modes/``: its keyframes, then its entry (written last and atomically: an entry
+    on disk means everything of the mode is)."""
+    folder = out / RUNS
+    folder.mkdir(parents=True, exist_ok=True)
+    name = run.spec.name
+    frames = np.stack([f for _, f in run.keyframes]) if run.keyframes else np.zeros((0, 1, 1, 3), np.uint8)
+    tmp = folder / f".{name}.keyframes.npz"
+    with open(tmp, "wb") as f:
+        np.savez_compressed(f, times=np.array([t for t, _ in run.keyframes], dtype=np.float64), frames=frames)
+    os.replace(tmp, folder / f"{name}.keyframes.npz")
+    tmp = folder / f".{name}.json"
+    tmp.write_text(json.dumps({"key": key, "entry": mode_entry(run)}, indent=1, allow_nan=False) + "\n")
+    os.replace(tmp, folder / f"{name}.json")
+
+
+def _load_run(out: pathlib.Path, spec: ModeSpec, overrides: dict[str, Any], cycles: float,
+              key: dict[str, Any]) -> ModeRun | None:
+    """The mode kept by :func:`_save_run` if it stands for this run (see :func:`reproduce`), else None."""
+    folder = out / RUNS
+    try:
+        kept = json.loads((folder / f"{spec.name}.json").read_text())
+        with np.load(folder / f"{spec.name}.keyframes.npz") as f:
+            times, frames = f["times"], f["frames"]
+    except (OSError, ValueError, KeyError):
+        return None
+    entry = kept.get("entry", {})
+    if kept.get("key") != key or entry.get("error") or entry.get("sim_seconds") is None:
+        return None
+    video = out / entry["video"] if entry.get("video") else None
+    if key["run"]["video"] and (video is None or not video.exists()):
+        return None
+    stored = {**entry.get("other_metrics", {}), **entry["metrics"]}
+    metrics = {k: (math.nan if v is None else float(v)) for k, v in stored.items()}
+    result = RunResult(spec, metrics, entry["wall_seconds"], entry["sim_seconds"], list(entry["warnings"]),
+                       np.zeros((0, 3)))
+    return ModeRun(spec, overrides, cycles, result=result, wall_seconds_total=entry["wall_seconds_total"],
+                   video=video, video_frames=entry["video_frames"], render_seconds=entry.get("render_seconds", 0.0),
+                   keyframes=list(zip((float(t) for t in times), frames)))
+
+
 def _serial(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[str, Any],
-            videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], no_progress: bool) -> list[ModeRun]:
-    """Every mode in this process, one bar over the simulated seconds of all."""
-    runs: list[ModeRun] = []
-    with progress_bar(sum(c * s.period for s, c in zip(specs, cycles)), no_progress) as bar:
-        for i, (spec, c) in enumerate(zip(specs, cycles)):
-            bar.set_description(f"[{i + 1}/{len(specs)}] {spec.name}")
-            run = run_mode(spec, overrides, c, video=videos[i], bar=bar, heartbeat=bar.disable and not no_progress,
-                           **kwargs)
-            runs.append(run)
+            videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], no_progress: bool, todo: Sequence[int],
+            finished: Callable[[int, ModeRun], None]) -> None:
+    """The modes ``todo`` in this process, one bar over their simulated seconds; ``finished(i, run)`` after each."""
+    with progress_bar(sum(cycles[i] * specs[i].period for i in todo), no_progress) as bar:
+        for k, i in enumerate(todo):
+            spec = specs[i]
+            bar.set_description(f"[{k + 1}/{len(todo)}] {spec.name}")
+            run = run_mode(spec, overrides, cycles[i], video=videos[i], bar=bar,
+                           heartbeat=bar.disable and not no_progress, **kwargs)
+            finished(i, run)
             bar.write(summary_line(run))
-    return runs
 
 
 def _parallel(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[str, Any],
-              videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], jobs: int,
-              no_progress: bool, worker: Callable[..., ModeRun] = _run_in_worker) -> list[ModeRun]:
-    """Every mode in a pool of ``jobs`` spawned processes; a line per mode as it finishes, a bar over the modes on a
-    terminal.  A worker that dies (killed, out of memory) breaks the pool: the modes not finished then are run again
-    in a new pool, each at most :data:`ATTEMPTS` times in all, then reported failed with the error.  ``worker``
-    (a module-level function, as :func:`_run_in_worker`) runs one mode."""
-    runs: list[ModeRun | None] = [None] * len(specs)
-    attempts = [0] * len(specs)
+              videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], jobs: int, no_progress: bool,
+              todo: Sequence[int], finished: Callable[[int, ModeRun], None],
+              worker: Callable[..., ModeRun] = _run_in_worker) -> None:
+    """The modes ``todo`` in a pool of ``jobs`` spawned processes; ``finished(i, run)`` and a line per mode as it
+    finishes, a bar over the modes on a terminal.  A worker that dies (killed, out of memory) breaks the pool: the
+    modes not finished then are run again in a new pool, each at most :data:`ATTEMPTS` times in all, then reported
+    failed with the error.  ``worker`` (a module-level function, as :func:`_run_in_worker`) runs one mode."""
+    attempts = {i: 0 for i in todo}
     ctx = multiprocessing.get_context("spawn")  # no fork of a process that holds MuJoCo, GL or threads
-    with tqdm(total=len(specs), disable=True if no_progress else None, file=sys.stderr, unit="mode",
-              desc=f"{len(specs)} modes, {jobs} processes") as bar:
-        pending = _order(specs, cycles)
+    with tqdm(total=len(todo), disable=True if no_progress else None, file=sys.stderr, unit="mode",
+              desc=f"{len(todo)} modes, {jobs} processes") as bar:
+        pending = _order([specs[i] for i in todo], [cycles[i] for i in todo])
+        pending = [todo[k] for k in pending]
         while pending:
             with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
                 futures = {}
                 for i in pending:
                     attempts[i] += 1
-                    futures[pool.submit(worker, specs[i], overrides, cycles[i],
-                                        {**kwargs, "video": videos[i]})] = i
+                    futures[pool.submit(worker, specs[i], overrides, cycles[i], {**kwargs, "video": videos[i]})] = i
                 pending = []
                 for future in concurrent.futures.as_completed(futures):
                     i = futures[future]
@@ -251,12 +336,11 @@ def _parallel(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dic
                         run = ModeRun(specs[i], overrides, cycles[i], error=f"worker process died: {err}")
                     except Exception as err:  # noqa: BLE001 - reported in the table, the other modes go on
                         run = ModeRun(specs[i], overrides, cycles[i], error=f"{type(err).__name__}: {err}")
-                    runs[i] = run
+                    finished(i, run)
                     bar.write(summary_line(run))
                     bar.update(1)
             if pending:
                 bar.write(f"a worker process died: running {', '.join(specs[i].name for i in pending)} again")
-    return [r for r in runs if r is not None]
 
 
 def _write_frames(runs: Sequence[ModeRun], out: pathlib.Path) -> pathlib.Path | None:

@@ -65,13 +65,15 @@ def always_dies(spec, overrides, cycles, kwargs):
 def test_a_dying_worker_is_retried_then_reported(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("BEAMLOCO_TEST_MARKER", str(tmp_path / "marker"))
     specs = [MODES["Crawl"], MODES["Wheel"]]
-    args = (specs, [0.5, 0.5], {}, [None, None], {}, 2, True)
-    runs = reproduce._parallel(*args, worker=dies_once)
-    assert [r.error for r in runs] == ["ran", "ran"]  # Wheel's worker died once, the second attempt ran
+    runs: dict[int, ModeRun] = {}
+    args = (specs, [0.5, 0.5], {}, [None, None], {}, 2, True, [0, 1], runs.__setitem__)
+    reproduce._parallel(*args, worker=dies_once)
+    assert [runs[i].error for i in (0, 1)] == ["ran", "ran"]  # Wheel's worker died once, the second attempt ran
     assert "a worker process died: running Wheel again" in capsys.readouterr().out
-    runs = reproduce._parallel(*args, worker=always_dies)
-    assert all(r.error and "worker process died" in r.error for r in runs)
-    assert all(not r.passed for r in runs)
+    runs.clear()
+    reproduce._parallel(*args, worker=always_dies)
+    assert all(runs[i].error and "worker process died" in runs[i].error for i in (0, 1))
+    assert not any(runs[i].passed for i in (0, 1))
 
 
 def test_long_runs_print_a_line_now_and_then_where_no_bar_shows(monkeypatch, capsys):
@@ -115,3 +117,58 @@ def test_compiling_a_large_model_says_so(monkeypatch, capsys):
     beam_env.BeamEnv("Crawl").close()
     err = capsys.readouterr().err
     assert "beamloco: compiling Crawl's model (" in err and ": done in " in err
+
+
+def test_resume_keeps_the_finished_modes_and_runs_the_rest(gl, tmp_path, monkeypatch):
+    """A run that stopped after Crawl resumes: Crawl is taken from ``out/modes`` (not run again: the runner is
+    replaced by one that fails it), Wheel runs, and the outputs are those of one uninterrupted run."""
+    whole = _run(tmp_path / "whole", 1)
+    out = tmp_path / "resumed"
+    settings = {"seed": 0, "video": True, "width": 96, "height": 64, "fps": 10.0, "playback": 1.0, "overrides": {},
+                "cycles": 0.5, "seconds": None}
+    reproduce.reproduce([MODES["Crawl"]], [0.5], out, {}, settings, ["test"], no_progress=True, **SMALL)
+    assert (out / "modes" / "Crawl.json").exists() and (out / "modes" / "Crawl.keyframes.npz").exists()
+    crawl_video = (out / "Crawl.mp4").stat().st_mtime_ns
+    real = reproduce.run_paper_gait
+
+    def only_wheel(name, **kw):
+        assert name != "Crawl", "Crawl was run again"
+        return real(name, **kw)
+
+    monkeypatch.setattr(reproduce, "run_paper_gait", only_wheel)
+    doc = reproduce.reproduce([MODES["Crawl"], MODES["Wheel"]], [0.5, 0.5], out, {}, settings, ["test"],
+                              no_progress=True, jobs=1, resume=True, **SMALL)
+    assert doc["settings"]["resumed"] == 1 and (out / "Crawl.mp4").stat().st_mtime_ns == crawl_video
+    for a, b in zip(whole["modes"], doc["modes"]):
+        assert a["metrics"] == b["metrics"] and a["passed"] == b["passed"] and a["checks"] == b["checks"]
+        assert a["keyframe_times"] == b["keyframe_times"]
+    assert (tmp_path / "whole" / "contact_sheet.png").read_bytes() == (out / "contact_sheet.png").read_bytes()
+    # another setting is another run: nothing is kept
+    monkeypatch.setattr(reproduce, "run_paper_gait", real)
+    doc = reproduce.reproduce([MODES["Crawl"]], [0.5], out, {}, settings, ["test"], no_progress=True, resume=True,
+                              seed=1, **SMALL)
+    assert doc["settings"]["resumed"] == 0
+
+
+def test_a_killed_reproduce_resumes_where_it_stopped(tmp_path):
+    """Kill the driver once the first mode is kept, then ``--resume``: the kept mode is not run again."""
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "beamloco", "reproduce", "--modes", "Crawl", "Wheel", "--seconds", "2",
+            "--no-video", "--jobs", "1", "--no-progress", "--out", str(out)]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + 120
+    while not (out / "modes" / "Crawl.json").exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert (out / "modes" / "Crawl.json").exists() and not (out / "results.json").exists()
+    done = subprocess.run([*argv, "--resume"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "Crawl" in done.stdout and "kept from an earlier run" in done.stdout
+    assert "1 mode kept from an earlier run" in done.stdout
+    doc = json.loads((out / "results.json").read_text())
+    assert [m["name"] for m in doc["modes"]] == ["Crawl", "Wheel"] and doc["passed"]
