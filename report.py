@@ -26,6 +26,7 @@ import beamloco
 from beamloco import versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
+from beamloco.envs.modes.spec import EDGE_ONLY
 from beamloco.envs.modes.metrics import METRIC_NAMES, label, unit
 from beamloco.envs.runner import RunResult
 
@@ -86,8 +87,8 @@ def headline_settings(spec: ModeSpec) -> str:
         value = spec
         for name in field.split("."):  # a nested config's field: "structure.walls_gap"
             value = getattr(value, name, None)
-        if value is None or value == ():
-            continue
+        if value is None or value == () or (field in EDGE_ONLY and spec.contact != "edges"):
+            continue  # a setting that does not act in this mode (refused as an override) is not shown either
         if field == "disabled":
             value = " ".join(f"{s0:g}-{s1:g}" for s0, s1 in value)
         if field == "length" and spec.ring:
