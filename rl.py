@@ -7,9 +7,9 @@ measurement are tested with the core install.
 
 **Training settings.**  Exploration starts near bang-bang (Stable-Baselines3's default Gaussian action noise has unit
 width, clipped to +-1; scripts/train.py starts at 0.37).  At
-the defaults, 30 s of them end some modes' episodes with the "motion too fast for the timestep" truncation
-(:data:`BANG_BANG_TRUNCATES`; ``beamloco study random-actions`` measures every mode, ``pytest --long -k
-random_max_actions_30s`` asserts it).  A learner fed those episodes learns from cut-off, zero-reward tails, so
+the defaults, 30 s of them run clean on every mode but those of :data:`BANG_BANG_TRUNCATES` (``beamloco study
+random-actions`` measures every mode, ``pytest --long -k random_max_actions_30s`` asserts it), where the physics
+leaves its limits (Crawl's colliding ends overlap more than half its thickness), so
 :func:`training_settings` gives, per mode, overrides under which 30 s of bang-bang run clean: half the mode's timestep
 (the same control period) and a contact time constant of at most 2 ms (``test_random_max_actions_30s_resolved``
 runs exactly these).  SandSwim has none (:data:`NO_CLEAN_SETTINGS`).
@@ -31,16 +31,16 @@ from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import Policy, RunResult, run_policy
 
 BANG_BANG_TRUNCATES: dict[str, str] = {
-    "Crawl": "2 ms / 16 cannot follow |qvel| ~ 215 rad/s (both seeds, after 5-22 s)",
-    "Hop": "|qvel| > 400 rad/s after 24 s (seed 0; E = 5e7 Pa)",
-    "TurnOverLeft": "|qvel| > 400 rad/s after 11 s (seed 0; E = 5e7 Pa)",
-    "TurnOverRight": "|qvel| > 400 rad/s after 11 s (seed 0; the same actions as TurnOverLeft)",
+    "Crawl": "its beam runs into itself at ~10 m/s and the boxes overlap 28 / 34 mm at its 4 ms contact (seeds 0 / 3, "
+    "30 s; the step refinement keeps the episode going, the soft contact is the limit)",
 }
-"""Modes whose 30 s of bang-bang at the defaults end with the "motion too fast" truncation, and how."""
+"""Modes whose 30 s of bang-bang at the defaults do not run clean (tests/test_stability.py RANDOM_30S_XFAIL), and
+how.  The step refinement on the segments' turn rate (up to timestep / 64) ends none of them early any more."""
 
 NO_CLEAN_SETTINGS: dict[str, str] = {
-    "SandSwim": "bang-bang outruns timestep / 16 within 0.1 s at the default 4 ms; at 2 ms the hurled grains "
-    "penetrate each other up to 50 mm and 3 s take ~7 min (tests/test_stability.py RANDOM_3S_TRUNCATES)",
+    "SandSwim": "bang-bang whips it to ~100 rad/s within 0.2 s; the step refinement follows (4 ms / 16-64), but the "
+    "hurled grains penetrate each other 71.5 mm within 3 s and those 3 s take 12 min on the 3 cm test bed "
+    "(tests/test_stability.py SANDSWIM_BANG_BANG)",
 }
 """Modes for which no setting is known under which bang-bang runs clean, with the measurement that says so."""
 

@@ -32,8 +32,14 @@ FATAL_WARNINGS = (
 
 _N_WARN = max(int(w) for w in FATAL_WARNINGS) + 1
 """``data.warning.number[:_N_WARN]`` covers every fatal warning: the step compares that slice as one list."""
-MAX_SUBSTEPS = 16
-"""Finest refinement of the physics step under fast motion (``ModeSpec.max_step_rotation``): timestep / 16."""
+MAX_SUBSTEPS = 64
+"""Finest refinement of the physics step under fast motion (``ModeSpec.max_step_rotation``): timestep / 64."""
+REFINE_MARGIN = 2.0
+"""A refined env step resolves this many times the rate that asked for it (r = the power of two at or above
+``REFINE_MARGIN * rate * timestep / max_step_rotation``): the refinement is chosen after an env step for the next,
+and under bang-bang a segment's rate can double within one control period.  Without the margin the turn-overs'
+whipping, a few env steps each under-resolved, pumped energy until they diverged (TurnOverLeft seed 0: 65 kJ after
+27 s); calm motion (``rate * timestep <= max_step_rotation``) is never refined, so the paper gaits are not."""
 SPEED_LIMIT = 1.0e3
 """Largest norm of qvel (m/s and rad/s) accepted as physics: nothing in these modes moves faster than a few m/s, and
 a solver blow-up can grow to 1e17 J without MuJoCo's own (1e10) check firing.  Beyond it the episode truncates."""
@@ -106,9 +112,11 @@ class BeamEnv(gymnasium.Env):
     non-finite state, a runaway velocity or motion too fast even for ``timestep / MAX_SUBSTEPS`` truncates the
     episode (``truncated=True``, ``info["physics_warning"]`` names it).
 
-    **Step refinement**: fast motion (``|qvel| timestep > max_step_rotation``) runs the next env step's physics at
-    ``timestep / r`` with the same control period; ``info["substeps"]`` is the r the step used (1 for the paper
-    gaits, up to 16 under bang-bang actions).
+    **Step refinement**: fast motion (the fastest segment turning, or an axial joint straining, by more than
+    ``max_step_rotation`` per ``timestep``: :meth:`step_rate2`) runs the next env step's physics at ``timestep / r``
+    with the same control period, r resolving twice the rate (``REFINE_MARGIN``); ``info["substeps"]`` is the r the
+    step used (1 for the paper gaits but a few steps of the jumps' landings and of WallClimb's start, up to
+    ``MAX_SUBSTEPS`` = 64 under bang-bang actions).
 
     **Measurements**: :meth:`measurements` (named, SI).
 
@@ -196,9 +204,11 @@ class BeamEnv(gymnasium.Env):
         self._v_ctrl1, self._v_ctrl2 = d.ctrl[:n_drive], d.ctrl[n_drive : self.n_beam_actuators]
         self._v_ctrl = d.ctrl[: self.n_beam_actuators]
         self._phase_rate = 2.0 * math.pi / spec.period
-        # step refinement under fast motion: |qvel|^2 above which the next env step subdivides the physics step
+        # step refinement under fast motion: the fastest segment's turn rate (rad/s) and the fastest axial strain
+        # rate (1/s), squared, above which the next env step subdivides the physics step
         self._dt = spec.timestep
-        self._v2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
+        self._rate2_resolved = (spec.max_step_rotation / spec.timestep) ** 2
+        self._init_rates()
         self._substeps = 1
         self.between_steps = self.medium.between_steps(BeamHandles(
             self.model, self.data, spec, self.layout.ds, self.layout.segment_mass, self.segment_bodies,
@@ -259,6 +269,41 @@ class BeamEnv(gymnasium.Env):
             self.edge_rest_z = m.geom_pos[self.edge_left, 2].copy()
             self._yaw_slice = self._dof_slice("yaw")
             self._axial_slice = self._dof_slice("axial")
+
+    def _init_rates(self) -> None:
+        """Views for :meth:`step_rate2` (the segments' angular velocities, the axial joints' speeds over their
+        segment length) and the factor that bounds it by ``|qvel|^2`` (the cheap test of every step)."""
+        m, d = self.model, self.data
+        segs = self.all_segment_bodies
+        self._v_omega = _contiguous_view(d.cvel, segs)  # cvel rows: (angular, linear) velocity, world frame
+        self._omega_rows = segs
+        self._omega2 = np.zeros(segs.size)
+        joint_type = m.jnt_type[m.dof_jntid[self._root_dof :]]
+        n_hinge = int(np.count_nonzero(joint_type == mujoco.mjtJoint.mjJNT_HINGE))
+        slide = m.jnt_type[m.actuator_trnid[: self.n_beam_actuators, 0]] == mujoco.mjtJoint.mjJNT_SLIDE
+        self._axial_dof = self._joint_dof[slide]
+        self._axial_scale = 1.0 / self.joint_ds[slide]
+        # |omega_i| <= |omega_root| + sum of the hinge rates on the path to segment i <= sqrt(1 + n_hinge) |qvel|,
+        # and an axial rate / ds <= |qvel| / ds: below |qvel|^2 * bound nothing can need refining (the paper gaits'
+        # steps stop at this one multiplication)
+        bound = 1.0 + n_hinge
+        if self._axial_dof.size:
+            bound = max(bound, float(np.max(self._axial_scale)) ** 2)
+        self._rate_bound2 = bound
+
+    def step_rate2(self) -> float:
+        """The rate the step refinement resolves, squared: the largest of every segment's angular speed (rad/s)
+        and every axial joint's speed over its segment length (strain rate, 1/s), at the last physics step's start
+        (MuJoCo's ``cvel``, which ``mj_step`` computes before it integrates).  Each is a body's own rotation (or
+        strain) per second, whatever the beam's N, unlike the norm of the whole ``qvel``, which grows with N and
+        adds m/s to rad/s."""
+        w = self.data.cvel[self._omega_rows, :3] if self._v_omega is None else self._v_omega[:, :3]
+        o2 = self._omega2
+        np.einsum("ij,ij->i", w, w, out=o2)
+        rate2 = float(o2.max())
+        if self._axial_dof.size:
+            rate2 = max(rate2, float(np.max(np.square(self._v_qvel[self._axial_dof] * self._axial_scale))))
+        return rate2
 
     def _dof_slice(self, dof: str) -> slice | None:
         if dof not in self.mode.dofs:
@@ -432,29 +477,32 @@ class BeamEnv(gymnasium.Env):
     def _physics_check(self, v2: float, r: int) -> list[str] | None:
         """After a step (``v2 = |qvel|^2``, ``r`` its refinement): new fatal MuJoCo warnings (MuJoCo catches
         non-finite states itself: BADQACC/BADQPOS/BADQVEL, and resets the state), a runaway |qvel| beyond SPEED_LIMIT,
-        and the next step's refinement -- one list compare and two float compares when all is well."""
+        and the next step's refinement -- one list compare and three float compares when all is well."""
         warnings = None
         if self._v_warn.tolist() != self._warn_counts or v2 > _SPEED_LIMIT2:
             warnings = self._new_warnings(v2)
-        if v2 > self._v2_resolved or r != 1:
-            warnings = self._refine(v2, warnings)
+        if r != 1 or v2 * self._rate_bound2 > self._rate2_resolved:
+            rate2 = self.step_rate2()
+            if rate2 > self._rate2_resolved or r != 1 or not math.isfinite(rate2):
+                warnings = self._refine(rate2, warnings)
         return warnings
 
-    def _refine(self, v2: float, warnings: list[str] | None) -> list[str] | None:
-        """Choose the next env step's refinement r (a power of two) so that ``|qvel| timestep / r`` stays within
-        ``max_step_rotation``; motion too fast even for ``timestep / MAX_SUBSTEPS`` ends the episode, named."""
-        need = math.sqrt(v2) * self._dt / self.mode.max_step_rotation
+    def _refine(self, rate2: float, warnings: list[str] | None) -> list[str] | None:
+        """Choose the next env step's refinement r (a power of two) so that the fastest segment turns (or strains)
+        at most ``max_step_rotation`` per physics step of ``timestep / r`` (``rate2``: :meth:`step_rate2`); motion too
+        fast even for ``timestep / MAX_SUBSTEPS`` ends the episode, named."""
+        rate = math.sqrt(rate2)
+        need = rate * self._dt / self.mode.max_step_rotation
         if need <= 1.0:
             r = 1
         elif need <= MAX_SUBSTEPS:
-            r = 1 << math.ceil(math.log2(need))
+            r = min(MAX_SUBSTEPS, 1 << math.ceil(math.log2(REFINE_MARGIN * need)))
         else:  # too fast (or non-finite)
             r = MAX_SUBSTEPS
-            rot = math.sqrt(v2) * self._dt / r
             warnings = warnings or [  # (a diverged state already has its warning)
-                f"motion too fast for the timestep: |qvel| = {math.sqrt(v2):.3g} turns {rot:.3g} rad per physics step "
-                f"even at timestep / {MAX_SUBSTEPS} (max_step_rotation = {self.mode.max_step_rotation:g} rad); "
-                "lower timestep"
+                f"motion too fast for the timestep: the fastest segment turns at {rate:.3g} rad/s, "
+                f"{rate * self._dt / r:.3g} rad per physics step even at timestep / {MAX_SUBSTEPS} "
+                f"(max_step_rotation = {self.mode.max_step_rotation:g} rad); lower timestep"
             ]
         self._substeps = r
         return warnings

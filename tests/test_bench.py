@@ -93,9 +93,10 @@ def test_env_overhead_and_batch_on_tiny_runs() -> None:
 
 
 def test_batch_says_when_the_env_refined_its_step() -> None:
-    """SledRollOver's quick loading makes the env refine its step (fast motion), which one Batch.step cannot do per
-    simulation: the trajectories then differ and the result says why, instead of a bare "not identical"."""
-    b = overhead.batch_speedup("SledRollOver", ({}, {}), cycles=0.5, nthread=2, repeats=1)
+    """WallClimb's start (the upright beam settling between its walls) makes the env refine its step (fast motion),
+    which one Batch.step cannot do per simulation: the trajectories then differ and the result says why, instead of
+    a bare "not identical"."""
+    b = overhead.batch_speedup("WallClimb", ({}, {}), cycles=0.1, nthread=2, repeats=1)
     assert b["env_refined_steps"] > 0 and not b["bit_identical"]
     assert "the env refined" in overhead.batch_identity(b)
 

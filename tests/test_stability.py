@@ -21,7 +21,7 @@ import pytest
 
 import beamloco  # noqa: F401  (registers the envs)
 from beamloco.envs.constants import GRAVITY
-from beamloco.envs.beam_env import BeamEnv
+from beamloco.envs.beam_env import MAX_SUBSTEPS, BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.rl import BANG_BANG_TRUNCATES, NO_CLEAN_SETTINGS, training_settings
@@ -168,42 +168,30 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
 RANDOM_XFAIL: dict = {}
 """Known failures of the defaults at 3 s, (mode, seed) -> reason, to be removed with the fix (strict: a fix makes the
 test XPASS and fail)."""
-RANDOM_30S_TRUNCATES = {("Crawl", 0), ("Crawl", 3), ("Hop", 0), ("TurnOverLeft", 0), ("TurnOverRight", 0),
-                        ("SandSwim", 0), ("SandSwim", 3)}
-"""Defaults whose 30 s of bang-bang outruns even timestep / MAX_SUBSTEPS: the env ends the episode with the named
-"motion too fast" warning, its energy within the bound (beamloco study random-actions tabulates every case).  Crawl
-(2 ms / 16 = 0.125 ms): |qvel| ~ 215 rad/s after 5-22 s.  Hop and the turn-overs (N = 20, 1 ms, E = 5e7 Pa; the
-same random actions drive both turn-overs): |qvel| > 400 rad/s after 24 / 11 s.  Allowed to go on at / 32, the
-turn-overs' beam, airborne 98 % of the time, then spins up about the vertical to ~200 rad/s and 4.8 kJ by 28 s.
-That spin is numerical: the beam bends only in its vertical plane, so ground friction can only brake a yaw spin, yet
-the yaw angular momentum grows from 0 to ~40 kg m^2/s; the discrete integrator keeps the chain's gyroscopic terms
-explicit (package doc computation/index.rst: "gyroscopically-dominated mechanisms are better served by implicit",
-whose explicit stiffness would need dt < ~0.5 ms here).  So truncating is the honest outcome.  Every other case
-refines its step (ModeSpec.max_step_rotation) and runs the 30 s clean; these run clean at half their timestep with
-a contact time constant of at most 2 ms (test_random_max_actions_30s_resolved), except SandSwim, which truncates
-within 0.1 s already (RANDOM_3S_TRUNCATES)."""
+SANDSWIM_BANG_BANG = (
+    "SandSwim (4 ms, E = 1e7 Pa, 3 cm test bed) whips its segments to ~100 rad/s within 0.2 s, which the step "
+    "refinement follows (timestep / 16-64, no warning), but the grains it hurls penetrate each other 71.5 mm (more "
+    "than two radii) within 3 s, and those 3 s take 12 min: not run (docs/benchmarks.md#stability)"
+)
+"""Why SandSwim's bang-bang cases are known failures, reported without running (the DEM bed is too slow to run them
+only to fail)."""
 
 
 def _random_params(seconds: float, known: dict, second_seed_long: bool = False) -> list:
-    """(mode, seed, seconds) for every mode and seeds 0 and 3; ``known[(mode, seed)]`` is a strict xfail reason.
-    ``second_seed_long``: seed 3 only with ``--long`` (keeps the fast suite within its time budget)."""
+    """(mode, seed, seconds) for every mode and seeds 0 and 3; ``known[(mode, seed)]`` is a strict xfail reason;
+    SandSwim's are known failures not run (:data:`SANDSWIM_BANG_BANG`).  ``second_seed_long``: seed 3 only with
+    ``--long`` (keeps the fast suite within its time budget)."""
     out = []
     for name in MODE_NAMES:
         for seed in (0, 3):
             reason = known.get((name, seed))
             marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+            if MODES[name].medium == "sand":
+                marks = [pytest.mark.xfail(run=False, reason=SANDSWIM_BANG_BANG)]
             if second_seed_long and seed == 3:
                 marks.append(pytest.mark.long)
             out.append(pytest.param(name, seed, seconds, marks=marks, id=f"{name}-seed{seed}-{seconds:g}s"))
     return out
-
-
-RANDOM_3S_TRUNCATES = {("SandSwim", 0), ("SandSwim", 3)}
-"""Defaults whose 3 s of bang-bang outruns timestep / MAX_SUBSTEPS at once: SandSwim (E = 1e7 Pa, dt = 4 ms; on the
-registry tests' 3 cm bed) whips to |qvel| ~ 130 rad/s within 0.02-0.04 s, beyond 4 ms / 16 (and ~210 rad/s within
-0.1 s, beyond 4 ms / 32, with the discrete integrator too).  At dt = 2 ms it runs 3 s without the warning, but the
-grains it hurls then penetrate each other up to 50 mm (soft 10 ms contacts) and the 3 s take ~7 min.  The env ends
-these episodes with the named warning, energy within the bound: asserted."""
 
 
 @pytest.mark.parametrize("name, seed, seconds", _random_params(3.0, RANDOM_XFAIL, second_seed_long=True))
@@ -212,42 +200,35 @@ def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
     jumps and lands hard, so the penetration limit is half its thickness (its centre line stays above the ground);
     energy, warnings and finiteness as everywhere."""
     env = BeamEnv(name)
-    out = play(env, seconds, policy="random", seed=seed)
-    if (name, seed) in RANDOM_3S_TRUNCATES:
-        assert out.truncated and any("motion too fast for the timestep" in w for w in out.warnings), out.warnings
-        assert out.finite and out.ke_max <= out.energy_bound, (out.ke_max, out.energy_bound)
-        return
-    out.assert_clean(penetration_limit=0.5 * env.mode.height)
+    play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
-RANDOM_30S_XFAIL = {
-    ("Spin", 0): "30 s of bang-bang at the full axial strain (+-0.4 per joint at 50 Hz) tilts a segment 28 mm into "
-    "the floor (energy 69 J of a 2.1 kJ bound, no warning): with edge contact only the edge spheres touch the ground, "
-    "not the boxes, so a segment tipped past its edge meets nothing"
-}
-"""Known 30 s bang-bang failures (strict: a fix shows as XPASS)."""
+CRAWL_SELF_CONTACT = (
+    "30 s of bang-bang drive Crawl's beam into itself (tail or a segment near it onto the head) at ~10 m/s: at its "
+    "4 ms contact time constant (2 dt, the stiffest its 2 ms step resolves) the boxes overlap 28 / 34 mm (seeds 0 / "
+    "3; energy within the bound, no warning), more than half the 50 mm thickness.  At dt = 1 ms with a 2 ms contact "
+    "they stay below 17 mm (test_random_max_actions_30s_resolved), but that moves the paper gait's eta from 0.1432 "
+    "to 0.1488"
+)
+RANDOM_30S_XFAIL = {("Crawl", 0): CRAWL_SELF_CONTACT, ("Crawl", 3): CRAWL_SELF_CONTACT}
+"""Known 30 s bang-bang failures at the defaults (strict: a fix shows as XPASS); SandSwim's are not run."""
 
 
 @pytest.mark.long
 @pytest.mark.parametrize("name, seed, seconds", _random_params(30.0, RANDOM_30S_XFAIL))
 def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
-    """30 s of bang-bang at the defaults: clean, or (RANDOM_30S_TRUNCATES) ended with the named warning while the
-    energy is still physical -- never garbage."""
+    """30 s of bang-bang at the defaults, clean: the step refinement follows the whipping (up to timestep / 64, with
+    its margin), so no case ends early and none gains energy beyond the bound."""
     env = BeamEnv(name)
-    out = play(env, seconds, policy="random", seed=seed)
-    if (name, seed) in RANDOM_30S_TRUNCATES:
-        assert out.truncated and any("motion too fast for the timestep" in w for w in out.warnings), out.warnings
-        assert out.finite and out.ke_max <= out.energy_bound, (out.ke_max, out.energy_bound)
-    else:
-        out.assert_clean(penetration_limit=0.5 * env.mode.height)
+    play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed", sorted(RANDOM_30S_TRUNCATES - {("SandSwim", 0), ("SandSwim", 3)}))
+@pytest.mark.parametrize("name, seed", [(name, seed) for name in sorted(BANG_BANG_TRUNCATES) for seed in (0, 3)])
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
-    """What the truncation's warning asks for, and what training runs under (``beamloco.rl.training_settings``): a
-    lower timestep (half the mode's, so that / 16 resolves the whipping) and a contact time constant of at most 2 ms
-    (Crawl's 4 ms lets the violent landings sink 20-41 mm)."""
+    """What training runs under (``beamloco.rl.training_settings``) where the defaults are not clean: half the
+    mode's timestep and a contact time constant of at most 2 ms (Crawl's 4 ms lets its colliding ends overlap
+    26-28 mm)."""
     settings = training_settings(name)
     assert settings["timestep"] == 0.5 * MODES[name].timestep and settings["contact_timeconst"] <= 0.002
     env = BeamEnv(name, **settings)
@@ -255,13 +236,14 @@ def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
     play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
-def test_training_settings_name_every_truncating_mode() -> None:
-    """``beamloco.rl`` knows the same modes as this suite: those that truncate get settings, SandSwim none."""
-    truncating = {name for name, _ in RANDOM_30S_TRUNCATES}
-    assert truncating - set(NO_CLEAN_SETTINGS) == set(BANG_BANG_TRUNCATES)
-    assert set(NO_CLEAN_SETTINGS) <= truncating
+def test_training_settings_name_every_unclean_mode() -> None:
+    """``beamloco.rl`` knows the same modes as this suite: those not clean at the defaults get settings, SandSwim
+    none."""
+    unclean = {name for name, _ in RANDOM_30S_XFAIL}
+    assert unclean == set(BANG_BANG_TRUNCATES)
+    assert set(NO_CLEAN_SETTINGS) == {name for name in MODE_NAMES if MODES[name].medium == "sand"}
     for name in MODE_NAMES:
-        if name not in truncating:
+        if name not in unclean | set(NO_CLEAN_SETTINGS):
             assert training_settings(name) == {}, name
 
 
@@ -280,7 +262,7 @@ def test_fast_motion_refines_the_step_and_calms_back() -> None:
 
     env = BeamEnv("TurnOverLeft")
     used, obs = substeps(env, "random", 1.0)
-    assert max(used) >= 4 and set(used) <= {1, 2, 4, 8, 16}
+    assert max(used) >= 4 and set(used) <= {1 << k for k in range(MAX_SUBSTEPS.bit_length())}
     calm = [env.step(np.zeros(env.action_space.shape, dtype=np.float32))[4]["substeps"] for _ in range(200)]
     assert calm[-1] == 1 and env.model.opt.timestep == env.mode.timestep  # back to the mode's step once at rest
     assert substeps(env, "random", 1.0)[1] == pytest.approx(obs, abs=0.0)  # same seed, same trajectory

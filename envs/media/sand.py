@@ -44,6 +44,8 @@ RELAX_SECONDS = 0.3
 """Simulated seconds of undamped relaxation before the final calm (see :func:`settle_bed`)."""
 SETTLE_MAX_SECONDS = 3.0
 """Simulated seconds of settling at most, per stage."""
+BROADPHASE_BYTES = 4.4
+"""Stack the broadphase may take per body pair (bytes, of ``nb^2``): the 4.0 measured (add_grains) plus 10 %."""
 GRAIN_RGBA = (0.85, 0.72, 0.45, 0.35)
 """Grains are drawn translucent so that the buried beam shows through (Fig 10b's video must show both)."""
 GRAIN_SLICES, GRAIN_STACKS = 8, 6
@@ -118,9 +120,10 @@ def add_bed_box(mj: mujoco.MjSpec, spec: ModeSpec, visible_walls: bool = True) -
                               friction=[0.0, 0.0, 0.0], condim=3)
 
 
-def add_grains(mj: mujoco.MjSpec, spec: ModeSpec, grains: np.ndarray) -> None:
+def add_grains(mj: mujoco.MjSpec, spec: ModeSpec, grains: np.ndarray, other_bodies: int) -> None:
     """One free body with one sphere geom per grain (``grains``: ``(n, 4)`` centre and radius, m), built at its
-    centre (its qpos0), friction ``grain_friction``."""
+    centre (its qpos0), friction ``grain_friction``; ``other_bodies``: at least how many bodies the model has besides
+    the grains (the world, the beam or its stand-in), which the broadphase's memory grows with."""
     mu = spec.sand.grain_friction
     for i, (x, y, z, r) in enumerate(grains):
         body = mj.worldbody.add_body(name=f"grain{i}", pos=[float(x), float(y), float(z)])
@@ -128,10 +131,14 @@ def add_grains(mj: mujoco.MjSpec, spec: ModeSpec, grains: np.ndarray) -> None:
         body.add_geom(name=f"grain{i}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[float(r), 0.0, 0.0],
                       density=spec.sand.grain_density, friction=[mu, 0.0, 0.0], condim=3, rgba=list(GRAIN_RGBA))
     # arena: the 1709-grain bed swimming used 13 MB for its contacts (data.maxuse_arena; ~2.4 contacts and 7.6
-    # constraint rows per grain, sparse Jacobian): 20 kB per grain is a 5x margin; MuJoCo's broadphase asks for about
-    # n^2 bytes (131 MB for the ~11000 grains dropped into a 0.9 m wide bed)
+    # constraint rows per grain, sparse Jacobian): 20 kB per grain is a 5x margin.  MuJoCo's broadphase takes its
+    # stack on top of that: a list of every possible body pair (nb (nb - 1) / 2 pairs of 4 bytes, whatever the bed)
+    # and, when the grains' extents overlap along its sweep axis as in the lattice dropped to settle, as much again
+    # (measured: 4.0 nb^2 bytes in all for 2290 and 9918 bodies).  Sized below that, a short beam's bed -- more
+    # grains in the lattice -- overflowed the stack in mj_broadphase while it settled.
     n = len(grains)
-    mj.memory = int(32e6 + 2e4 * n + 1.5 * n * n)
+    nb = n + other_bodies
+    mj.memory = int(32e6 + 2e4 * n + BROADPHASE_BYTES * nb * nb)
 
 
 # ------------------------------------------------------------------------------------------------ settling
@@ -170,7 +177,7 @@ def _settle_model(spec: ModeSpec, grains: np.ndarray) -> tuple[mujoco.MjModel, m
     standin.add_joint(name="beam_standin", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     standin.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[spec.length / 2, spec.width / 2, spec.height / 2],
                      friction=[spec.friction, 0, 0], density=spec.density)
-    add_grains(mj, spec, grains)
+    add_grains(mj, spec, grains, other_bodies=2)  # the world and the stand-in
     m = mj.compile()
     return m, mujoco.MjData(m)
 
@@ -280,7 +287,8 @@ class Sand(Medium):
     def add_scene(self, mj: mujoco.MjSpec, spec: ModeSpec) -> None:
         mj.visual.quality.numslices, mj.visual.quality.numstacks = GRAIN_SLICES, GRAIN_STACKS
         add_bed_box(mj, spec)
-        add_grains(mj, spec, settled_grains(spec))
+        # the world, the beam's segments and what the builder adds round them (a closure, links): a few more
+        add_grains(mj, spec, settled_grains(spec), other_bodies=spec.n_segments + 8)
 
     def rest_height(self, spec: ModeSpec) -> float:
         """Where the beam came to rest when the bed settled around it (a few mm below nominal: its weight presses

@@ -20,6 +20,15 @@ from beamloco.envs.modes.config import (
     bounded, check_fields, choice, flag, parts_needed,
 )
 
+MIN_SEGMENT_MASS = 1e-9
+"""kg: the lightest segment accepted (MuJoCo refuses bodies below mjMINVAL = 1e-15 kg; the edge feet weigh 1/20 of a
+segment)."""
+MIN_SEGMENT_INERTIA = 1e-13
+"""kg m^2: the smallest principal inertia of a segment accepted (MuJoCo refuses below 1e-15)."""
+MIN_SEGMENT_ASPECT = 1e-6
+"""A segment's smallest side over its largest: below it double precision decides the box's inertia triangle
+inequality."""
+
 MEDIA = ("ground", "water", "sand", "rft")
 """Values of :attr:`ModeSpec.medium`."""
 
@@ -191,7 +200,7 @@ class ModeSpec:
     """Response time (s) of the actuators: the spontaneous curvature follows its target through a first-order lag
     (MuJoCo ``filterexact``), as a dielectric or pneumatic actuator does.  Without it, bang-bang random actions at
     100 Hz pumped energy through the ground contact until the solver diverged (tests/test_stability.py)."""
-    strain_limit: float = bounded(0.4, 0.0, 1.0, lo_open=True)
+    strain_limit: float = bounded(0.4, 1e-6, 1.0)
     """Largest surface strain an action may ask for; action +-1 maps to curvature +-2 strain_limit / h."""
     disabled: tuple[tuple[float, float], ...] = ()
     """Damaged stretches (Fig 12): ranges ``(s0, s1)`` of arc length as fractions of L (tail 0, head 1; one range or
@@ -216,17 +225,21 @@ class ModeSpec:
     solver_tolerance: float = bounded(1e-8, 0.0, 1.0)
     """Constraint-solver tolerance (MuJoCo ``option tolerance``)."""
     max_step_rotation: float = bounded(0.025, 0.0, math.inf, lo_open=True)
-    """Largest rotation (rad) per physics step that ``timestep`` is trusted with, measured as ``|qvel| dt`` after
-    each environment step (|qvel| bounds the segments' angular speeds to ~20 % under whipping).  Beyond it the next
-    environment step runs at ``timestep / r`` (r = 2, 4, ... up to :data:`~beamloco.envs.beam_env.MAX_SUBSTEPS`;
-    same control period; ``info["substeps"]`` = r), back to ``timestep`` once the motion calms down; motion too fast
-    even for the finest ends the episode with a named warning.  Why: the integrators treat the Coriolis and
-    centripetal forces of the jointed chain explicitly, which pumps energy into a fast-whipping beam: under bang-bang
-    random actions a beam at 0.5-2 ms steps spun up in free flight to 6-36 kJ, while the converged motion (0.25 ms)
-    stays below 240 J at |qvel| <= 300 rad/s.  0.05 rad lagged the onset of whipping by one environment step too many
-    (Crawl still reached 6 kJ); at 0.025 every mode but Crawl runs 30 s of bang-bang clean (tests/test_stability.py).
-    Of the paper gaits only the jumps' landings refine (``info["substeps"]`` says when).  ``math.inf`` disables
-    refinement."""
+    """Largest rotation (rad) per physics step that ``timestep`` is trusted with, measured after each environment
+    step on the fastest body: the largest segment angular speed (rad/s) and the largest axial joint speed over its
+    segment length (1/s), times ``timestep`` (``BeamEnv.step_rate2``; the 2-norm of the whole qvel it replaced grew
+    with N and added m/s to rad/s).  Beyond it the next environment step runs at ``timestep / r``, r the power of two
+    that resolves twice that rate (``REFINE_MARGIN``: the rate can double before the next check), up to
+    :data:`~beamloco.envs.beam_env.MAX_SUBSTEPS` (64; same control period; ``info["substeps"]`` = r), back to
+    ``timestep`` once the motion calms down; motion too fast even for the finest ends the episode with a named
+    warning.  Why: the integrators treat the Coriolis and centripetal forces of the jointed chain explicitly, which
+    pumps energy into a fast-whipping beam: under bang-bang random actions a beam at 0.5-2 ms steps spun up in free
+    flight to 6-36 kJ, while the converged motion (0.25 ms) stays below 240 J.  Under bang-bang the segments turn at
+    up to ~450 rad/s (Hop, the turn-overs; the actuators' 20 ms response lets a joint reverse at ~80 rad/s, and a
+    segment's rate adds those of the joints behind it), which 1 ms / 32 resolves; without the margin the turn-overs
+    gained energy and yaw momentum until they diverged (tests/test_stability.py, docs/benchmarks.md#stability).
+    Of the paper gaits only the jumps' landings and WallClimb's start refine (``info["substeps"]`` says when).
+    ``math.inf`` disables refinement."""
 
     # --- episode, task, expectation ------------------------------------------------------------------------------
     episode_cycles: float = bounded(10.0, 0.0, 10000.0, lo_open=True)
@@ -255,6 +268,7 @@ class ModeSpec:
         check_fields(self)
         self._check_parts()
         self._check_dofs_and_pattern()
+        self._check_segment()
         self._check_shape()
         if self.ring:
             self._check_ring()
@@ -325,6 +339,24 @@ class ModeSpec:
                     f"k/{self.n_segments}): widen it or use more segments"
                 )
 
+    def _check_segment(self) -> None:
+        """A segment MuJoCo can build: mass and inertia above what its compiler accepts (mjMINVAL = 1e-15, with a
+        margin for the lighter bodies hung on a segment, such as the edge feet), its box no flatter than double
+        precision resolves (an inertia A + B >= C decided by rounding)."""
+        ds, h, w = self.segment_length, self.height, self.width
+        mass = self.density * ds * h * w
+        inertia = mass * min(h * h + w * w, ds * ds + h * h, ds * ds + w * w) / 12.0
+        sizes = f"length={self.length:g} m / n_segments={self.n_segments}, height={h:g} m, width={w:g} m"
+        if not (mass >= MIN_SEGMENT_MASS and inertia >= MIN_SEGMENT_INERTIA):
+            raise ValueError(
+                f"a segment of {sizes} at density={self.density:g} kg/m^3 has mass {mass:.3g} kg and smallest inertia "
+                f"{inertia:.3g} kg m^2: MuJoCo needs at least {MIN_SEGMENT_MASS:g} kg and {MIN_SEGMENT_INERTIA:g} "
+                "kg m^2 (a larger or denser beam, or fewer segments)"
+            )
+        if min(ds, h, w) < MIN_SEGMENT_ASPECT * max(ds, h, w):
+            raise ValueError(f"a segment of {sizes} is flatter than {MIN_SEGMENT_ASPECT:g} (smallest side over "
+                             "largest): its inertia is below double precision's resolution")
+
     def _check_shape(self) -> None:
         """The start shape and pose: tilt, rest curvature, walls wider than the beam."""
         if self.init_tilt != 0.0 and (self.rest_curvature_yaw != 0.0 or self.sled is not None):
@@ -337,7 +369,7 @@ class ModeSpec:
             )
         if abs(self.rest_curvature_yaw) * self.length >= 2 * math.pi:
             raise ValueError(
-                f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam by "
+                f"rest_curvature_yaw={self.rest_curvature_yaw:g} 1/m bends the beam of length={self.length:g} m by "
                 f"{abs(self.rest_curvature_yaw) * self.length:.3g} rad; it must stay below 2 pi (= a closed ring)"
             )
 
