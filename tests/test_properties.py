@@ -16,7 +16,8 @@ What is not drawn, and why:
 * the inputs of a DEM sand bed (:func:`beamloco.envs.media.sand.bed_key`: grain and bed fields, and the beam's
   length, section, friction and contact time constant, which the bed is settled around): a shipped bed serves only
   its own inputs and any other is settled on first use, for minutes.  So SandSwim draws only its other keys, on the
-  tests' 3 cm bed (``tests/conftest.py``), and no other mode draws ``medium="sand"``;
+  tests' 3 cm bed (``tests/conftest.py``), less those that multiply a DEM step's cost (:data:`SAND_STEP_COST`), and
+  no other mode draws ``medium="sand"``;
 * what the draws cost is bounded by stepping fewer control steps where a control step holds many physics steps.
 """
 
@@ -45,6 +46,9 @@ PHYSICS_STEPS = 300
 """Physics steps (of the mode's timestep) stepped per draw, in whole control steps: at least 1, at most 3."""
 SAND_BED_INPUTS = frozenset(bed_key(MODES["SandSwim"])) - {"version"}
 """Keys that select another DEM bed (settled on first use, for minutes): not drawn."""
+SAND_STEP_COST = frozenset({"timestep", "frame_skip", "n_segments", "solver_iterations"})
+"""Keys that multiply what one control step in the DEM bed costs (a control step of 10000 physics steps, refined up to
+64 times, at ~1 ms each, would take hours): not drawn on SandSwim either; the other ids draw them."""
 
 
 def _field(name: str, key: str) -> dataclasses.Field:
@@ -77,7 +81,7 @@ def drawn_keys(name: str) -> dict[str, st.SearchStrategy]:
     sand = MODES[name].medium == "sand"
     out = {}
     for key in override_keys(name):
-        if sand and key in SAND_BED_INPUTS:
+        if sand and key in SAND_BED_INPUTS | SAND_STEP_COST:
             continue
         try:
             f = _field(name, key)

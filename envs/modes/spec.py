@@ -98,6 +98,11 @@ class Check:
         return f"{self.metric} {self.op} {self.value:g}"
 
 
+def _field_range(name: str) -> tuple:
+    """The declared range (lo, hi, lo_open, hi_open) of :class:`ModeSpec` field ``name``."""
+    return next(f for f in dataclasses.fields(ModeSpec) if f.name == name).metadata["range"]
+
+
 def end_segments(n_segments: int, end_fraction: float) -> int:
     """Segments of an end region of ``end_fraction`` of the length: those whose centre lies within it."""
     return sum(1 for i in range(n_segments) if (i + 0.5) / n_segments < end_fraction)
@@ -309,6 +314,13 @@ class ModeSpec:
         if self.structure is not None and (self.medium != "ground" or self.contact != "body"):
             raise ValueError("walls, a pillar or a pipe (structure) need medium='ground' and contact='body'")
         if self.sled is not None:
+            n_max = _field_range("n_segments")[1]
+            if self.beam2_segments > n_max:
+                raise ValueError(
+                    f"beam2_length={self.sled.beam2_length:g} m makes a second beam of {self.beam2_segments} segments "
+                    f"of the first beam's {self.segment_length:g} m; at most n_segments = {n_max:g}: a shorter second "
+                    "beam or fewer segments"
+                )
             if self.sled.beam2_spacing <= self.width:
                 raise ValueError(f"beam2_spacing={self.sled.beam2_spacing:g} m must exceed width={self.width:g} m "
                                  "(the beams would overlap)")
@@ -356,6 +368,18 @@ class ModeSpec:
         if min(ds, h, w) < MIN_SEGMENT_ASPECT * max(ds, h, w):
             raise ValueError(f"a segment of {sizes} is flatter than {MIN_SEGMENT_ASPECT:g} (smallest side over "
                              "largest): its inertia is below double precision's resolution")
+        # the reset noise (rad on a hinge, m on a slide) bends the start shape: a surface strain of noise * (h / 2) / ds
+        # (noise / ds axially).  Beyond the material's strain limit the boxes of a thick section overlap many
+        # neighbours at reset (10260 contacts for height=6.7 m on 80 segments: MuJoCo's solver ran out of memory)
+        lever = max(h, w) / 2 if not self.ring else 0.0  # a ring's joints get no noise
+        if "axial" in self.dofs:
+            lever = max(lever, 1.0)
+        if self.reset_noise_scale * lever / ds > self.strain_limit:
+            raise ValueError(
+                f"reset_noise_scale={self.reset_noise_scale:g} bends a segment of {sizes} to a surface strain of "
+                f"{self.reset_noise_scale * lever / ds:.3g} at reset, beyond strain_limit={self.strain_limit:g}: "
+                "less noise, a thinner section or longer segments"
+            )
 
     def _check_shape(self) -> None:
         """The start shape and pose: tilt, rest curvature, walls wider than the beam."""
@@ -444,8 +468,8 @@ class ModeSpec:
         half_diagonal = 0.5 * math.hypot(self.height, self.width)
         if st.pipe_radius is not None and st.pipe_radius <= half_diagonal:
             raise ValueError(
-                f"pipe_radius={st.pipe_radius:g} m is narrower than the beam: its {self.height:g} x {self.width:g} m "
-                f"section needs more than its half diagonal, {half_diagonal:.4g} m"
+                f"pipe_radius={st.pipe_radius:g} m is narrower than the beam: its height={self.height:g} x "
+                f"width={self.width:g} m section needs more than its half diagonal, {half_diagonal:.4g} m"
             )
 
     def _check_ring(self) -> None:
