@@ -102,8 +102,10 @@ def test_every_accepted_configuration_builds_and_steps(name: str) -> None:
     keys = drawn_keys(name)
     assert keys, name
 
+    # no shrinking: each shrink step builds a model, and a failure's raw draw already names its overrides
     @settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large], phases=[Phase.explicit, Phase.generate], print_blob=False)
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+              phases=[Phase.explicit, Phase.generate], print_blob=False)
     @given(st.fixed_dictionaries({}, optional=keys).filter(bool))
     def builds_and_steps(overrides: dict) -> None:
         try:
