@@ -8,6 +8,7 @@ spec's expectation, filmed and tabulated with no code here.
 from __future__ import annotations
 
 import concurrent.futures
+import hashlib
 import json
 import math
 import multiprocessing
@@ -192,7 +193,7 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
     contact sheet are those of a serial run; only the wall times differ (modes share the cores).
 
     Every mode that finishes is kept at once in ``out/modes/`` (:data:`RUNS`).  ``resume``: a mode kept there from
-    an earlier call with the same spec, run settings and versions, that finished without error and whose video is
+    an earlier call with the same spec, run settings, versions and code, that finished without error and whose video is
     in ``out``, is taken from there and not run again (a run killed part-way goes on where it stopped); the others
     run."""
     if not (isinstance(jobs, int) and jobs >= 1):
@@ -239,11 +240,25 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
+CODE = ("*.py", "envs/**/*.py", "actuation/**/*.py", "laws/**/*.py", "references/**/*.py", "studies/**/*.py")
+"""beamloco's own source, relative to the package's folder (:func:`code_digest`)."""
+
+
+def code_digest() -> str:
+    """A digest of beamloco's own source (:data:`CODE`): a kept run made by other code is not this code's result,
+    whatever its settings."""
+    root = pathlib.Path(__file__).resolve().parent
+    digest = hashlib.sha1()
+    for path in sorted({p for pattern in CODE for p in root.glob(pattern)}):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
 def _resume_key(spec: ModeSpec, cycles: float, run_settings: dict[str, Any]) -> dict[str, Any]:
     """What a kept run must have been made with to stand for a new one: the spec's settings, the run's length, seed
-    and filming, beamloco and the versions it ran under."""
+    and filming, the versions it ran under and beamloco's code (:func:`code_digest`)."""
     return jsonable({"settings": spec_settings(spec), "cycles": cycles, "run": run_settings,
-                      "versions": versions.versions_record()})
+                     "versions": versions.versions_record(), "code": code_digest()})
 
 
 def _save_run(out: pathlib.Path, run: ModeRun, key: dict[str, Any]) -> None:

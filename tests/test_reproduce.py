@@ -143,8 +143,12 @@ def test_resume_keeps_the_finished_modes_and_runs_the_rest(gl, tmp_path, monkeyp
         assert a["metrics"] == b["metrics"] and a["passed"] == b["passed"] and a["checks"] == b["checks"]
         assert a["keyframe_times"] == b["keyframe_times"]
     assert (tmp_path / "whole" / "contact_sheet.png").read_bytes() == (out / "contact_sheet.png").read_bytes()
-    # another setting is another run: nothing is kept
+    # another setting, or other code, is another run: nothing is kept
     monkeypatch.setattr(reproduce, "run_paper_gait", real)
+    doc = reproduce.reproduce([MODES["Crawl"]], [0.5], out, {}, settings, ["test"], no_progress=True, resume=True,
+                              seed=1, **SMALL)
+    assert doc["settings"]["resumed"] == 0
+    monkeypatch.setattr(reproduce, "code_digest", lambda: "other code")
     doc = reproduce.reproduce([MODES["Crawl"]], [0.5], out, {}, settings, ["test"], no_progress=True, resume=True,
                               seed=1, **SMALL)
     assert doc["settings"]["resumed"] == 0
