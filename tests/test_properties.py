@@ -141,6 +141,5 @@ def test_the_drawn_keys_cover_every_declared_setting() -> None:
                 if _values(_field(name, key), sand=True) is not None:
                     declared.add(key)
     drawn = set().union(*(drawn_keys(name) for name in MODES))
-    assert declared - drawn <= {"bed_seed", "grain_radius", "grain_size_spread", "grain_density", "grain_friction",
-                                "burial_depth", "bed_below", "bed_length", "bed_width", "bed_center_x"}
+    assert declared - drawn <= SAND_BED_INPUTS  # the bed's own fields: only SandSwim has them, and draws none
     assert {"length", "n_segments", "timestep", "young", "medium", "init_height"} <= drawn

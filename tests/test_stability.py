@@ -228,7 +228,7 @@ def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
     """What training runs under (``beamloco.rl.training_settings``) where the defaults are not clean: half the
     mode's timestep and a contact time constant of at most 2 ms (Crawl's 4 ms lets its colliding ends overlap
-    26-28 mm)."""
+    28-34 mm)."""
     settings = training_settings(name)
     assert settings["timestep"] == 0.5 * MODES[name].timestep and settings["contact_timeconst"] <= 0.002
     env = BeamEnv(name, **settings)
