@@ -43,6 +43,8 @@ EXAMPLES = int(os.environ.get("BEAMLOCO_PROPERTY_EXAMPLES", 6))
 """Draws per id: each builds a model (the coiled climbers search their start, SandSwim compiles ~1900 grains);
 ``BEAMLOCO_PROPERTY_EXAMPLES=200 pytest tests/test_properties.py`` searches deeper."""
 PHYSICS_STEPS = 300
+FRAME_SKIP_DRAWN = 30
+"""Largest ``frame_skip`` drawn (the spec accepts 10000; see the test)."""
 """Physics steps (of the mode's timestep) stepped per draw, in whole control steps: at least 1, at most 3."""
 SAND_BED_INPUTS = frozenset(bed_key(MODES["SandSwim"])) - {"version"}
 """Keys that select another DEM bed (settled on first use, for minutes): not drawn."""
@@ -101,6 +103,10 @@ def _step_count(env) -> int:
 def test_every_accepted_configuration_builds_and_steps(name: str) -> None:
     keys = drawn_keys(name)
     assert keys, name
+    if "frame_skip" in keys:
+        # one control step is frame_skip physics steps, each refined up to 64-fold: the full range (10000) makes a
+        # single step of a long beam take minutes; a few dozen show the same physics at the drawn timestep
+        keys["frame_skip"] = st.integers(1, FRAME_SKIP_DRAWN)
 
     # no shrinking: each shrink step builds a model, and a failure's raw draw already names its overrides
     @settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,

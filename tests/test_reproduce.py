@@ -101,6 +101,9 @@ def test_working_is_silent_when_quick_and_says_it_is_alive_when_not(monkeypatch)
     assert log.getvalue() == ""
     monkeypatch.setattr(progress, "LOG_EVERY", 0.05)
     with progress.Working("slow", quiet=0.0, stream=log) as w:
+        deadline = time.monotonic() + 30.0  # a loaded machine may run the watcher late: wait for its lines
+        while log.getvalue().count("\n") < 2 and time.monotonic() < deadline:
+            time.sleep(0.01)
         time.sleep(0.2)
     lines = log.getvalue().splitlines()
     assert len(lines) >= 3 and lines[0].startswith("slow ... ") and lines[-1].startswith("slow: done in ")
