@@ -483,9 +483,11 @@ def _add_geom(scene: mujoco.MjvScene, kind: int, size: Sequence[float], pos: Seq
     mat = np.eye(3) if mat is None else np.asarray(mat, dtype=np.float64)
     mujoco.mjv_initGeom(geom, kind, np.asarray(size, dtype=np.float64), np.asarray(pos, dtype=np.float64),
                         mat.reshape(9), np.asarray(rgba, dtype=np.float32))
+    # mjv_initGeom leaves these as the slot held them, and a new MjvScene's slots hold whatever memory it was given:
+    # left alone, a frame depended on what the process had drawn before (tests/test_views.py)
     geom.category = mujoco.mjtCatBit.mjCAT_DECOR
-    if label:
-        geom.label = label
+    geom.objtype, geom.objid, geom.segid = mujoco.mjtObj.mjOBJ_UNKNOWN, -1, -1
+    geom.label = label
     scene.ngeom += 1
     return geom
 

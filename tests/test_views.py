@@ -236,3 +236,25 @@ def test_a_damaged_stretch_has_its_colour(gl):
     f = marked.astype(int)
     grey = f.max(axis=-1) - f.min(axis=-1) < 35  # the stretch's colour is a grey, shaded by the lights
     assert (grey & changed).sum() > 0.8 * changed.sum(), "what changed is the beam's cyan turned grey"
+
+
+def test_a_frame_does_not_depend_on_what_the_scene_held_before(gl):
+    """The marks' geoms are appended to MuJoCo's scene, whose slots a new scene takes from whatever memory it is
+    given and ``mjv_initGeom`` does not reset (object type and id among them): a frame drawn into slots left as
+    another scene's beam geoms must be the frame drawn into clean ones (the main job's parallel runs once differed
+    from the serial run by this)."""
+    env = BeamEnv("WallClimb", render_mode="rgb_array", render_width=96, render_height=64)
+    policy = beamloco.paper_gait(env)
+    obs, _ = env.reset(seed=0)
+    for _ in range(5):
+        obs, *_ = env.step(policy(obs))
+    clean, soiled = env.make_view(64, 96), env.make_view(64, 96)
+    try:
+        scene = soiled.renderer.scene
+        for i in range(scene.maxgeom):
+            geom = scene.geoms[i]
+            geom.objtype, geom.objid, geom.segid, geom.label = mujoco.mjtObj.mjOBJ_GEOM, 3, 7, "soiled"
+        frames = [v.render(env.data, env.com()) for v in (clean, soiled)]
+    finally:
+        clean.close(), soiled.close(), env.close()
+    assert np.array_equal(*frames)
