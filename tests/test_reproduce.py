@@ -69,7 +69,10 @@ def test_a_dying_worker_is_retried_then_reported(tmp_path, monkeypatch, capsys):
     args = (specs, [0.5, 0.5], {}, [None, None], {}, 2, True, [0, 1], runs.__setitem__)
     reproduce._parallel(*args, worker=dies_once)
     assert [runs[i].error for i in (0, 1)] == ["ran", "ran"]  # Wheel's worker died once, the second attempt ran
-    assert "a worker process died: running Wheel again" in capsys.readouterr().out
+    # a broken pool fails every future not yet done: Crawl is run again too when its result had not come back
+    died = [line for line in capsys.readouterr().out.splitlines() if line.startswith("a worker process died")]
+    assert died in (["a worker process died: running Wheel again"],
+                    ["a worker process died: running Crawl, Wheel again"]), died
     runs.clear()
     reproduce._parallel(*args, worker=always_dies)
     assert all(runs[i].error and "worker process died" in runs[i].error for i in (0, 1))
