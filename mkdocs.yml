@@ -33,6 +33,7 @@ nav:
       - Helix rolling: modes/helix.md
       - Square waves: modes/square-waves.md
       - Swimming in water and sand: modes/swimming.md
+      - Terrain and obstacles: modes/terrain.md
   - Gallery: gallery.md
   - What the videos show: videos.md
   - Learning: learning.md

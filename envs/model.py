@@ -1,5 +1,5 @@
-"""The model of a mode: one MjSpec from its spec -- options, the medium's scene, the structure, the beam, the parts
-that complete it (a ring's closure, a sled's second beam) -- and the medium object the environment asks.
+"""The model of a mode: one MjSpec from its spec -- options, the medium's scene, the structure, the terrain, the beam,
+the parts that complete it (a ring's closure, a sled's second beam) -- and the medium object the environment asks.
 
 The only place that maps ``spec.medium`` to a medium (:data:`MEDIA`); everything above asks the object.
 """
@@ -17,6 +17,7 @@ from beamloco.envs.media.water import Water
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.options import configure_options
 from beamloco.envs.parts import add_lights, beam_parts, structure_parts
+from beamloco.envs.terrain import terrain_parts
 
 MEDIA: dict[str, type[Medium]] = {m.name: m for m in (Ground, Water, Sand, RFT)}
 """The medium of each value of ``ModeSpec.medium``."""
@@ -38,7 +39,7 @@ def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout, Medium]:
     medium.configure(mj, spec)
     add_lights(mj)
     medium.add_scene(mj, spec)
-    for part in structure_parts(spec):
+    for part in structure_parts(spec) + terrain_parts(spec):
         part.add(mj, spec, medium)
     lay = add_beam(mj, spec, medium)
     for part in beam_parts(spec):

@@ -15,6 +15,7 @@ from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.modes.metrics import FLOOR_METRICS, METRIC_NAMES, has_floor
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
+from beamloco.envs.terrain import obstacle_span
 
 
 @dataclasses.dataclass
@@ -110,7 +111,9 @@ def run_policy(
     centre-of-mass speed across the mean heading, + = to its left) and ``lateral_to_forward`` (its magnitude over
     that along the mean heading, ``speed_heading``: > 1 where the beam moves sideways faster than along its own
     axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
-    the intact beam's) and ``intact_speed_heading`` (m/s); and the body-motion metrics of :class:`MotionTracker`
+    the intact beam's) and ``intact_speed_heading`` (m/s); a beam on uneven ground is run a second time on the flat
+    floor for ``speed_kept_rough`` and ``flat_speed_heading`` (m/s); a block or a crevice gives ``past_obstacle`` and
+    ``obstacle_contact_time`` (:class:`ObstacleTracker`); and the body-motion metrics of :class:`MotionTracker`
     (flip, roll, axial roll, airborne time, take-off velocity, head height, penetration, turning rate and radius);
     ``max_clearance`` and ``max_penetration`` are NaN without a floor (water, sand: z = 0 is no surface there);
     ``reward`` is the episode's return (the env rewards summed).  ``on_frame(env)`` is called every ``frame_every``
@@ -142,6 +145,11 @@ def run_policy(
     m = env.measurements()
     metrics = trace.metrics(env, m, settle)
     env.close()
+    if spec.terrain is not None and spec.terrain.rough:  # uneven ground against the flat floor (Section 4)
+        flat = run_policy(dataclasses.replace(spec, terrain=dataclasses.replace(spec.terrain, rough_rms=None)), policy,
+                          action_mode=action_mode, cycles=cycles, seed=seed)
+        metrics["speed_kept_rough"] = _ratio(metrics["speed_heading"], flat.metrics["speed_heading"])
+        metrics["flat_speed_heading"] = flat.metrics["speed_heading"]
     if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
         intact = run_policy(dataclasses.replace(spec, disabled=()), policy, action_mode=action_mode, cycles=cycles,
                             seed=seed)
@@ -167,6 +175,7 @@ class _Trace:
         self.mean_dir = np.zeros(2)
         self.reward = 0.0
         self.tracker = MotionTracker(env)
+        self.obstacle = ObstacleTracker(env) if obstacle_span(env.mode) is not None else None
 
     def update(self, env: BeamEnv, reward: float, settled: bool, steady: bool) -> None:
         """After one env step: ``settled`` on the step that ends the settling time, ``steady`` on every one after."""
@@ -179,6 +188,8 @@ class _Trace:
         self.max_height = max(self.max_height, com[2])
         self.max_clearance = max(self.max_clearance, env.lowest_point())
         self.tracker.update(env)
+        if self.obstacle is not None:
+            self.obstacle.update(env)
         if settled:
             self.x_settle = com[0]
             self.com_settle = com.copy()
@@ -217,9 +228,34 @@ class _Trace:
             "reward": self.reward,
         }
         metrics.update(self.tracker.metrics(self.turned, m["cycles"]))
+        if self.obstacle is not None:
+            metrics.update(self.obstacle.metrics(env))
         if not has_floor(spec):
             metrics.update(dict.fromkeys(FLOOR_METRICS, math.nan))
         return metrics
+
+
+class ObstacleTracker:
+    """A block or a crevice on the way (:func:`~beamloco.envs.terrain.obstacle_span`): ``obstacle_contact_time`` (s,
+    time with any contact between the beam and the block or the crevice's ceiling, sampled per step) and, at the end,
+    ``past_obstacle`` (m, how far the beam's rearmost segment centre is past the obstacle's far side, along the way
+    from the start to it: > 0 means the whole beam is beyond it)."""
+
+    def __init__(self, env: BeamEnv) -> None:
+        self._dt = env.mode.control_dt
+        self.name, (self._x0, self._x1), self._forward = obstacle_span(env.mode)
+        self._geom = env.model.geom(self.name).id
+        self.contact_time = 0.0
+
+    def update(self, env: BeamEnv) -> None:
+        d = env.data
+        if d.ncon and np.any(d.contact.geom[: d.ncon] == self._geom):
+            self.contact_time += self._dt
+
+    def metrics(self, env: BeamEnv) -> dict[str, float]:
+        x = env.data.xpos[env.all_segment_bodies][:, 0]
+        past = float(x.min() - self._x1) if self._forward else float(self._x0 - x.max())
+        return {"past_obstacle": past, "obstacle_contact_time": self.contact_time}
 
 
 def _ratio(a: float, b: float) -> float:

@@ -32,6 +32,7 @@ STUDIES: dict[str, str] = {
     "speed-error": "speed_error",
     "square-waves": "square_waves",
     "swim-fluid": "swim_fluid",
+    "terrain": "terrain",
     "wheeling": "wheeling",
 }
 """``beamloco study NAME`` -> the module of :mod:`beamloco.studies` that declares it."""

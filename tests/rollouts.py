@@ -10,6 +10,7 @@ release, within ``OTHER_MACHINE_ATOL`` (rounding, not behaviour).
 Write the file anew (only when a change of behaviour is intended, and say so in the commit)::
 
     python tests/rollouts.py            # -> tests/data/rollouts.npz
+    python tests/rollouts.py --add NAME  # a new id added, the others' entries kept
 """
 
 from __future__ import annotations
@@ -93,8 +94,29 @@ def record_all(names=None) -> dict[str, np.ndarray]:
     return flat
 
 
+def add_to_record(names) -> dict[str, np.ndarray]:
+    """The record with ``names`` recorded (anew, or added: a new id), every other id's entries kept as they are; only
+    on the release and processor that made the record, which its kept entries stand for."""
+    import mujoco
+
+    kept = dict(np.load(PATH))
+    here = (mujoco.__version__, machine())
+    made = (str(kept["mujoco_version"]), str(kept["machine"]))
+    if here != made:
+        raise SystemExit(f"the record was made under MuJoCo {made[0]} on {made[1]}, this is {here[0]} on {here[1]}: "
+                         "record every id anew (python tests/rollouts.py)")
+    for name in names:
+        for key in [k for k in kept if k.startswith(f"{name}/")]:
+            del kept[key]
+    new = record_all(names)
+    return {**kept, **{k: v for k, v in new.items() if "/" in k}}
+
+
 if __name__ == "__main__":
-    names = sys.argv[1:] or None
+    # python tests/rollouts.py [NAME ...]: every id (or the named ones alone) anew;
+    # python tests/rollouts.py --add NAME ...: the named ids recorded into the existing record, the others kept
+    args = sys.argv[1:]
     PATH.parent.mkdir(exist_ok=True)
-    np.savez_compressed(PATH, **record_all(names))
+    flat = add_to_record(args[1:]) if args[:1] == ["--add"] else record_all(args or None)
+    np.savez_compressed(PATH, **flat)
     print(f"wrote {PATH}")

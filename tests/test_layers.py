@@ -27,7 +27,7 @@ LAYERS: list[tuple[str, ...]] = [
      "beamloco.envs.view", "beamloco.envs.registration"),
     # 3: model builders: the beam, the scene parts, the media, the whole model
     ("beamloco.envs.beam",),
-    ("beamloco.envs.parts",),
+    ("beamloco.envs.parts", "beamloco.envs.terrain"),
     ("beamloco.envs.media.ground", "beamloco.envs.media.water", "beamloco.envs.media.sand",
      "beamloco.envs.media.rft", "beamloco.envs.media"),
     ("beamloco.envs.model",),

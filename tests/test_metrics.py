@@ -80,11 +80,13 @@ def test_the_groups_follow_the_setting_under_overrides():
     assert "max_clearance" not in make_spec("Slither", medium="water", contact="body").shown_metrics
 
 
-@pytest.mark.parametrize("mode", ["Crawl", "Swim", "SlitherDamaged"])
+@pytest.mark.parametrize("mode", ["Crawl", "Swim", "SlitherDamaged", "CrawlBlock"])
 def test_the_runner_measures_every_catalogued_metric_and_shown_plus_others_is_all(mode):
-    r = run_paper_gait(mode, cycles=0.1)
-    damaged = bool(r.spec.disabled)
-    expected = {n for n in METRIC_NAMES if damaged or METRIC_GROUP[n] != "damage"}
+    r = (run_paper_gait("Crawl", cycles=0.1, block_height=0.05, rough_rms=0.005, rough_extent=2.0)
+         if mode == "CrawlBlock" else run_paper_gait(mode, cycles=0.1))
+    groups = default_groups(r.spec)
+    expected = {n for n in METRIC_NAMES if METRIC_GROUP[n] not in ("damage", "obstacle", "rough")
+                or METRIC_GROUP[n] in groups}
     assert set(r.metrics) == expected
     assert list(r.shown_metrics) == [n for n in r.spec.shown_metrics if n in expected]
     assert set(r.shown_metrics) | set(r.other_metrics) == set(r.metrics)
@@ -97,7 +99,8 @@ def test_the_runner_measures_every_catalogued_metric_and_shown_plus_others_is_al
 def _fake_result(name: str) -> RunResult:
     """A result with every catalogued metric, the checks met (no physics)."""
     spec = MODES[name]
-    metrics = {n: 0.0 for n in METRIC_NAMES if n not in METRICS["damage"] or spec.disabled}
+    metrics = {n: 0.0 for n in METRIC_NAMES if METRIC_GROUP[n] not in ("damage", "obstacle", "rough")
+               or METRIC_GROUP[n] in default_groups(spec)}
     metrics["cycles"] = spec.episode_cycles
     metrics["steady_cycles"] = spec.episode_cycles - spec.settle_cycles
     for c in spec.checks:

@@ -141,19 +141,23 @@ def test_drop_from_20cm_lands_and_rests(name: str) -> None:
     """A straight beam dropped from 0.2 m: kinetic energy never exceeds the potential energy released (no source but
     gravity), penetration stays bounded, and it comes to rest in its starting pose on the ground (lying, a ring
     standing, a beam standing on its tail between walls) -- or, in water, floating at its buoyant equilibrium, or
-    (neutrally buoyant, nothing to fall onto) where it was let go."""
+    (neutrally buoyant, nothing to fall onto) where it was let go; on uneven ground, at rest somewhere on it."""
     spec = MODES[name]
     if spec.medium in ("sand", "rft"):
         pytest.skip("buried in sand: tests/test_sand.py checks the bed at rest instead")
     if spec.coiled:
         pytest.skip("starts coiled round a pillar / in a pipe: the zero action uncoils it, so it has no resting pose "
                     "to land in (tests/test_helix.py checks the start; the random-action cases its stability)")
+    rough = spec.terrain is not None and spec.terrain.rough
     env = BeamEnv(name, init_height=0.2, reset_noise_scale=0.0)
-    out = play(env, 1.5 if spec.medium == "ground" else 4.0, policy="zero")
+    # uneven ground: the beam lands across bumps and rocks on them for longer (at rest after ~2 s)
+    out = play(env, 3.0 if rough else 1.5 if spec.medium == "ground" else 4.0, policy="zero")
     out.assert_clean()
     mass = float(np.sum(env.model.body_mass))
     assert out.ke_max <= 1.02 * mass * GRAVITY * 0.2 + 1e-3, out.ke_max
     assert out.ke_final < 1e-3 * mass * GRAVITY * 0.2, f"still moving: {out.ke_final:.3g} J"
+    if rough:
+        return  # where it rests on uneven ground depends on the bumps it landed on, not only on its start
     neutral = spec.medium == "water" and spec.water.immersion == "submerged"
     # at rest: where the undropped beam starts (lying, standing on its tail, a ring on the floor, floating)
     resting = BeamEnv(name, reset_noise_scale=0.0)

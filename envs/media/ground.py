@@ -7,6 +7,7 @@ import mujoco
 from beamloco.envs.media.base import Medium
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.parts import add_floor
+from beamloco.envs.terrain import start_lift
 
 
 class Ground(Medium):
@@ -16,5 +17,6 @@ class Ground(Medium):
         add_floor(mj)
 
     def rest_height(self, spec: ModeSpec) -> float:
-        """The beam lies on the floor: its centre line at h / 2."""
-        return spec.height / 2
+        """The beam lies on the floor, its centre line at h / 2, raised over uneven ground to rest on its highest
+        point under the beam (:func:`~beamloco.envs.terrain.start_lift`)."""
+        return spec.height / 2 + start_lift(spec)

@@ -189,6 +189,74 @@ class StructureConfig:
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
+class TerrainConfig:
+    """What lies on a flat floor besides the beam (the paper's Section 4): uneven ground, a block to go over, a
+    crevice to go through, a horizontal wire; any of them, each absent while its defining field is None.  Any mode
+    on ``medium="ground"`` can take it (``gymnasium.make("beamloco/Slither-v0", rough_rms=0.01)``).
+
+    Positions are in the world frame of the beam's start: the beam lies along +x from its tail at x = -L / 2 to its
+    head at x = L / 2, centred on y = 0, on the floor at z = 0.  Built by :mod:`beamloco.envs.terrain` (static geoms
+    that collide with the beam as the floor does: the beam's friction acts, theirs is 0)."""
+
+    rough_rms: float | None = bounded(None, 0.0, 1.0)
+    """RMS height (m) of uneven ground round the start: a Gaussian random surface (a MuJoCo height field) over a
+    square of side ``rough_extent``, this RMS inside its border's taper; None or 0 = flat (no height field is
+    built)."""
+    rough_correlation: float = bounded(0.1, 1e-3, 10.0)
+    """Correlation length (m) of the uneven ground: the heights' autocorrelation is exp(-r^2 / l^2), so bumps are
+    about this wide."""
+    rough_extent: float = bounded(6.0, 0.01, 100.0)
+    """Side (m) of the square of uneven ground, centred on the beam's start; the heights taper to the floor over
+    two correlation lengths at its border, so a beam that leaves it steps onto the floor, not off a cliff."""
+    rough_seed: int = bounded(0, 0, 2**31 - 1, integer=True)
+    """Seed of the uneven ground's heights (the same seed, the same ground; independent of the episode's seed)."""
+    block_height: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Height (m) of a block standing on the floor across the path, to go over; None = no block."""
+    block_distance: float = bounded(0.2, -100.0, 100.0)
+    """Distance (m) along x from the beam's end to the block's near face: positive ahead of the head (x > L / 2),
+    negative behind the tail (x < -L / 2, for a mode that moves backward)."""
+    block_depth: float = bounded(0.1, 0.0, 100.0, lo_open=True)
+    """Extent (m) of the block along x, the direction of travel."""
+    block_width: float = bounded(2.0, 0.0, 100.0, lo_open=True)
+    """Extent (m) of the block along y, centred on the beam's axis."""
+    crevice_clearance: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Height (m) of a ceiling's underside over the floor, making a crevice open at both ends (a slab held in
+    place, with nothing under it but the floor); None = no crevice."""
+    crevice_distance: float = bounded(0.2, -100.0, 100.0)
+    """Distance (m) along x from the beam's end to the crevice's mouth, signed as ``block_distance``."""
+    crevice_length: float = bounded(1.0, 0.0, 100.0, lo_open=True)
+    """Length (m) of the crevice along x."""
+    crevice_width: float = bounded(1.0, 0.0, 100.0, lo_open=True)
+    """Width (m) of the crevice's ceiling along y, centred on the beam's axis."""
+    wire_radius: float | None = bounded(None, 0.0, 10.0, lo_open=True)
+    """Radius (m) of a horizontal wire or branch along x (a cylinder through y = 0); None = no wire."""
+    wire_height: float = bounded(0.3, 0.0, 100.0)
+    """Height (m) of the wire's axis over the floor; it must clear the floor (``wire_height > wire_radius``)."""
+    wire_length: float = bounded(4.0, 0.0, 1000.0, lo_open=True)
+    """Length (m) of the wire, centred on x = 0."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        if self.wire_radius is not None and self.wire_height <= self.wire_radius:
+            raise ValueError(f"wire_height={self.wire_height:g} m must exceed wire_radius={self.wire_radius:g} m "
+                             "(the wire would cut into the floor)")
+        if self.rough and self.rough_extent < 4 * self.rough_correlation:
+            raise ValueError(f"rough_extent={self.rough_extent:g} m must be at least four correlation lengths "
+                             f"(rough_correlation={self.rough_correlation:g} m): the border's taper takes two a side")
+
+    @property
+    def rough(self) -> bool:
+        """True when there is uneven ground (``rough_rms`` > 0)."""
+        return bool(self.rough_rms)
+
+    @property
+    def empty(self) -> bool:
+        """True when nothing is built: a flat floor, as without a terrain."""
+        return not self.rough and self.block_height is None and self.crevice_clearance is None and (
+            self.wire_radius is None)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
 class SledConfig:
     """A second, parallel beam joined to the first by one cross-link: the "sled" of Figs 5c-h."""
 
@@ -243,6 +311,7 @@ PARTS: dict[str, type] = {
     "structure": StructureConfig,
     "sled": SledConfig,
     "feet": EdgeFeet,
+    "terrain": TerrainConfig,
 }
 """The nested configs, by the name of the :class:`~beamloco.envs.modes.spec.ModeSpec` field that holds each."""
 
@@ -253,6 +322,7 @@ PART_WHAT: dict[str, str] = {
     "structure": "the walls, pillar or pipe a climbing mode climbs",
     "sled": "the sled's second beam",
     "feet": "the edge feet of contact='edges'",
+    "terrain": "the uneven ground, block, crevice or wire of medium='ground'",
 }
 """What each part is, for error messages."""
 
@@ -340,7 +410,7 @@ def from_rest(metric: str, unit: str, note: str) -> BenchMode:
     """An impulsive mode measured on one period from rest (no settling), on the event that defines it."""
     return BenchMode(metric=metric, unit=unit, cycles=1.0, probes=({"settle_cycles": 0.0},), note=note)
 
-OPTIONAL_PARTS = ("water", "sand", "rft", "feet")
+OPTIONAL_PARTS = ("water", "sand", "rft", "feet", "terrain")
 """The parts that come and go with ``medium`` and ``contact`` (a structure or a sled is the mode's own)."""
 
 
@@ -348,3 +418,13 @@ def parts_needed(medium: str, contact: str) -> tuple[str, ...]:
     """The :data:`OPTIONAL_PARTS` a spec with ``medium`` and ``contact`` has: its medium's, and the edge feet of
     ``contact="edges"``."""
     return MEDIUM_PARTS.get(medium, ()) + (("feet",) if contact == "edges" else ())
+
+
+MEDIUM_OPTIONS: dict[str, tuple[str, ...]] = {"ground": ("terrain",)}
+"""The configs a medium may have and goes without by default (None: a flat floor)."""
+
+
+def parts_allowed(medium: str, contact: str) -> tuple[str, ...]:
+    """The :data:`OPTIONAL_PARTS` a spec with ``medium`` and ``contact`` may have: :func:`parts_needed` and the
+    medium's options (a terrain on the ground)."""
+    return parts_needed(medium, contact) + MEDIUM_OPTIONS.get(medium, ())

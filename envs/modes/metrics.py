@@ -73,6 +73,14 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
         "speed_kept": ("speed kept (damaged / intact)", ""),
         "intact_speed_heading": ("intact twin's speed along its heading", "m/s"),
     },
+    "obstacle": {
+        "past_obstacle": ("rearmost segment past the obstacle's far side", "m"),
+        "obstacle_contact_time": ("time touching the obstacle", "s"),
+    },
+    "rough": {
+        "speed_kept_rough": ("speed kept (uneven / flat ground)", ""),
+        "flat_speed_heading": ("flat-ground twin's speed along its heading", "m/s"),
+    },
     "task": {
         "reward": ("episode return (rewards summed)", ""),
     },
@@ -89,6 +97,8 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
 * ``climb`` -- rise up a wall, a pillar, a pipe.
 * ``rotation`` -- rigid turning over, rolling, axial roll.
 * ``damage`` -- a damaged beam against its intact twin (measured only where ``disabled`` is set).
+* ``obstacle`` -- a block or a crevice on the way, passed or not (measured only where the terrain has one).
+* ``rough`` -- uneven ground against its flat-floor twin (measured only where the terrain has it).
 * ``task`` -- the environment's reward summed over the run (for learning; shown on request).
 """
 
@@ -102,14 +112,17 @@ surface the beam could clear or sink into."""
 
 
 def has_floor(spec: Spec) -> bool:
-    """Whether the beam moves on a floor at z = 0 (``medium="ground"``; walls, a pillar and a pipe stand on one)."""
-    return spec.medium == "ground"
+    """Whether the beam moves on a flat floor at z = 0 (``medium="ground"``; walls, a pillar, a pipe and a block
+    stand on one), which uneven ground covers (clearance over z = 0 is no clearance there)."""
+    terrain = getattr(spec, "terrain", None)
+    return spec.medium == "ground" and not (terrain is not None and terrain.rough)
 
 
 def default_groups(spec: Spec) -> tuple[str, ...]:
     """The metric groups ``spec``'s physical setting brings: ``core``; ``travel`` unless it climbs a structure;
     ``plane`` where it moves in the horizontal plane (no structure, no ring, a ``yaw`` DOF); ``floor`` on a floor;
-    ``climb`` on a structure; ``rotation`` for a ring (it rolls about its axis); ``damage`` for a damaged beam."""
+    ``climb`` on a structure; ``rotation`` for a ring (it rolls about its axis); ``damage`` for a damaged beam;
+    ``obstacle`` and ``rough`` where the terrain has a block or a crevice, and uneven ground."""
     groups = ["core"]
     if spec.structure is None:
         groups.append("travel")
@@ -123,6 +136,11 @@ def default_groups(spec: Spec) -> tuple[str, ...]:
         groups.append("rotation")
     if spec.disabled:
         groups.append("damage")
+    terrain = getattr(spec, "terrain", None)
+    if terrain is not None and (terrain.block_height is not None or terrain.crevice_clearance is not None):
+        groups.append("obstacle")
+    if terrain is not None and terrain.rough:
+        groups.append("rough")
     return tuple(groups)
 
 

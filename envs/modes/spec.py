@@ -18,7 +18,7 @@ from beamloco.actuation import HelixWave, disabled_ranges
 from beamloco.envs.modes import metrics
 from beamloco.envs.modes.config import (
     OPTIONAL_PARTS, BenchMode, PART_WHAT, PARTS, EdgeFeet, RFTConfig, SandConfig, Shot, SledConfig, StructureConfig,
-    WaterConfig, bounded, check_fields, choice, flag, parts_needed,
+    MEDIUM_OPTIONS, TerrainConfig, WaterConfig, bounded, check_fields, choice, flag, parts_allowed, parts_needed,
 )
 
 MIN_SEGMENT_MASS = 1e-9
@@ -178,6 +178,9 @@ class ModeSpec:
     sled: SledConfig | None = None
     """A second, parallel beam joined by a cross-link: the "sled" of Figs 5c-h
     (:class:`~beamloco.envs.modes.config.SledConfig`); None = a single beam."""
+    terrain: TerrainConfig | None = None
+    """Uneven ground, a block, a crevice or a wire on the floor of ``medium="ground"`` (the paper's Section 4,
+    :class:`~beamloco.envs.modes.config.TerrainConfig`); None = the flat floor alone."""
 
     # --- contact and friction ------------------------------------------------------------------------------------
     friction: float = bounded(0.4, 0.0, 10.0)
@@ -357,7 +360,7 @@ class ModeSpec:
             value = getattr(self, part)
             if value is not None and not isinstance(value, cls):
                 raise ValueError(f"{part}={value!r} must be a {cls.__name__} or None")
-        used = parts_needed(self.medium, self.contact)
+        used = parts_allowed(self.medium, self.contact)
         for part in OPTIONAL_PARTS:
             if getattr(self, part) is not None and part not in used:
                 which = f"contact={self.contact!r}" if part == "feet" else f"medium={self.medium!r}"
@@ -368,6 +371,10 @@ class ModeSpec:
             raise ValueError(f"medium={self.medium!r} supports a single beam, not a sled")
         if self.structure is not None and (self.medium != "ground" or self.contact != "body"):
             raise ValueError("walls, a pillar or a pipe (structure) need medium='ground' and contact='body'")
+        t = self.terrain
+        if t is not None and t.wire_radius is not None and t.wire_height - t.wire_radius < self.height:
+            raise ValueError(f"a wire of wire_radius={t.wire_radius:g} m at wire_height={t.wire_height:g} m reaches "
+                             f"below the top of the beam lying under it (height={self.height:g} m): raise the wire")
         if self.sled is not None:
             n_max = _field_range("n_segments")[1]
             if self.beam2_segments > n_max:
@@ -661,8 +668,9 @@ def override_keys(name: str) -> list[str]:
 
 
 def modes_with(part: str) -> list[str]:
-    """The registered modes that have the nested config ``part``."""
-    return [n for n, s in MODES.items() if getattr(s, part) is not None]
+    """The registered modes that have the nested config ``part`` or may take it (a terrain: every ground mode)."""
+    return [n for n, s in MODES.items()
+            if getattr(s, part) is not None or part in MEDIUM_OPTIONS.get(s.medium, ())]
 
 
 def _refuse_edge_only(base: ModeSpec, spec_over: dict) -> None:
@@ -694,7 +702,7 @@ def _parts(base: ModeSpec, spec_over: dict, nested_over: dict) -> dict[str, Any]
     overridden too); an override of a part the mode does not have is refused, naming the modes that have it."""
     medium = spec_over.get("medium", base.medium)
     contact = spec_over.get("contact", base.contact)
-    uses = set(parts_needed(medium, contact)) | {p for p in ("structure", "sled") if getattr(base, p) is not None}
+    uses = set(parts_allowed(medium, contact)) | {p for p in ("structure", "sled") if getattr(base, p) is not None}
     out: dict[str, Any] = {p: None for p in OPTIONAL_PARTS if p not in uses}
     by_part: dict[str, dict] = {}
     for key, value in _normalise(dict(nested_over)).items():
