@@ -53,6 +53,11 @@ HEADLINE_SETTINGS: tuple[tuple[str, str, str], ...] = (
     ("dofs", "dofs", ""),
     ("contact", "contact", ""),
     ("disabled", "damaged", "s/L"),
+    ("stiffened", "stiffened", "s/L"),
+    ("terrain.rough_rms", "ground RMS", "m"),
+    ("terrain.block_height", "block", "m high"),
+    ("terrain.crevice_clearance", "crevice", "m clear"),
+    ("terrain.wire_radius", "wire radius", "m"),
     ("structure.walls_gap", "walls", "m apart"),
     ("structure.pillar_radius", "pillar radius", "m"),
     ("structure.pipe_radius", "pipe radius", "m"),
@@ -89,7 +94,7 @@ def headline_settings(spec: ModeSpec) -> str:
             value = getattr(value, name, None)
         if value is None or value == () or (field in EDGE_ONLY and spec.contact != "edges"):
             continue  # a setting that does not act in this mode (refused as an override) is not shown either
-        if field == "disabled":
+        if field in ("disabled", "stiffened"):
             value = " ".join(f"{s0:g}-{s1:g}" for s0, s1 in value)
         if field == "length" and spec.ring:
             parts.append(f"ring of circumference L = {format_value(value)} m")

@@ -358,10 +358,10 @@ def excitation_mask(s_bar: np.ndarray, disabled: tuple[tuple[float, float], ...]
     return keep
 
 
-def disabled_ranges(value) -> tuple[tuple[float, float], ...]:
+def disabled_ranges(value, field: str = "disabled") -> tuple[tuple[float, float], ...]:
     """``value`` (None, one range ``(s0, s1)``, a sequence of ranges, or a flat sequence ``s0, s1, s0', s1', ...``
     as the CLI's ``--set disabled=0.4,0.6`` gives; fractions of L) as a tuple of ranges, validated:
-    ``0 <= s0 < s1 <= 1``; raises ``ValueError`` naming the bad range."""
+    ``0 <= s0 < s1 <= 1``; raises ``ValueError`` naming ``field`` and the bad range."""
     if value is None:
         return ()
     ranges = list(value) if isinstance(value, (tuple, list)) else [value]
@@ -372,13 +372,13 @@ def disabled_ranges(value) -> tuple[tuple[float, float], ...]:
     for r in ranges:
         if not (isinstance(r, (tuple, list)) and len(r) == 2):
             raise ValueError(
-                f"disabled={value!r}: each damaged range must be a pair (s0, s1) of fractions of L, got {r!r}"
+                f"{field}={value!r}: each range must be a pair (s0, s1) of fractions of L, got {r!r}"
             )
         s0, s1 = r
-        check_range("disabled s0", s0, 0.0, 1.0)
-        check_range("disabled s1", s1, 0.0, 1.0)
+        check_range(f"{field} s0", s0, 0.0, 1.0)
+        check_range(f"{field} s1", s1, 0.0, 1.0)
         if not s0 < s1:
-            raise ValueError(f"disabled range ({s0:g}, {s1:g}) is empty or inverted: need s0 < s1 (fractions of L)")
+            raise ValueError(f"{field} range ({s0:g}, {s1:g}) is empty or inverted: need s0 < s1 (fractions of L)")
         out.append((float(s0), float(s1)))
     return tuple(out)
 

@@ -257,12 +257,14 @@ class BeamEnv(gymnasium.Env):
             self.joint_ds[n_drive:] = lay2.ds
         self.ctrl_limit = self._act_limit[:n_drive].copy()
         """Limits (physical units) of the actuators the action drives: the first beam's; +-1 maps to these."""
-        # damaged stretches (ModeSpec.disabled): their actuators get 0 whatever the action asks (1 = excited)
-        self._drive = np.tile(excitation_mask(self.layout.joint_s_bar, spec.disabled), len(spec.dofs)).astype(float)
+        # damaged and stiffened stretches (ModeSpec.disabled, .stiffened): their actuators get 0 whatever the action
+        # asks (1 = excited)
+        unexcited = spec.disabled + spec.stiffened
+        self._drive = np.tile(excitation_mask(self.layout.joint_s_bar, unexcited), len(spec.dofs)).astype(float)
         self._ctrl_scale = self.ctrl_limit * self._drive
         self._drive2 = None
-        if spec2 is not None and spec.disabled:
-            self._drive2 = np.tile(excitation_mask(lay2.joint_s_bar, spec.disabled), len(spec2.dofs)).astype(float)
+        if spec2 is not None and unexcited:
+            self._drive2 = np.tile(excitation_mask(lay2.joint_s_bar, unexcited), len(spec2.dofs)).astype(float)
         if spec.contact == "edges":
             self.edge_left = np.array([m.geom(f"edgeL{i}").id for i in range(n)])
             self.edge_right = np.array([m.geom(f"edgeR{i}").id for i in range(n)])

@@ -245,6 +245,30 @@ class Sled:
         )
 
 
+# ---------------------------------------------------------------------------------------------- a stiffened stretch
+@dataclasses.dataclass(frozen=True)
+class Stiffening:
+    """The stiffened stretches (``spec.stiffened``): every joint of a beam whose station ``s/L = k / N`` lies in a
+    range is held at its rest angle (0) by a joint equality ``stiff_<joint>``, as stiff as the ring's weld (solref
+    of two timesteps, impedance near 1), so the stretch turns and moves as one rigid piece.  The joints stay in the
+    model, so the state and the action keep their sizes; their actuators get no excitation (``BeamEnv``).  A sled's
+    second beam is stiffened over the same ``s/L``."""
+
+    def add(self, mj: mujoco.MjSpec, spec: ModeSpec, medium: Medium) -> None:
+        beams = [("", layout(spec))]
+        if spec.sled is not None:
+            beams.append((SECOND_BEAM_PREFIX, layout(second_beam(spec))))
+        for prefix, lay in beams:
+            for k, s_bar in enumerate(lay.joint_s_bar, start=1):
+                if not any(s0 <= s_bar <= s1 for s0, s1 in spec.stiffened):
+                    continue
+                for dof in spec.dofs:
+                    joint = f"{prefix}{dof}{k}"
+                    mj.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                                    name=f"stiff_{joint}", name1=joint, data=[0.0] * 12,
+                                    solref=[2.0 * spec.timestep, 1.0], solimp=[0.99, 0.999, 0.001, 0.5, 2.0])
+
+
 def structure_parts(spec: ModeSpec) -> list[ScenePart]:
     """The climbing structure of ``spec`` (walls, a pillar or a pipe), built before the beam."""
     st = spec.structure
@@ -256,5 +280,7 @@ def structure_parts(spec: ModeSpec) -> list[ScenePart]:
 
 
 def beam_parts(spec: ModeSpec) -> list[ScenePart]:
-    """What completes the beam of ``spec`` once it is built: a ring's closure, a sled's second beam."""
-    return ([RingClosure()] if spec.ring else []) + ([Sled()] if spec.sled is not None else [])
+    """What completes the beam of ``spec`` once it is built: a ring's closure, a sled's second beam, the stiffened
+    stretches."""
+    return ([RingClosure()] if spec.ring else []) + ([Sled()] if spec.sled is not None else []) + (
+        [Stiffening()] if spec.stiffened else [])

@@ -110,7 +110,8 @@ def run_policy(
     ``rise`` (m: the centre of mass's over the whole run, end minus start), ``lateral_speed`` (m/s, steady
     centre-of-mass speed across the mean heading, + = to its left) and ``lateral_to_forward`` (its magnitude over
     that along the mean heading, ``speed_heading``: > 1 where the beam moves sideways faster than along its own
-    axis); a damaged beam (``disabled``) is run a second time intact for ``speed_kept`` (its ``speed_heading`` over
+    axis); a damaged beam (``disabled``, ``stiffened``) is run a second time intact for ``speed_kept`` (its
+    ``speed_heading`` over
     the intact beam's) and ``intact_speed_heading`` (m/s); a beam on uneven ground is run a second time on the flat
     floor for ``speed_kept_rough`` and ``flat_speed_heading`` (m/s); a block or a crevice gives ``past_obstacle`` and
     ``obstacle_contact_time`` (:class:`ObstacleTracker`); and the body-motion metrics of :class:`MotionTracker`
@@ -150,9 +151,9 @@ def run_policy(
                           action_mode=action_mode, cycles=cycles, seed=seed)
         metrics["speed_kept_rough"] = _ratio(metrics["speed_heading"], flat.metrics["speed_heading"])
         metrics["flat_speed_heading"] = flat.metrics["speed_heading"]
-    if spec.disabled:  # a damaged beam is measured against its intact twin (Fig 12)
-        intact = run_policy(dataclasses.replace(spec, disabled=()), policy, action_mode=action_mode, cycles=cycles,
-                            seed=seed)
+    if spec.disabled or spec.stiffened:  # a damaged beam is measured against its intact twin (Fig 12, Sec 4)
+        intact = run_policy(dataclasses.replace(spec, disabled=(), stiffened=()), policy, action_mode=action_mode,
+                            cycles=cycles, seed=seed)
         metrics["speed_kept"] = _ratio(metrics["speed_heading"], intact.metrics["speed_heading"])
         metrics["intact_speed_heading"] = intact.metrics["speed_heading"]
     return RunResult(spec, metrics, wall, m["time"], warnings, np.asarray(trace.traj))

@@ -416,10 +416,11 @@ SURFACE_RGBA = (0.3, 0.55, 0.85, 0.35)
 """A water surface (translucent blue)."""
 STRETCHES: tuple[tuple[str, tuple[float, float, float, float]], ...] = (
     ("disabled", (0.42, 0.42, 0.46, 1.0)),
+    ("stiffened", (0.35, 0.22, 0.12, 1.0)),
 )
 """Stretches of the beam drawn in a colour of their own: the :class:`ModeSpec` field holding their ``(s0, s1)``
 ranges (fractions of the length, tail 0, head 1) and the colour (``disabled``: grey, the unexcited stretch of a
-damaged beam).  A field the spec lacks is skipped, so a new kind of stretch is one line here."""
+damaged beam; ``stiffened``: dark brown, a stretch held rigid).  A field the spec lacks is skipped, so a new kind of stretch is one line here."""
 TICK = 0.004
 """Size unit of the marks (m per m of camera distance): ticks are 4 of it long, so they look the same at any
 zoom."""

@@ -24,6 +24,7 @@ Parts (``--part``, repeatable; default all):
   and Slither at nu = -0.3, 0, +0.3.
 * ``damage``: SlitherDamaged (Slither at N = 40) with a damaged stretch of 0.1 / 0.2 / 0.3 L at the tail, the
   middle and the head.
+* ``stiffened``: the same stretches held rigid (SlitherStiffened's kind of malfunction).
 
     beamloco study slither-siblings                 # all parts, ~10 min on one core
     beamloco study slither-siblings --part damage --cycles 3
@@ -210,22 +211,25 @@ class MirroredHalves:
         return self.wave.rate(self._map(s_bar), t_bar)
 
 
-def damage_cases() -> list[Case]:
-    cases = [Case("0 (intact) | - | -", {"disabled": ()})]
+def damage_cases(field: str = "disabled") -> list[Case]:
+    """The intact beam, then a stretch of 0.1 / 0.2 / 0.3 L at each place, as ``field`` (``disabled``: unexcited;
+    ``stiffened``: held rigid and unexcited)."""
+    cases = [Case("0 (intact) | - | -", {field: ()})]
     for frac in (0.1, 0.2, 0.3):
         for place, where in PLACES.items():
             stretch = tuple(round(x, 6) for x in where(frac))
-            cases.append(Case(f"{frac:g} L | {place} | {stretch[0]:g}-{stretch[1]:g}", {"disabled": stretch}))
+            cases.append(Case(f"{frac:g} L | {place} | {stretch[0]:g}-{stretch[1]:g}", {field: stretch}))
     return cases
 
 
 def damage(case: Case, cycles: float, intact: dict[str, Any]) -> dict[str, Any]:
-    """SlitherDamaged with the case's stretch in MuJoCo and the reference's speed kept (``intact``: the intact
-    reference, measured once)."""
-    stretch = case.settings["disabled"]
+    """SlitherDamaged with the case's stretch (unexcited, or held rigid) in MuJoCo and the reference's speed kept
+    (``intact``: the intact reference, measured once).  The reference takes a damaged stretch straight, which is
+    the stiffened stretch exactly, and the unexcited one where the waves beside it do not bend it."""
+    field, stretch = next(iter(case.settings.items()))
     if not intact:
         intact.update(reference_row("SlitherDamaged", disabled=()))
-    m = mujoco_row("SlitherDamaged", cycles, disabled=stretch)
+    m = mujoco_row("SlitherDamaged", cycles, **{"disabled": (), field: stretch})
     if not stretch:
         return dict(mujoco=m, reference_kept=1.0, reference_V_over_c=intact["V_heading_over_c"])
     return dict(mujoco=m, reference_kept=reference_row("SlitherDamaged", disabled=stretch)["V_heading"]
@@ -234,23 +238,35 @@ def damage(case: Case, cycles: float, intact: dict[str, Any]) -> dict[str, Any]:
 
 def damage_row(case: Case, r: dict[str, Any]) -> str:
     m = r["mujoco"]
-    kept = "1" if not case.settings["disabled"] else f"{m['speed_kept']:.3f}"
-    kept_ref = "1" if not case.settings["disabled"] else f"{r['reference_kept']:.3f}"
+    stretch = next(iter(case.settings.values()))
+    kept = "1" if not stretch else f"{m['speed_kept']:.3f}"
+    kept_ref = "1" if not stretch else f"{r['reference_kept']:.3f}"
     return f"| {case.label} | {kept} | {kept_ref} | {_f(m['V_over_c'])} | {_f(m['turn_rate'])} |"
 
 
-def part_damage(args: argparse.Namespace) -> Table:
+def _damage_table(args: argparse.Namespace, field: str) -> Table:
     intact: dict[str, Any] = {}
+    what = ("a stretch that has lost its excitation (`disabled`)" if field == "disabled" else
+            "a stretch that has lost its flexibility (`stiffened`: its joints held rigid, unexcited)")
+    title = "Damaged beam (Fig 12)" if field == "disabled" else "Stiffened beam (Sec 4)"
     return Table(
-        head=["## Damaged beam (Fig 12): Slither (at SlitherDamaged's N = 40) with a stretch that has lost its "
-              "excitation", "", "Speed kept = speed along the mean heading, damaged / intact (MuJoCo: the intact twin "
-              "at the same settings).", "",
-              "| damaged length | place | stretch (s/L) | MuJoCo speed kept | reference speed kept | MuJoCo V/c "
+        head=[f"## {title}: Slither (at SlitherDamaged's N = 40) with {what}", "",
+              "Speed kept = speed along the mean heading, damaged / intact (MuJoCo: the intact twin at the same "
+              "settings).", "",
+              "| length | place | stretch (s/L) | MuJoCo speed kept | reference speed kept | MuJoCo V/c "
               "| MuJoCo turn rate (rad/cycle) |", "|---:|---|---|---:|---:|---:|---:|"],
-        cases=damage_cases(),
+        cases=damage_cases(field),
         run=lambda case: damage(case, args.cycles, intact),
         row=damage_row,
     )
+
+
+def part_damage(args: argparse.Namespace) -> Table:
+    return _damage_table(args, "disabled")
+
+
+def part_stiffened(args: argparse.Namespace) -> Table:
+    return _damage_table(args, "stiffened")
 
 
 ROLL_FEET = ({"foot_roll_damping": 1.0}, {"foot_roll_damping": 10.0}, {"foot_roll_sink": None})
@@ -306,7 +322,8 @@ STUDY = Study(
         "`beamloco.references.slither.slither_reference`.  + turn rate = counter-clockwise seen from above.",
         "",
     ],
-    parts={"turn": part_turn, "spin": part_spin, "damage": part_damage, "roll": part_roll},
+    parts={"turn": part_turn, "spin": part_spin, "damage": part_damage, "stiffened": part_stiffened,
+           "roll": part_roll},
     cycles=5.0,
     doc=__doc__,
 )

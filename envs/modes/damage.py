@@ -56,3 +56,30 @@ add_bench(
         reference=(("solver", "Newton"), ("solver_iterations", 20)),
     ),
 )
+
+STIFFENED_STRETCH = DAMAGED_STRETCH
+"""Default stiffened stretch of SlitherStiffened, s/L from the tail: the damaged stretch's (why there: above), so the
+two kinds of malfunction of Section 4 -- a part that "loses excitation" and one that loses "flexibility" -- are
+measured on the same tenth of the body."""
+
+add(
+    dataclasses.replace(
+        MODES["SlitherDamaged"],
+        name="SlitherStiffened",
+        figure="Sec 4",
+        description="slithering with a stiffened stretch: its joints held rigid at their rest angle, unexcited",
+        disabled=(),
+        stiffened=(STIFFENED_STRETCH,),
+        checks=(
+            slither_checks()[0],
+            Check("speed_kept", ">", 0.5, paper="a part that loses flexibility: the beam slithers on and does not "
+                  "lose much of its speed (here: keeps more than half of the intact beam's speed, measured on the "
+                  "intact twin at the same settings)"),
+        ),
+        paper_result="slithers on with part of its body rigid (a stretch that lost its flexibility, Sec 4)",
+        notes="Slither (Fig 2 / 6b) at N = 40 with its tail tenth rigid (STIFFENED_STRETCH in envs/modes/damage.py): "
+        "every joint in the stretch is held at its rest angle by a joint equality as stiff as the ring's weld and "
+        "gets no excitation (ModeSpec.stiffened; any mode takes it).  Speed kept against the stretch's place and "
+        "length, beside the damaged (unexcited) stretch's: beamloco study slither-siblings --part damage.",
+    )
+)

@@ -96,7 +96,7 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
 * ``leap`` -- flight and take-off, for jumps and hops.
 * ``climb`` -- rise up a wall, a pillar, a pipe.
 * ``rotation`` -- rigid turning over, rolling, axial roll.
-* ``damage`` -- a damaged beam against its intact twin (measured only where ``disabled`` is set).
+* ``damage`` -- a damaged beam against its intact twin (measured only where ``disabled`` or ``stiffened`` is set).
 * ``obstacle`` -- a block or a crevice on the way, passed or not (measured only where the terrain has one).
 * ``rough`` -- uneven ground against its flat-floor twin (measured only where the terrain has it).
 * ``task`` -- the environment's reward summed over the run (for learning; shown on request).
@@ -134,7 +134,7 @@ def default_groups(spec: Spec) -> tuple[str, ...]:
         groups.append("climb")
     if spec.ring:
         groups.append("rotation")
-    if spec.disabled:
+    if spec.disabled or getattr(spec, "stiffened", ()):
         groups.append("damage")
     terrain = getattr(spec, "terrain", None)
     if terrain is not None and (terrain.block_height is not None or terrain.crevice_clearance is not None):

@@ -237,6 +237,10 @@ class ModeSpec:
     a tuple of them), whose joints get no excitation whatever the gait or the action asks: they stay elastic and
     passive (no spontaneous curvature or strain), as a beam whose actuators failed.  A range must hold at least one
     joint (joints sit at ``s/L = k/N``); a sled's second beam is damaged over the same ``s/L``.  () = intact."""
+    stiffened: tuple[tuple[float, float], ...] = ()
+    """Stretches that have lost their flexibility (Sec 4): ranges ``(s0, s1)`` as ``disabled``, whose every joint is
+    held at its rest angle by a MuJoCo joint equality (as stiff as the ring's weld: solref of two timesteps) and gets
+    no excitation, so the stretch moves as one rigid piece while the rest of the beam bends as before.  () = none."""
 
     # --- numerics ------------------------------------------------------------------------------------------------
     timestep: float = bounded(0.001, 1e-5, 0.01)
@@ -299,6 +303,7 @@ class ModeSpec:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "disabled", disabled_ranges(self.disabled))  # normalised: a tuple of ranges
+        object.__setattr__(self, "stiffened", disabled_ranges(self.stiffened, "stiffened"))
         self._fill_parts()
         check_fields(self)
         if self.shot is not None and not isinstance(self.shot, Shot):
@@ -406,12 +411,13 @@ class ModeSpec:
                 f"{source}; the beam needs the 'axial' DOF to carry it: dofs={self.dofs + ('axial',)!r} (dropping it "
                 "would leave out the strain the pattern asks for)"
             )
-        for s0, s1 in self.disabled:
-            if not any(s0 <= k / self.n_segments <= s1 for k in range(1, self.n_segments)):
-                raise ValueError(
-                    f"disabled range ({s0:g}, {s1:g}) holds no joint at n_segments={self.n_segments} (joints at s/L = "
-                    f"k/{self.n_segments}): widen it or use more segments"
-                )
+        for field in ("disabled", "stiffened"):
+            for s0, s1 in getattr(self, field):
+                if not any(s0 <= k / self.n_segments <= s1 for k in range(1, self.n_segments)):
+                    raise ValueError(
+                        f"{field} range ({s0:g}, {s1:g}) holds no joint at n_segments={self.n_segments} (joints at "
+                        f"s/L = k/{self.n_segments}): widen it or use more segments"
+                    )
 
     def _check_segment(self) -> None:
         """A segment MuJoCo can build: mass and inertia above what its compiler accepts (mjMINVAL = 1e-15, with a
