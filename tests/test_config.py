@@ -22,7 +22,8 @@ def _settings(cls: type) -> list[dataclasses.Field]:
 @pytest.mark.parametrize("cls", [ModeSpec, *PARTS.values()], ids=lambda c: c.__name__)
 def test_every_numeric_setting_carries_its_range(cls: type) -> None:
     """A number a user may set has its range beside it (``bounded``), so validation cannot drift from the field."""
-    skip = {*FIXED, "dofs", "disabled", "fluid_coef", *PARTS}  # identity fields (FIXED) are not settings
+    # identity fields (FIXED) are not settings; disabled and stiffened ranges are checked by disabled_ranges
+    skip = {*FIXED, "dofs", "disabled", "stiffened", "fluid_coef", *PARTS}
     for f in dataclasses.fields(cls):
         if f.name in skip:
             continue
