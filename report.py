@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 import beamloco
-from beamloco import versions
+from beamloco import comparison, versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.modes.spec import EDGE_ONLY
@@ -405,9 +405,10 @@ def verdict_summary(doc: dict[str, Any]) -> str:
     return text
 
 
-def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "README.md") -> str:
-    """REPORT.md: the table, the contact sheet, the settings used and every metric; ``readme``: link to README.md
-    from the report's folder."""
+def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "README.md",
+                    fig11b: str | None = None) -> str:
+    """REPORT.md: the table, the contact sheet, Fig 11b (``fig11b``: its image beside the report), the settings used
+    and every metric; ``readme``: link to README.md from the report's folder."""
     s = doc["settings"]
     lines = [
         "# beamloco: the paper's modes, reproduced",
@@ -425,6 +426,16 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
     ]
     if sheet:
         lines += [f"![Contact sheet: frames of every mode]({sheet})", ""]
+    rows = comparison.efficiency_rows(doc)
+    if rows:
+        lines += ["## Fig 11b: movement efficiency against deformation level", "",
+                  "The paper's definitions, measured on each run (how: `beamloco.comparison`): movement efficiency = "
+                  "moving distance per cycle / initial length L; deformation level = the beam's initial size / its "
+                  "smallest size during the run (size: the largest distance between two segment centres). The "
+                  "paper plots other robots beside its modes and gives no numbers for its own.", ""]
+        if fig11b:
+            lines += [f"![Fig 11b measured: movement efficiency against deformation level]({fig11b})", ""]
+        lines += [comparison.efficiency_table(rows)]
     video = (f"videos {s['width']}x{s['height']} at {s['fps']:g} fps, {s['playback']:g}x real time, "
              f"via MUJOCO_GL={doc['gl_backend']}") if s["video"] else "no video"
     over = ", ".join(f"`{k}={format_value(v)}`" for k, v in s["overrides"].items()) or "none"

@@ -22,7 +22,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from tqdm import tqdm
 
-from beamloco import versions
+from beamloco import comparison, versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.runner import RunResult, run_paper_gait
@@ -227,7 +227,11 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
     sheet = _write_frames(ordered, out) if video else None
     doc = results_document(ordered, {**settings, "jobs": jobs, "resumed": len(specs) - len(todo)}, wall, list(argv))
     (out / "results.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
-    (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None, readme_link(out)))
+    rows = comparison.efficiency_rows(doc)
+    fig11b = comparison.efficiency_plot(rows, out / "fig11b.png", f"Fig 11b measured: {' '.join(doc['command'])}, "
+                                        f"{doc['generated'][:10]}, MuJoCo {doc['mujoco']}") if rows else None
+    (out / "REPORT.md").write_text(report_markdown(doc, sheet.name if sheet else None, readme_link(out),
+                                                   fig11b.name if fig11b else None))
     print(f"{verdict_summary(doc)}; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
           + (f", {sum(r.video is not None for r in ordered)} videos and {sheet}" if sheet else "")
           + f" in {wall:.1f} s ({jobs} process{'es' if jobs > 1 else ''}"

@@ -103,7 +103,9 @@ def run_policy(
     were): ``displacement`` (m, centre of mass along +x after the
     settling time), ``efficiency`` (|displacement| per cycle / L), ``speed`` (m/s); whole-run metrics:
     ``total_displacement`` (m), ``heading_change`` (rad, unwrapped, + = counter-clockwise), ``max_height`` (m, highest
-    centre-of-mass height), ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
+    centre-of-mass height), ``deformation_level`` (Fig 11b: the beam's size at the start over its smallest size in
+    the run, sampled :data:`SIZE_SAMPLES` times a period; size = :func:`body_size`; 1 = never deformed),
+    ``max_clearance`` (m, highest lowest point of the beam: > 0 means airborne),
     ``lateral`` (m), ``steady_turn_rate`` (rad per cycle after the settling time, + = counter-clockwise),
     ``drift`` (horizontal centre-of-mass displacement after the settling time per cycle / L: how far a spinning beam
     wanders), ``climb`` (m per cycle: rise of the centre of mass after the settling time, up a wall or a pillar),
@@ -177,6 +179,9 @@ class _Trace:
         self.reward = 0.0
         self.tracker = MotionTracker(env)
         self.obstacle = ObstacleTracker(env) if obstacle_span(env.mode) is not None else None
+        self.size0 = self.min_size = body_size(env)
+        self._steps = 0
+        self._size_every = max(1, round(env.mode.period / env.mode.control_dt / SIZE_SAMPLES))
 
     def update(self, env: BeamEnv, reward: float, settled: bool, steady: bool) -> None:
         """After one env step: ``settled`` on the step that ends the settling time, ``steady`` on every one after."""
@@ -189,6 +194,9 @@ class _Trace:
         self.max_height = max(self.max_height, com[2])
         self.max_clearance = max(self.max_clearance, env.lowest_point())
         self.tracker.update(env)
+        self._steps += 1
+        if self._steps % self._size_every == 0:
+            self.min_size = min(self.min_size, body_size(env))
         if self.obstacle is not None:
             self.obstacle.update(env)
         if settled:
@@ -222,6 +230,7 @@ class _Trace:
             "lateral_speed": steady_left / (steady_cycles * spec.period),
             "lateral_to_forward": _ratio(abs(steady_left), abs(steady_heading)),
             "max_height": float(self.max_height),
+            "deformation_level": _ratio(self.size0, self.min_size),
             "max_clearance": float(self.max_clearance),
             "lateral": m["lateral"],
             "cycles": m["cycles"],
@@ -234,6 +243,18 @@ class _Trace:
         if not has_floor(spec):
             metrics.update(dict.fromkeys(FLOOR_METRICS, math.nan))
         return metrics
+
+
+SIZE_SAMPLES = 50
+"""How many times per period the beam's size is sampled for ``deformation_level`` (its shape changes on the scale of
+a period; the exact size of all segment pairs costs O(N^2), so not every step)."""
+
+
+def body_size(env: BeamEnv) -> float:
+    """The beam's size (m): the largest distance between two of its segment centres (both beams of a sled) -- its
+    length when straight, a ring's diameter, a helix's diagonal; the size Fig 11b's deformation level compares."""
+    x = env.data.xpos[env.all_segment_bodies]
+    return float(np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1).max()))
 
 
 class ObstacleTracker:

@@ -36,7 +36,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("beamloco",),
     # 5: running, filming, reporting; the other interfaces
     ("beamloco.envs.runner", "beamloco.envs.render", "beamloco.dm", "beamloco.rl", "beamloco.report",
-     "beamloco.gallery"),
+     "beamloco.gallery", "beamloco.comparison"),
     ("beamloco.reproduce",),
     # 6: the command line and the studies
     ("beamloco.studies*", "beamloco.cli", "beamloco.__main__"),

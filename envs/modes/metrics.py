@@ -22,6 +22,7 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
         "cycles": ("cycles run", ""),
         "steady_cycles": ("steady cycles measured (after settling)", ""),
         "max_height": ("max height (centre of mass)", "m"),
+        "deformation_level": ("deformation level (initial size / smallest size)", ""),
     },
     "travel": {
         "displacement": ("displacement (steady state, +x)", "m"),
@@ -87,7 +88,8 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
 }
 """Every metric the runner measures, by group: name -> (label, SI unit; "" for a ratio).  The groups:
 
-* ``core`` -- every mode: how long it ran, how much of it was measured as steady state, how high it got.
+* ``core`` -- every mode: how long it ran, how much of it was measured as steady state, how high it got, how far its
+  shape deformed (Fig 11b's deformation level).
 * ``travel`` -- moving along the ground or through a medium (+x is the beam's initial axis, tail to head).
 * ``plane`` -- heading and turning in the horizontal plane, for a beam that can turn in it.
 * ``sideways`` -- steady motion across the mean heading, for a beam that rolls sideways.
