@@ -1,5 +1,12 @@
-"""Section 4's comparison figures, measured on the runs: Fig 11b, every mode's movement efficiency against its
-deformation level, from a results document (``reproduce`` draws it beside REPORT.md).
+"""Section 4's comparison figures, measured on the runs: Fig 11a, which of ten terrains the modes cover (the cells
+:data:`TERRAINS` defines, run by ``beamloco study terrains``), and Fig 11b, every mode's movement efficiency against
+its deformation level, from a results document (``reproduce`` draws it beside REPORT.md).
+
+Fig 11a (the paper: "ten representative terrains ... the present beam model covers all of them"): a cell is one run
+of a mode's paper gait on a terrain, judged on the terrain's outcome (:class:`Terrain`): on the ground terrains
+(flat, uneven, an obstacle, a crevice) any ground mode is tried, with the terrain added to its floor; the climbing
+structures, the wire, water and sand are each attempted by the mode built for them (the others cannot start there),
+judged on that mode's own checks (climbed, rolled on, swam).  A terrain is covered where one mode's outcome is met.
 
 The paper's definitions (Sec 4): the *movement efficiency* is "the ratio between the moving distance per cycle to the
 initial body length", the *deformation level* "the ratio between the initial size and the deformed size after
@@ -17,12 +24,110 @@ actuation".  On a beam (:func:`movement_efficiency`, the runner's ``deformation_
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import pathlib
-from typing import Any
+from typing import Any, Sequence
 
 from beamloco.envs.modes import MODES
 
+# ----------------------------------------------------------------------------------------------------- Fig 11a
+MOVES = 0.01
+"""Movement efficiency (moving distance per cycle / L) above which a beam is said to make progress on a terrain: a
+hundredth of its length a cycle (the slowest paper mode, Creep, makes about 0.015)."""
+
+H = 0.05
+"""The section height h (m) of the paper's beams, the scale of the ground terrains below."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Terrain:
+    """One of Fig 11a's ten terrains: its ``name``, the ``outcome`` a run must reach there (``"moves"``: movement
+    efficiency above :data:`MOVES`; ``"past"``: the whole beam beyond the block; ``"through"``: the leading end out
+    beyond the crevice; ``"checks"``: the mode's own checks), the terrain fields a ground mode takes to meet it
+    (``overrides``, distances signed toward the way the mode goes on the flat floor where ``ahead``) or the modes
+    built for it (``modes``: their own scene is the terrain), and the outcome in words."""
+
+    name: str
+    outcome: str
+    words: str
+    overrides: dict[str, float] = dataclasses.field(default_factory=dict)
+    ahead: tuple[str, ...] = ()
+    modes: tuple[str, ...] = ()
+
+    @property
+    def on_ground(self) -> bool:
+        """True for a terrain any ground mode is tried on (it has no modes of its own)."""
+        return not self.modes
+
+    def judge(self, name: str, metrics: dict[str, float], passed: bool) -> tuple[float | None, bool]:
+        """(the measured value, whether the outcome is met) for mode ``name``'s run here."""
+        if self.outcome == "checks":
+            return None, passed
+        if self.outcome == "moves":
+            eta = movement_efficiency(name, metrics)[0]
+            return eta, eta > MOVES
+        value = metrics["past_obstacle" if self.outcome == "past" else "through_obstacle"]
+        return value, value > 0.0
+
+
+TERRAINS: tuple[Terrain, ...] = (
+    Terrain("flat ground", "moves", "moves at least L / 100 a cycle"),
+    Terrain("uneven ground", "moves", "moves at least L / 100 a cycle on a Gaussian ground of RMS h / 2 "
+            "(correlation 0.2 m, SlitherRough's)",
+            overrides=dict(rough_rms=H / 2, rough_correlation=0.2, rough_extent=12.0)),
+    Terrain("obstacle", "past", "ends wholly beyond a block h high, 0.1 m deep, 0.1 m ahead",
+            overrides=dict(block_height=H, block_depth=0.1, block_distance=0.1, block_width=4.0),
+            ahead=("block_distance",)),
+    Terrain("crevice", "through", "its leading end comes out beyond a ceiling 2 h over the floor, 0.3 m long, "
+            "0.05 m ahead",
+            overrides=dict(crevice_clearance=2 * H, crevice_length=0.3, crevice_distance=0.05, crevice_width=4.0),
+            ahead=("crevice_distance",)),
+    Terrain("parallel walls", "checks", "climbs between them", modes=("WallClimb",)),
+    Terrain("pillar or tree", "checks", "climbs round it", modes=("PillarClimb",)),
+    Terrain("pipe", "checks", "climbs inside it", modes=("PipeClimb",)),
+    Terrain("wire", "checks", "stays coiled on it and rolls along it", modes=("WireRoll",)),
+    Terrain("water", "checks", "swims", modes=("Swim",)),
+    Terrain("sand", "checks", "swims", modes=("SandSwim",)),
+)
+"""Fig 11a's ten terrains, in the paper's order of its ordinate (read from the figure)."""
+
+GROUND_MODES: tuple[str, ...] = ("Crawl", "Rise", "JumpForward", "TurnOverRight", "Slither", "Wheel", "RingWheel",
+                                 "HelixRoll", "Squirm", "Creep")
+"""The ground modes tried on the ground terrains: one of each way of moving on the ground (crawling, rising,
+jumping, turning over, slithering, wheeling, the ring, helix rolling, squirming, creeping)."""
+
+
+def terrain_overrides(terrain: Terrain, direction: float) -> dict[str, float]:
+    """The fields a ground mode takes for ``terrain``, its ``ahead`` distances signed by ``direction`` (the sign of
+    the mode's travel along x on the flat floor: an obstacle lies where it goes)."""
+    return {k: (math.copysign(v, direction) if k in terrain.ahead else v) for k, v in terrain.overrides.items()}
+
+
+def coverage_cells(modes: Sequence[str] = GROUND_MODES) -> list[tuple[str, str]]:
+    """Every (terrain name, mode) cell of the matrix: each ground terrain with each of ``modes``, each other terrain
+    with its own modes."""
+    return [(t.name, m) for t in TERRAINS for m in (modes if t.on_ground else t.modes)]
+
+
+def coverage_table(cells: dict[tuple[str, str], dict[str, Any]]) -> tuple[str, int]:
+    """The terrain-by-mode matrix as Markdown (yes / no per cell run, blank where not attempted) with a "covered"
+    column, and the number of terrains covered.  ``cells[(terrain, mode)]`` holds ``ok`` (and ``error`` for a run
+    that did not finish)."""
+    modes = list(dict.fromkeys(m for _, m in cells))
+    lines = ["| terrain | outcome | " + " | ".join(modes) + " | covered |",
+             "|---|---|" + "---|" * len(modes) + "---|"]
+    covered = 0
+    for t in [t for t in TERRAINS if any(name == t.name for name, _ in cells)]:
+        row = [cells.get((t.name, m)) for m in modes]
+        marks = ["" if c is None else "error" if c.get("error") else "**yes**" if c["ok"] else "no" for c in row]
+        hit = any(c is not None and c.get("ok") for c in row)
+        covered += hit
+        lines.append(f"| {t.name} | {t.words} | " + " | ".join(marks) + f" | {'yes' if hit else 'no'} |")
+    return "\n".join(lines) + "\n", covered
+
+
+# ----------------------------------------------------------------------------------------------------- Fig 11b
 EFFICIENCY_HOW = {
     "climb": "rise per cycle / L",
     "turn": "path per cycle / L",

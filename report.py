@@ -519,11 +519,40 @@ def copy_frames(doc: dict, results: pathlib.Path, n: int) -> list[pathlib.Path]:
     return written
 
 
+FIG11B_START, FIG11B_END = "<!-- beamloco:fig11b:start -->", "<!-- beamloco:fig11b:end -->"
+FIG11B_PAGE = "docs/comparison.md"
+"""The docs page whose generated Fig 11b block :func:`update_fig11b` rewrites (its image: docs/assets/fig11b.png)."""
+
+
+def update_fig11b(doc: dict, folder: pathlib.Path, root: pathlib.Path = ROOT) -> bool:
+    """Copy ``folder/fig11b.png`` to ``root/docs/assets/`` and rewrite ``root``'s :data:`FIG11B_PAGE` block between
+    the markers with the table of ``doc``; False (nothing written) where the run has no Fig 11b or the page no
+    markers."""
+    rows = comparison.efficiency_rows(doc)
+    page = root / FIG11B_PAGE
+    if not rows or not (folder / "fig11b.png").exists() or not page.exists():
+        return False
+    text = page.read_text()
+    if FIG11B_START not in text or FIG11B_END not in text:
+        return False
+    image = root / "docs" / "assets" / "fig11b.png"
+    image.parent.mkdir(parents=True, exist_ok=True)
+    image.write_bytes((folder / "fig11b.png").read_bytes())
+    block = (f"{FIG11B_START}\n_Generated from `{doc.get('results_dir', 'results')}/results.json` by `beamloco readme`: "
+             f"`{' '.join(doc['command'])}` on {doc['generated']}, {_versions(doc)}, {len(rows)} modes._\n\n"
+             f"![Fig 11b measured: movement efficiency against deformation level](assets/fig11b.png)\n\n"
+             f"{comparison.efficiency_table(rows)}{FIG11B_END}")
+    pattern = re.compile(re.escape(FIG11B_START) + ".*?" + re.escape(FIG11B_END), re.S)
+    page.write_text(pattern.sub(lambda _: block, text))
+    return True
+
+
 def update_readme(results: str = "results", files: Sequence[str] = ("README.md",), frames: int = 2,
                   again: bool = False) -> list[str]:
     """Replace the block between :data:`START` and :data:`END` in each of ``files`` (repository paths; those without
-    the markers are left alone) with the table of ``results/results.json`` and copy its frames; ``again``: the
-    stored metrics judged by the current checks first (:func:`rejudge`).  Returns the files updated."""
+    the markers are left alone) with the table of ``results/results.json`` and copy its frames, and the docs' Fig 11b
+    (:func:`update_fig11b`); ``again``: the stored metrics judged by the current checks first (:func:`rejudge`).
+    Returns the files updated."""
     folder = pathlib.Path(results)
     if not folder.is_absolute():
         folder = ROOT / folder
@@ -542,4 +571,6 @@ def update_readme(results: str = "results", files: Sequence[str] = ("README.md",
         if path.exists() and START in (text := path.read_text()) and END in text:
             path.write_text(pattern.sub(lambda _: block, text))
             updated.append(path.name)
+    if update_fig11b(doc, folder):
+        updated.append(FIG11B_PAGE)
     return updated

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from beamloco.actuation import excitation_mask
 from beamloco.envs.beam import SECOND_BEAM_PREFIX, edge_offsets, layout, second_beam
 from beamloco.envs.gait import gait_targets
-from beamloco.envs.helix import coil_on_vertical_axis, coiled_start
+from beamloco.envs.helix import coiled_start, place_coil
 from beamloco.envs.media.base import BeamHandles
 from beamloco.envs.model import build_model
 from beamloco.envs.modes import ModeSpec, make_spec
@@ -329,9 +329,8 @@ class BeamEnv(gymnasium.Env):
                 d.qpos[self.joint_qpos] += self.np_random.uniform(-noise, noise, self.joint_qpos.size)
             xy = self.np_random.uniform(-noise, noise, 2)
             if spec.coiled:  # round a pillar / in a pipe: the noisy coil placed on the axis again, lifted by the noise
-                d.qpos[:] = coil_on_vertical_axis(m, d, self.segment_bodies, self.root_qpos, self.joint_qpos,
-                                                  d.qpos[self.joint_qpos].copy(), spec.init_height + abs(xy[0]),
-                                                  spec.structure.head_down)
+                d.qpos[:] = place_coil(spec, m, d, self.segment_bodies, self.root_qpos, self.joint_qpos,
+                                       d.qpos[self.joint_qpos].copy(), abs(xy[0]))
             else:
                 d.qpos[self.root_qpos : self.root_qpos + 2] += xy
         self._phase = 0.0

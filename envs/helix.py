@@ -1,5 +1,5 @@
 """Helix geometry of the beam's formed shape (Fig 8): fit a helix to centre-line points, and the start pose of a beam
-coiled round a vertical axis (PillarClimb, PipeClimb).
+coiled round a vertical axis (PillarClimb, PipeClimb) or a horizontal wire (WireRoll).
 
 A centre line whose curvature vector has constant magnitude ``kappa`` and turns about the line at ``k`` per metre in a
 frame carried along without twist (what :class:`~beamloco.actuation.HelixWave` commands of bending-only joints) is a
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -71,6 +72,40 @@ def fit_helix(points: np.ndarray) -> HelixFit:
     return HelixFit(axis, centre, radius, advance)
 
 
+def _rotation_onto(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rotation matrix taking unit vector ``a`` onto unit vector ``b`` (Rodrigues; antiparallel: the half turn
+    about x, which takes +-z to -+z and +-x to itself, so only used where a is off the x axis or b is z)."""
+    v, c = np.cross(a, b), float(a @ b)
+    vx = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    if c > -1.0 + 1e-12:
+        return np.eye(3) + vx + vx @ vx / (1.0 + c)
+    return np.diag([1.0, -1.0, -1.0]) if abs(b[0]) < 0.5 else np.diag([-1.0, -1.0, 1.0])
+
+
+def _formed(model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int,
+            joint_qpos: np.ndarray, joint_angles: np.ndarray) -> tuple[np.ndarray, HelixFit]:
+    """``qpos`` of the beam formed to ``joint_angles`` at the origin, and the helix fitted to its segment centres."""
+    qpos = model.qpos0.copy()
+    qpos[joint_qpos] = joint_angles
+    qpos[root_qpos : root_qpos + 7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    return qpos, fit_helix(data.xpos[segment_bodies])
+
+
+def _place(model: mujoco.MjModel, data: mujoco.MjData, qpos: np.ndarray, root_qpos: int, rot: np.ndarray,
+           shift: np.ndarray) -> np.ndarray:
+    """``qpos`` with the free joint at ``root_qpos`` set to rotate the formed beam by ``rot`` and move it by
+    ``shift``; kinematics run on it."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, rot.ravel())
+    qpos[root_qpos : root_qpos + 3] = shift
+    qpos[root_qpos + 3 : root_qpos + 7] = quat
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    return qpos
+
+
 def coil_on_vertical_axis(
     model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int, joint_qpos: np.ndarray,
     joint_angles: np.ndarray, bottom: float, head_down: bool = False,
@@ -81,27 +116,37 @@ def coil_on_vertical_axis(
 
     The formed shape's helix is fitted to the segment centres (:func:`fit_helix`); the free joint at ``root_qpos``
     (position, then quaternion w x y z) is set so the fitted axis maps onto x = y = 0."""
-    qpos = model.qpos0.copy()
-    qpos[joint_qpos] = joint_angles
-    qpos[root_qpos : root_qpos + 7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
-    data.qpos[:] = qpos
-    mujoco.mj_kinematics(model, data)
-    fit = fit_helix(data.xpos[segment_bodies])
-    # rotation taking the fitted axis (tail -> head) to +z or -z (Rodrigues), then the axis onto the origin
-    z = np.array([0.0, 0.0, -1.0 if head_down else 1.0])
-    v, c = np.cross(fit.axis, z), float(fit.axis @ z)
-    vx = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-    # (antiparallel: the half turn about x, which takes +-z to -+z)
-    rot = np.eye(3) + vx + vx @ vx / (1.0 + c) if c > -1.0 + 1e-12 else np.diag([1.0, -1.0, -1.0])
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, rot.ravel())
-    shift = -(rot @ fit.centre)
-    qpos[root_qpos : root_qpos + 3] = shift
-    qpos[root_qpos + 3 : root_qpos + 7] = quat
-    data.qpos[:] = qpos
-    mujoco.mj_kinematics(model, data)
+    qpos, fit = _formed(model, data, segment_bodies, root_qpos, joint_qpos, joint_angles)
+    # rotation taking the fitted axis (tail -> head) to +z or -z, then the axis onto the origin
+    rot = _rotation_onto(fit.axis, np.array([0.0, 0.0, -1.0 if head_down else 1.0]))
+    qpos = _place(model, data, qpos, root_qpos, rot, -(rot @ fit.centre))
     qpos[root_qpos + 2] += bottom - _lowest_corner(model, data, segment_bodies)
     return qpos
+
+
+def coil_on_wire(
+    model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int, joint_qpos: np.ndarray,
+    joint_angles: np.ndarray, height: float, x: float = 0.0,
+) -> np.ndarray:
+    """``qpos`` of the beam formed to ``joint_angles`` and placed with its helix axis on a horizontal wire along +x
+    at ``height`` (m) over y = 0, tail toward -x, its segment centres' mean at ``x`` (m) along the wire."""
+    qpos, fit = _formed(model, data, segment_bodies, root_qpos, joint_qpos, joint_angles)
+    rot = _rotation_onto(fit.axis, np.array([1.0, 0.0, 0.0]))
+    qpos = _place(model, data, qpos, root_qpos, rot, np.array([0.0, 0.0, height]) - rot @ fit.centre)
+    qpos[root_qpos] += x - float(data.xpos[segment_bodies][:, 0].mean())
+    return qpos
+
+
+def place_coil(spec: Any, model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int,
+               joint_qpos: np.ndarray, joint_angles: np.ndarray, offset: float = 0.0) -> np.ndarray:
+    """``qpos`` of the coiled start of ``spec`` (:attr:`ModeSpec.coiled`) formed to ``joint_angles``: round the
+    pillar or in the pipe, its lowest corner ``init_height + offset`` over the floor; round the wire, centred at
+    ``x = offset``."""
+    if spec.structure is None:  # round a horizontal wire
+        return coil_on_wire(model, data, segment_bodies, root_qpos, joint_qpos, joint_angles,
+                            spec.terrain.wire_height, offset)
+    return coil_on_vertical_axis(model, data, segment_bodies, root_qpos, joint_qpos, joint_angles,
+                                 spec.init_height + offset, spec.structure.head_down)
 
 
 def _lowest_corner(model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray) -> float:
@@ -133,7 +178,10 @@ def coiled_start(env) -> np.ndarray:
     the radius.  Sets ``env.start_scale``."""
     spec, model, data = env.mode, env.model, env.data
     st = spec.structure
-    names = ["pillar"] if st.pillar_radius is not None else [f"pipe{i}" for i in range(st.pipe_pieces)]
+    if st is None:
+        names = ["wire"]
+    else:
+        names = ["pillar"] if st.pillar_radius is not None else [f"pipe{i}" for i in range(st.pipe_pieces)]
     obstacles = [model.geom(n).id for n in names]
     boxes = [model.geom(f"box{i}").id for i in range(spec.n_segments)]
     # one uniform helix, of the main amplitude (PillarClimb's larger head amplitude forms once it runs: its own
@@ -142,8 +190,7 @@ def coiled_start(env) -> np.ndarray:
     angles = gait_targets(uniform, env.layout.joint_s_bar, 0.0) * env.joint_ds
     best: tuple[float, np.ndarray] | None = None
     for scale in sorted(np.round(np.arange(0.05, 3.0 + 1e-9, 0.01), 2), key=lambda s: (abs(s - 1.0), s)):
-        qpos = coil_on_vertical_axis(model, data, env.segment_bodies, env.root_qpos, env.joint_qpos, scale * angles,
-                                     spec.init_height, st.head_down)
+        qpos = place_coil(spec, model, data, env.segment_bodies, env.root_qpos, env.joint_qpos, scale * angles)
         data.qpos[:] = qpos
         mujoco.mj_kinematics(model, data)
         gap = min(mujoco.mj_geomDistance(model, data, b, o, 1.0, None) for b in boxes for o in obstacles)
@@ -151,9 +198,10 @@ def coiled_start(env) -> np.ndarray:
             best = (scale, qpos)
             break
     if best is None:
-        what = (f"pillar_radius={st.pillar_radius:g} m" if st.pillar_radius is not None
+        what = (f"wire_radius={spec.terrain.wire_radius:g} m" if st is None else
+                f"pillar_radius={st.pillar_radius:g} m" if st.pillar_radius is not None
                 else f"pipe_radius={st.pipe_radius:g} m")
         raise ValueError(f"{what}: the beam's helix does not fit round the pillar / in the pipe at any amplitude "
-                         "scale 0.05-3 (a thinner pillar or a wider pipe)")
+                         "scale 0.05-3 (a thinner pillar or wire, or a wider pipe)")
     env.start_scale = best[0]
     return best[1]

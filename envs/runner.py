@@ -261,7 +261,8 @@ class ObstacleTracker:
     """A block or a crevice on the way (:func:`~beamloco.envs.terrain.obstacle_span`): ``obstacle_contact_time`` (s,
     time with any contact between the beam and the block or the crevice's ceiling, sampled per step) and, at the end,
     ``past_obstacle`` (m, how far the beam's rearmost segment centre is past the obstacle's far side, along the way
-    from the start to it: > 0 means the whole beam is beyond it)."""
+    from the start to it: > 0 means the whole beam is beyond it) and ``through_obstacle`` (m, the same for its
+    foremost segment centre: > 0 means its leading end has come out beyond it, through a crevice or over a block)."""
 
     def __init__(self, env: BeamEnv) -> None:
         self._dt = env.mode.control_dt
@@ -277,7 +278,8 @@ class ObstacleTracker:
     def metrics(self, env: BeamEnv) -> dict[str, float]:
         x = env.data.xpos[env.all_segment_bodies][:, 0]
         past = float(x.min() - self._x1) if self._forward else float(self._x0 - x.max())
-        return {"past_obstacle": past, "obstacle_contact_time": self.contact_time}
+        through = float(x.max() - self._x1) if self._forward else float(self._x0 - x.min())
+        return {"past_obstacle": past, "through_obstacle": through, "obstacle_contact_time": self.contact_time}
 
 
 def _ratio(a: float, b: float) -> float:

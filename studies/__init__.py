@@ -33,6 +33,7 @@ STUDIES: dict[str, str] = {
     "square-waves": "square_waves",
     "swim-fluid": "swim_fluid",
     "terrain": "terrain",
+    "terrains": "coverage",
     "wheeling": "wheeling",
 }
 """``beamloco study NAME`` -> the module of :mod:`beamloco.studies` that declares it."""

@@ -67,3 +67,22 @@ def test_rows_table_and_plot_from_a_results_document(tmp_path):
     path = comparison.efficiency_plot(rows, tmp_path / "fig11b.png", "test")
     image = iio.imread(path)
     assert image.shape[0] > 300 and image.std() > 5  # drawn, not blank
+
+
+def test_readme_writes_the_docs_fig11b_block_and_image(tmp_path):
+    from beamloco import report
+
+    results, root = tmp_path / "results", tmp_path / "repo"
+    results.mkdir()
+    (root / "docs").mkdir(parents=True)
+    page = root / report.FIG11B_PAGE
+    page.write_text(f"# page\n\n{report.FIG11B_START}\nold\n{report.FIG11B_END}\n\nafter\n")
+    doc = {"command": ["beamloco", "reproduce"], "generated": "2026-12-22T00:00:00+00:00", "mujoco": "4.1.0",
+           "modes": [{"name": "Crawl", "figure": "Fig 1", "metrics": {"deformation_level": 1.5},
+                      "other_metrics": {"drift": 0.14}}]}
+    assert not report.update_fig11b(doc, results, root)  # no image: nothing written
+    comparison.efficiency_plot(comparison.efficiency_rows(doc), results / "fig11b.png", "t")
+    assert report.update_fig11b(doc, results, root)
+    text = page.read_text()
+    assert "old" not in text and "| Crawl | Fig 1 | 0.140 |" in text and text.endswith("after\n")
+    assert (root / "docs" / "assets" / "fig11b.png").read_bytes() == (results / "fig11b.png").read_bytes()

@@ -76,6 +76,7 @@ METRICS: dict[str, dict[str, tuple[str, str]]] = {
     },
     "obstacle": {
         "past_obstacle": ("rearmost segment past the obstacle's far side", "m"),
+        "through_obstacle": ("foremost segment past the obstacle's far side", "m"),
         "obstacle_contact_time": ("time touching the obstacle", "s"),
     },
     "rough": {

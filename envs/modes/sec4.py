@@ -101,3 +101,95 @@ add(
         "block.",
     )
 )
+
+CREVICE_CLEARANCE = 0.1
+"""Clearance (m) of SquirmCrevice's and CreepCrevice's crevice, the same for both and for Crawl measured in it: two
+section heights (2 h).  Chosen from the gaits' own heights, not from an outcome: the squirming beam stays flat (h
+high), the creeping bump's top rises to about 0.09 m, the crawl's arch to about 0.34 m (its centre line 0.32 m), so
+2 h is a crevice the two low gaits fit under and the crawl's arch does not.  How the passage depends on it:
+``beamloco study terrain --part crevice``."""
+
+add(
+    dataclasses.replace(
+        MODES["Squirm"],
+        name="SquirmCrevice",
+        figure="Sec 4",
+        description="squirming through a crevice 2h high and 0.3 m long: the head comes out beyond it",
+        terrain=TerrainConfig(crevice_clearance=CREVICE_CLEARANCE, crevice_distance=0.05, crevice_length=0.3,
+                              crevice_width=0.5),
+        episode_cycles=6.0,
+        checks=(
+            Check("displacement", ">", 0.0, paper="nu = -0.3: moves in the direction of the travelling wave"),
+            Check("through_obstacle", ">", 0.0, paper="\"squirm through a small hole\", \"creeping or squirming "
+                  "through a small hole or crevice\" (Sec 4, conclusions): the head comes out beyond the crevice"),
+        ),
+        paper_result="the beam may \"squirm through a small hole\" (Sec 4; envisioned, not shown)",
+        notes="Squirm (Fig 9c-d) toward a crevice: a ceiling 2 h = 0.1 m over the floor (CREVICE_CLEARANCE in "
+        "envs/modes/sec4.py: why), 0.3 m long, its mouth 0.05 m ahead of the head, open at both ends.  The flat "
+        "squirming beam goes under it untouched; through_obstacle is how far its head ends beyond the far end "
+        "(the whole beam needs about ten cycles to clear it; past_obstacle says how far it has to go).  Crawl in "
+        "the same crevice: beamloco study terrain --part crevice.",
+    )
+)
+
+add(
+    dataclasses.replace(
+        MODES["Creep"],
+        name="CreepCrevice",
+        figure="Sec 4",
+        description="creeping underneath an obstacle 2h over the floor: the head comes out beyond it",
+        terrain=TerrainConfig(crevice_clearance=CREVICE_CLEARANCE, crevice_distance=0.02, crevice_length=0.05,
+                              crevice_width=0.5),
+        episode_cycles=8.0,
+        checks=(
+            Check("displacement", ">", 0.0, paper="worm-like creeping (forward)"),
+            Check("through_obstacle", ">", 0.0, paper="creeping \"is able to drive the soft robot underneath an "
+                  "obstacle\" (Sec 3.2.4): the head comes out beyond it"),
+        ),
+        paper_result="creeping drives the beam \"underneath an obstacle\" (Sec 3.2.4; shown for [5], not here)",
+        notes="Creep (Fig 9f-h) toward an obstacle it must pass under: a slab 2 h = 0.1 m over the floor "
+        "(CREVICE_CLEARANCE in envs/modes/sec4.py), 0.05 m long, 0.02 m ahead of the head.  The creeping bump runs "
+        "under it untouched; creeping is slow (about 0.015 m a cycle), so in 8 cycles the head comes out beyond the "
+        "slab and the rest of the beam follows at that pace.  Crawl under the same slab: beamloco study terrain "
+        "--part crevice.",
+    )
+)
+
+WIRE_RADIUS = 0.01
+"""Radius (m) of WireRoll's wire: PillarClimb's pillar radius, the thickness that beam's helix grips (from about 16 mm
+on it does not fit round at any opening; at 2-4 mm the coil hangs loosely and unwinds off within two cycles:
+``beamloco study terrain --part wire``)."""
+WIRE_HEIGHT = 0.5
+"""Height (m) of WireRoll's wire over the floor: the coil hanging from it (its ends up to 0.3 m below the axis while
+it settles) stays clear of the floor."""
+
+add(
+    dataclasses.replace(
+        MODES["PillarClimb"],
+        name="WireRoll",
+        figure="Sec 4",
+        description="helix rolling round and along a horizontal wire, the beam coiled round it",
+        structure=None,
+        terrain=TerrainConfig(wire_radius=WIRE_RADIUS, wire_height=WIRE_HEIGHT, wire_length=4.0),
+        # PillarClimb's helix with its wave running tail -> head: the pillar's direction (head -> tail) unwinds the
+        # coil off a horizontal wire in its first cycles, where nothing (the floor, gravity along the axis) holds its
+        # ends; run tail -> head the coil stays closed round the wire and rolls along it, against the wave, as the
+        # pillar climb moves against its wave (beamloco study terrain --part wire)
+        pattern=dataclasses.replace(MODES["PillarClimb"].pattern, direction=1),
+        checks=(
+            Check("axial_roll", "<", -2 * math.pi, paper="rolls round the wire: its sections turn about it (here "
+                  "the right side over the left, the middle section more than a turn)"),
+            Check("rise", ">", -0.05, paper="rolls \"around a wire\" (Sec 4): stays coiled on it -- the centre of "
+                  "mass ends within 5 cm of its start height (an unwound coil falls to the floor, 0.5 m below)"),
+            Check("displacement", "<", 0.0, paper="and along it (direction not given; here toward the tail, against "
+                  "the wave, as PillarClimb climbs against its wave)"),
+        ),
+        paper_result="the helix may \"roll around a wire or a tree\" (Sec 4; envisioned, not shown)",
+        notes="PillarClimb's beam (E = 1e7 Pa) and helix (T = 0.12, 3 waves, the head's 0.24), its wave reversed "
+        "(tail -> head), coiled round a horizontal wire 10 mm in radius 0.5 m over the floor (WIRE_RADIUS, "
+        "WIRE_HEIGHT in envs/modes/sec4.py: why), the wire's friction the beam's 0.3.  Start: the pattern's helix "
+        "at t = 0 on the wire's axis, opened just enough to clear it (envs/helix.py coiled_start).  The coil hangs "
+        "closed round the wire and screws along it toward its tail; with PillarClimb's wave direction, or round a "
+        "wire of 2-4 mm, it unwinds and falls.",
+    )
+)

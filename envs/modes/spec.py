@@ -377,7 +377,8 @@ class ModeSpec:
         if self.structure is not None and (self.medium != "ground" or self.contact != "body"):
             raise ValueError("walls, a pillar or a pipe (structure) need medium='ground' and contact='body'")
         t = self.terrain
-        if t is not None and t.wire_radius is not None and t.wire_height - t.wire_radius < self.height:
+        if t is not None and t.wire_radius is not None and not self.wire_coil and (
+                t.wire_height - t.wire_radius < self.height):
             raise ValueError(f"a wire of wire_radius={t.wire_radius:g} m at wire_height={t.wire_height:g} m reaches "
                              f"below the top of the beam lying under it (height={self.height:g} m): raise the wire")
         if self.sled is not None:
@@ -517,24 +518,35 @@ class ModeSpec:
 
     @property
     def coiled(self) -> bool:
-        """True where the beam climbs a pillar or a pipe: it starts coiled round the vertical axis."""
-        return self.structure is not None and self.structure.coiled
+        """True where the beam starts coiled: round a pillar or in a pipe (the vertical axis), or round a horizontal
+        wire where its pattern is the helical wave (a helix rolling on the wire; another pattern meets the wire as an
+        obstacle above the floor)."""
+        return (self.structure is not None and self.structure.coiled) or self.wire_coil
+
+    @property
+    def wire_coil(self) -> bool:
+        """True where the beam starts coiled round the terrain's wire (a wire and the helical wave)."""
+        return (self.terrain is not None and self.terrain.wire_radius is not None
+                and isinstance(self.pattern, HelixWave))
 
     def _check_coil(self) -> None:
         st = self.structure
         if self.sled is not None or self.ring:
-            raise ValueError("a pillar or a pipe needs a single open beam (no sled, no ring)")
+            raise ValueError("a coiled start (a pillar, a pipe, a wire with the helical wave) needs a single open beam (no sled, no ring)")
         if self.init_tilt != 0.0 or self.rest_curvature_yaw != 0.0:
-            raise ValueError("a pillar or a pipe sets the start pose itself: init_tilt and rest_curvature_yaw must "
+            raise ValueError("a coiled start (pillar, pipe, wire) sets the start pose itself: init_tilt and rest_curvature_yaw must "
                              "be 0")
         if not isinstance(self.pattern, HelixWave) or not {"pitch", "yaw"} <= set(self.dofs):
             raise ValueError("a pillar or a pipe needs the helical wave (pattern HelixWave, dofs pitch and yaw): "
                              "the beam starts coiled in its helix")
+        if self.wire_coil and self.init_height != 0.0:
+            raise ValueError(f"init_height={self.init_height:g} m: a beam coiled round a wire starts with its helix "
+                             "on the wire's axis (wire_height sets how high); init_height must be 0")
         if self.ramp_cycles != 0.0:
             raise ValueError(f"ramp_cycles={self.ramp_cycles:g}: a beam that starts coiled round a pillar or in a "
                              "pipe must start in its helix, not straighten into a ramp (use ramp_cycles=0)")
         half_diagonal = 0.5 * math.hypot(self.height, self.width)
-        if st.pipe_radius is not None and st.pipe_radius <= half_diagonal:
+        if st is not None and st.pipe_radius is not None and st.pipe_radius <= half_diagonal:
             raise ValueError(
                 f"pipe_radius={st.pipe_radius:g} m is narrower than the beam: its height={self.height:g} x "
                 f"width={self.width:g} m section needs more than its half diagonal, {half_diagonal:.4g} m"
