@@ -44,8 +44,8 @@ H = 0.05
 class Terrain:
     """One of Fig 11a's ten terrains: its ``name``, the ``outcome`` a run must reach there (``"moves"``: movement
     efficiency above :data:`MOVES`; ``"past"``: the whole beam beyond the block; ``"through"``: the leading end out
-    beyond the crevice; ``"checks"``: the mode's own checks), the terrain fields a ground mode takes to meet it
-    (``overrides``, distances signed toward the way the mode goes on the flat floor where ``ahead``) or the modes
+    beyond the crevice; ``"checks"``: the mode's own qualitative checks, its paper figures aside), the terrain
+    fields a ground mode takes to meet it (``overrides``, distances signed toward the way the mode goes on the flat floor where ``ahead``) or the modes
     built for it (``modes``: their own scene is the terrain), and the outcome in words."""
 
     name: str
@@ -183,25 +183,56 @@ def _family(figure: str) -> str:
     return {1: "Sec 2", 2: "Sec 2", 3: "Sec 3.1", 4: "Sec 3.1", 5: "Sec 3.1"}.get(number, "Sec 3.2")
 
 
+FLOOR = 1e-3
+"""Lowest movement efficiency the plot's axis shows: a mode below it (one that rocks in place) is drawn on the axis
+with a downward marker and its value in the label."""
+
+
+def _clusters(rows: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
+    """The rows grouped where their points coincide on the plot (a mode and its sibling on the same run: Squirm and
+    SquirmCrevice, JumpBackward and JumpObstacle), so that one label names them all."""
+    groups: list[list[dict[str, Any]]] = []
+    for r in sorted(rows, key=lambda r: (r["deformation_level"], r["efficiency"])):
+        y = math.log10(max(r["efficiency"], FLOOR))
+        for g in groups:
+            if abs(g[0]["deformation_level"] - r["deformation_level"]) < 0.03 and abs(
+                    math.log10(max(g[0]["efficiency"], FLOOR)) - y) < 0.06:
+                g.append(r)
+                break
+        else:
+            groups.append([r])
+    return groups
+
+
 def efficiency_plot(rows: list[dict[str, Any]], path: pathlib.Path, title: str) -> pathlib.Path:
-    """Fig 11b as measured: movement efficiency (log) against deformation level, a labelled point per mode, written
-    to ``path`` (PNG)."""
+    """Fig 11b as measured: movement efficiency (log) against deformation level, a labelled point per mode (points
+    that coincide share a label; efficiencies under :data:`FLOOR` sit on the axis), written to ``path`` (PNG)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(9, 6), dpi=110)
+    fig, ax = plt.subplots(figsize=(10, 6.5), dpi=110)
     families = sorted({_family(r["figure"]) for r in rows})
-    for i, family in enumerate(families):
-        pts = [r for r in rows if _family(r["figure"]) == family and r["efficiency"] > 0
-               and math.isfinite(r["deformation_level"])]
-        ax.scatter([r["deformation_level"] for r in pts], [r["efficiency"] for r in pts], s=28,
-                   color=plt.cm.tab10(i), label=family, zorder=3)
-        for r in pts:
-            ax.annotate(r["name"], (r["deformation_level"], r["efficiency"]), fontsize=7, xytext=(3, 2),
-                        textcoords="offset points")
+    colour = {f: plt.cm.tab10(i) for i, f in enumerate(families)}
+    shown = [r for r in rows if math.isfinite(r["deformation_level"]) and math.isfinite(r["efficiency"])]
+    for family in families:
+        pts = [r for r in shown if _family(r["figure"]) == family]
+        for low in (False, True):
+            sel = [r for r in pts if (r["efficiency"] < FLOOR) == low]
+            if sel:
+                ax.scatter([r["deformation_level"] for r in sel], [max(r["efficiency"], FLOOR) for r in sel],
+                           s=30, marker="v" if low else "o", color=colour[family], zorder=3,
+                           label=None if low else family)
+    for group in _clusters(shown):
+        r = group[0]
+        names = ", ".join(g["name"] for g in group)
+        if r["efficiency"] < FLOOR:
+            names += f" ({r['efficiency']:.0e})"
+        ax.annotate(names, (r["deformation_level"], max(r["efficiency"], FLOOR)), fontsize=7, xytext=(4, 3),
+                    textcoords="offset points")
     ax.set_yscale("log")
+    ax.set_ylim(bottom=FLOOR * 0.8)
     ax.set_xlabel("deformation level (initial size / smallest size during the run)")
     ax.set_ylabel("movement efficiency (moving distance per cycle / L)")
     ax.set_title(title, fontsize=9)

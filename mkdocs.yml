@@ -34,6 +34,7 @@ nav:
       - Square waves: modes/square-waves.md
       - Swimming in water and sand: modes/swimming.md
       - Terrain and obstacles: modes/terrain.md
+  - Fig 11 measured: comparison.md
   - Gallery: gallery.md
   - What the videos show: videos.md
   - Learning: learning.md

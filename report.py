@@ -524,20 +524,20 @@ FIG11B_PAGE = "docs/comparison.md"
 """The docs page whose generated Fig 11b block :func:`update_fig11b` rewrites (its image: docs/assets/fig11b.png)."""
 
 
-def update_fig11b(doc: dict, folder: pathlib.Path, root: pathlib.Path = ROOT) -> bool:
-    """Copy ``folder/fig11b.png`` to ``root/docs/assets/`` and rewrite ``root``'s :data:`FIG11B_PAGE` block between
-    the markers with the table of ``doc``; False (nothing written) where the run has no Fig 11b or the page no
+def update_fig11b(doc: dict, root: pathlib.Path = ROOT) -> bool:
+    """Draw ``doc``'s Fig 11b to ``root/docs/assets/fig11b.png`` and rewrite ``root``'s :data:`FIG11B_PAGE` block
+    between the markers with its table; False (nothing written) where the run has no Fig 11b or the page no
     markers."""
     rows = comparison.efficiency_rows(doc)
     page = root / FIG11B_PAGE
-    if not rows or not (folder / "fig11b.png").exists() or not page.exists():
+    if not rows or not page.exists():
         return False
     text = page.read_text()
     if FIG11B_START not in text or FIG11B_END not in text:
         return False
-    image = root / "docs" / "assets" / "fig11b.png"
-    image.parent.mkdir(parents=True, exist_ok=True)
-    image.write_bytes((folder / "fig11b.png").read_bytes())
+    comparison.efficiency_plot(rows, root / "docs" / "assets" / "fig11b.png",
+                               f"Fig 11b measured: {' '.join(doc['command'])}, {doc['generated'][:10]}, "
+                               f"MuJoCo {doc['mujoco']}")
     block = (f"{FIG11B_START}\n_Generated from `{doc.get('results_dir', 'results')}/results.json` by `beamloco readme`: "
              f"`{' '.join(doc['command'])}` on {doc['generated']}, {_versions(doc)}, {len(rows)} modes._\n\n"
              f"![Fig 11b measured: movement efficiency against deformation level](assets/fig11b.png)\n\n"
@@ -571,6 +571,6 @@ def update_readme(results: str = "results", files: Sequence[str] = ("README.md",
         if path.exists() and START in (text := path.read_text()) and END in text:
             path.write_text(pattern.sub(lambda _: block, text))
             updated.append(path.name)
-    if update_fig11b(doc, folder):
+    if update_fig11b(doc):
         updated.append(FIG11B_PAGE)
     return updated

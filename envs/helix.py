@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
 
 import mujoco
 import numpy as np
 
 from beamloco.envs.gait import gait_targets
+from beamloco.envs.modes import ModeSpec
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,7 +137,7 @@ def coil_on_wire(
     return qpos
 
 
-def place_coil(spec: Any, model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int,
+def place_coil(spec: ModeSpec, model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int,
                joint_qpos: np.ndarray, joint_angles: np.ndarray, offset: float = 0.0) -> np.ndarray:
     """``qpos`` of the coiled start of ``spec`` (:attr:`ModeSpec.coiled`) formed to ``joint_angles``: round the
     pillar or in the pipe, its lowest corner ``init_height + offset`` over the floor; round the wire, centred at
@@ -168,13 +168,15 @@ START_CLEARANCE = 0.002
 
 
 def coiled_start(env) -> np.ndarray:
-    """``qpos`` of a beam that starts coiled round the pillar or inside the pipe of its spec, near the floor.
+    """``qpos`` of a beam that starts coiled round the pillar or inside the pipe of its spec, near the floor, or round
+    its terrain's wire (:func:`place_coil`).
 
     The beam takes the helix of its pattern at t = 0 (of its main amplitude everywhere) scaled by the factor closest
     to 1 that leaves it :data:`START_CLEARANCE` clear of the pillar or the pipe (a coil whose own helix would cut into
     the pillar or the pipe wall starts opened or closed just enough not to; its actuators then press it on), with its
     axis on the pillar's or pipe's (world z, tail at the bottom, or the head for ``head_down``) and its lowest corner
-    ``init_height`` above the floor.  Scales tried: 0.05 .. 3 in steps of 0.01; none fits -> ``ValueError`` naming
+    ``init_height`` above the floor, or on the wire's (world x at ``wire_height``, tail toward -x, centred along it).
+    Scales tried: 0.05 .. 3 in steps of 0.01; none fits -> ``ValueError`` naming
     the radius.  Sets ``env.start_scale``."""
     spec, model, data = env.mode, env.model, env.data
     st = spec.structure

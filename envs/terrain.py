@@ -13,6 +13,7 @@ raised over them (:func:`start_lift`) and a test can compare MuJoCo's surface wi
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import mujoco
@@ -57,10 +58,12 @@ class RoughGrid:
         return float(self.x[1] - self.x[0])
 
 
+@functools.lru_cache(maxsize=4)
 def rough_grid(terrain: TerrainConfig, length: float) -> RoughGrid:
     """The grid of the uneven ground of ``terrain`` round a beam of ``length`` (m): a square of side ``rough_extent``
     centred on the beam's start (x = y = 0), ``POINTS_PER_CORRELATION`` points per correlation length (a ValueError
-    naming the values if that is more than ``MAX_ROUGH_POINTS`` a side)."""
+    naming the values if that is more than ``MAX_ROUGH_POINTS`` a side).  Cached (a build asks for it twice: the
+    height field and the start height), so its arrays are read-only."""
     side, corr = terrain.rough_extent, terrain.rough_correlation
     n = int(math.ceil(side / corr * POINTS_PER_CORRELATION)) + 1
     if n > MAX_ROUGH_POINTS:
@@ -69,7 +72,10 @@ def rough_grid(terrain: TerrainConfig, length: float) -> RoughGrid:
             f"({POINTS_PER_CORRELATION} per correlation length), more than {MAX_ROUGH_POINTS}: a smaller extent (at "
             f"most {(MAX_ROUGH_POINTS - 1) * corr / POINTS_PER_CORRELATION:.3g} m) or a longer correlation length")
     u = np.linspace(-side / 2, side / 2, n)
-    return RoughGrid(u.copy(), u.copy(), rough_heights(terrain, n))
+    grid = RoughGrid(u.copy(), u.copy(), rough_heights(terrain, n))
+    for array in (grid.x, grid.y, grid.heights):
+        array.setflags(write=False)
+    return grid
 
 
 def rough_heights(terrain: TerrainConfig, n: int) -> np.ndarray:

@@ -166,6 +166,20 @@ def square_shape(pattern: SquareWave, t_bar: float, s_bar: np.ndarray, *, length
 
 
 # ------------------------------------------------------------------------------------------------ planar contact
+def bump_rise(pattern: SquareWave, *, length: float = LENGTH, height: float = HEIGHT, width: float = WIDTH,
+              n_points: int = 801, n_instants: int = 97) -> float:
+    """Highest rise (m) of the centre line over the line of the flat parts, while the region lies wholly inside the
+    beam (``t_bar`` in [1/4, 3/4] of a period, where both ends are flat and in line: a bump of zero net turning, as
+    Creep's): how high a creeping beam's bump reaches, the geometry a crevice's clearance must clear (add ``h / 2``
+    for the top face; the tilted section's corners reach a little higher)."""
+    s = np.linspace(0.0, 1.0, n_points)
+    rise = 0.0
+    for t_bar in np.linspace(0.26, 0.74, n_instants):
+        r, _ = square_shape(pattern, float(t_bar), s, length=length, height=height, width=width)
+        rise = max(rise, float(r[:, 1].max()))
+    return rise
+
+
 def _wrap(a: float) -> float:
     """Angle wrapped to [-pi, pi)."""
     return (a + math.pi) % (2 * math.pi) - math.pi

@@ -34,9 +34,9 @@ def cell(terrain: str, mode: str, direction: float, cycles: float | None) -> dic
         r = run_paper_gait(mode, cycles=cycles, **overrides)
     except Exception as e:  # a cell that cannot run is reported, not the study stopped
         return dict(terrain=terrain, mode=mode, ok=False, error=f"{type(e).__name__}: {e}", value=None)
-    passed = all(ok for _, _, ok in r.checks())
+    passed = all(ok for check, _, ok in r.checks() if not check.figure)  # a paper figure never fails a mode
     value, ok = t.judge(mode, r.metrics, passed)
-    return dict(terrain=terrain, mode=mode, ok=bool(ok), error=None, value=value, passed_checks=passed,
+    return dict(terrain=terrain, mode=mode, ok=bool(ok), error=None, value=value,
                 direction=math.copysign(1.0, r.metrics["total_displacement"]), warnings=r.warnings,
                 rtf=r.real_time_factor)
 
@@ -101,17 +101,17 @@ def measure(args: argparse.Namespace) -> Report:
         table,
         "## Every cell",
         "",
-        "| terrain | mode | measured | outcome met | its own checks pass | warnings | real-time factor |",
-        "|---|---|---|---|---|---|---|",
+        "| terrain | mode | measured | outcome met | warnings | real-time factor |",
+        "|---|---|---|---|---|---|",
     ]
     for t, m in cells:
         r = kept[(t, m)]
         if r["error"]:
-            lines.append(f"| {t} | {m} | {r['error']} | no | - | - | - |")
+            lines.append(f"| {t} | {m} | {r['error']} | no | - | - |")
             continue
         value = "-" if r["value"] is None else f"{r['value']:+.4g}"
         lines.append(f"| {t} | {m} | {value} | {'yes' if r['ok'] else 'no'} | "
-                     f"{'yes' if r['passed_checks'] else 'no'} | {warned(r['warnings']).strip() or '-'} | {r['rtf']:.2f} |")
+                     f"{warned(r['warnings']).strip() or '-'} | {r['rtf']:.2f} |")
     lines += ["", "Measured: movement efficiency (moving distance per cycle / L, `beamloco.comparison`) on flat and "
               "uneven ground; past_obstacle (m) at the block; through_obstacle (m) at the crevice.", ""]
     return Report(lines, {"covered": covered, "terrains": n, "cells": [kept[c] for c in cells]})

@@ -72,17 +72,24 @@ def test_rows_table_and_plot_from_a_results_document(tmp_path):
 def test_readme_writes_the_docs_fig11b_block_and_image(tmp_path):
     from beamloco import report
 
-    results, root = tmp_path / "results", tmp_path / "repo"
-    results.mkdir()
+    root = tmp_path / "repo"
     (root / "docs").mkdir(parents=True)
     page = root / report.FIG11B_PAGE
     page.write_text(f"# page\n\n{report.FIG11B_START}\nold\n{report.FIG11B_END}\n\nafter\n")
     doc = {"command": ["beamloco", "reproduce"], "generated": "2026-12-22T00:00:00+00:00", "mujoco": "4.1.0",
            "modes": [{"name": "Crawl", "figure": "Fig 1", "metrics": {"deformation_level": 1.5},
                       "other_metrics": {"drift": 0.14}}]}
-    assert not report.update_fig11b(doc, results, root)  # no image: nothing written
-    comparison.efficiency_plot(comparison.efficiency_rows(doc), results / "fig11b.png", "t")
-    assert report.update_fig11b(doc, results, root)
+    assert not report.update_fig11b({**doc, "modes": []}, root)  # nothing measured: nothing written
+    assert report.update_fig11b(doc, root)
     text = page.read_text()
     assert "old" not in text and "| Crawl | Fig 1 | 0.140 |" in text and text.endswith("after\n")
-    assert (root / "docs" / "assets" / "fig11b.png").read_bytes() == (results / "fig11b.png").read_bytes()
+    assert iio.imread(root / "docs" / "assets" / "fig11b.png").std() > 5
+
+
+def test_coinciding_points_share_a_label_and_tiny_efficiencies_sit_on_the_axis(tmp_path):
+    rows = [dict(name=n, figure="Sec 4", efficiency=e, deformation_level=d, how="travel")
+            for n, e, d in (("Squirm", 0.159, 1.003), ("SquirmCrevice", 0.160, 1.004), ("Rise", 0.52, 2.57),
+                            ("RiseObstacle", 1e-5, 2.58))]
+    groups = [[r["name"] for r in g] for g in comparison._clusters(rows)]
+    assert ["Squirm", "SquirmCrevice"] in groups and ["Rise"] in groups and ["RiseObstacle"] in groups
+    comparison.efficiency_plot(rows, tmp_path / "f.png", "t")  # the 1e-5 point drawn on the axis, not off it

@@ -5,6 +5,7 @@ matrix is built from the cells run (the matrix's full run is ``beamloco study te
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import mujoco
 import pytest
@@ -16,6 +17,8 @@ from beamloco.envs.helix import START_CLEARANCE
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.modes.sec4 import CREVICE_CLEARANCE
 from beamloco.envs.runner import run_paper_gait
+from beamloco.references.helix import climb_no_slip
+from beamloco.references.square import bump_rise
 from beamloco.studies.terrain import turns_round_wire
 
 
@@ -29,15 +32,23 @@ def _top(env: BeamEnv, steps: int) -> float:
     return top + env.mode.height / 2
 
 
-def test_the_crevice_is_above_the_squirm_and_below_the_crawl_s_arch():
-    squirm, crawl = BeamEnv("Squirm"), BeamEnv("Crawl")
+def test_the_crevice_is_above_the_squirm_and_the_creep_s_bump_and_below_the_crawl_s_arch():
+    """The clearance against the gaits' heights, each beside its independent geometry: the squirm is 1-D (flat), the
+    creep's bump rises as the quasi-static square-wave shape does, the crawl's arch as a uniform arc of pi."""
+    squirm, creep, crawl = BeamEnv("Squirm"), BeamEnv("Creep"), BeamEnv("Crawl")
     try:
-        assert _top(squirm, 20) < CREVICE_CLEARANCE  # half a cycle: the squirming beam stays flat
-        half_cycle = int(crawl.mode.period / crawl.mode.control_dt / 2)
-        assert _top(crawl, half_cycle) > 2 * CREVICE_CLEARANCE  # the arch rises well above it
+        assert _top(squirm, 20) < CREVICE_CLEARANCE  # the squirming beam stays flat
+        rise = bump_rise(creep.mode.pattern)  # the region wholly inside the beam
+        half = int(creep.mode.period / creep.mode.control_dt / 2)
+        mujoco_rise = _top(creep, half) - creep.mode.height
+        assert mujoco_rise == pytest.approx(rise, rel=0.15) and rise + creep.mode.height < CREVICE_CLEARANCE
+        arc = crawl.mode.length / math.pi * (1 - math.cos(math.pi / 2))  # theta_tail + theta_head = pi
+        one = int(crawl.mode.period / crawl.mode.control_dt)
+        assert _top(crawl, one) - crawl.mode.height / 2 == pytest.approx(arc, rel=0.05)
+        assert arc > 2 * CREVICE_CLEARANCE
     finally:
-        squirm.close()
-        crawl.close()
+        for env in (squirm, creep, crawl):
+            env.close()
     # and Crawl in SquirmCrevice's crevice hits the ceiling within a cycle
     r = run_paper_gait("Crawl", cycles=1.0, crevice_clearance=CREVICE_CLEARANCE, crevice_distance=0.05,
                        crevice_length=0.3, crevice_width=0.5)
@@ -70,9 +81,15 @@ def test_a_coil_that_cannot_fit_or_an_ignored_start_height_is_refused_naming_it(
     assert MODES["WireRoll"].coiled and MODES["PillarClimb"].coiled and not MODES["PillarClimb"].wire_coil
 
 
-def test_the_coil_stays_on_the_wire_and_the_reversed_wave_unwinds_it():
-    one = run_paper_gait("WireRoll", cycles=1.0)
-    assert one.metrics["rise"] > -0.02 and one.metrics["total_displacement"] < 0.0
+def test_the_coil_stays_on_the_wire_rolling_as_the_no_slip_screw_and_the_reversed_wave_unwinds_it():
+    two = run_paper_gait("WireRoll", cycles=2.0)
+    assert two.metrics["rise"] > -0.02
+    # the no-slip screw of the coil round a cylinder (numpy, references/helix.py; the wire is the pillar turned
+    # horizontal): toward the tail, against the wave; MuJoCo's opened coil is faster (docs/modes/terrain.md)
+    p = MODES["WireRoll"].pattern
+    screw = climb_no_slip("pillar", amplitude=p.amplitude, n_waves=p.n_waves, direction=p.direction)
+    per_cycle = two.metrics["displacement"] / two.metrics["steady_cycles"]
+    assert screw.toward == "tail" and 1.0 < per_cycle / screw.speed < 2.0
     spec = MODES["WireRoll"]
     pillar_way = dataclasses.replace(spec, pattern=dataclasses.replace(spec.pattern, direction=-1))
     assert run_paper_gait(pillar_way, cycles=1.0).metrics["rise"] < -0.05  # falling off within the first cycle

@@ -122,6 +122,12 @@ def test_accepted_limits_run_clean(name: str, case: str, request: pytest.Fixture
             reason="a steel-stiff (1e10 Pa) coil closing onto the 10 mm pillar it grips by 2.4 mm: the soft contact is "
             "the only compliance left, and the 20 mm pillar ends up inside a 50 mm box (the pipe holds it)",
         ))
+    if "stiffest" in case and MODES[name].wire_coil:
+        request.applymarker(pytest.mark.xfail(
+            strict=True,
+            reason="the pillar's limit on its horizontal twin: a steel-stiff (1e10 Pa) coil closing onto the 10 mm "
+            "wire pushes a box 17 mm into it, the soft contact the only compliance left",
+        ))
     env = BeamEnv(name, **over)
     play(env, MODES[name].period).assert_clean()
 
