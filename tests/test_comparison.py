@@ -4,6 +4,7 @@ the plot that ``reproduce`` writes."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import imageio.v3 as iio
 import numpy as np
@@ -93,3 +94,6 @@ def test_coinciding_points_share_a_label_and_tiny_efficiencies_sit_on_the_axis(t
     groups = [[r["name"] for r in g] for g in comparison._clusters(rows)]
     assert ["Squirm", "SquirmCrevice"] in groups and ["Rise"] in groups and ["RiseObstacle"] in groups
     comparison.efficiency_plot(rows, tmp_path / "f.png", "t")  # the 1e-5 point drawn on the axis, not off it
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # only points on the axis: no empty legend asked for
+        comparison.efficiency_plot(rows[-1:], tmp_path / "g.png", "t")

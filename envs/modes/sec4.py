@@ -105,9 +105,9 @@ add(
 CREVICE_CLEARANCE = 0.1
 """Clearance (m) of SquirmCrevice's and CreepCrevice's crevice, the same for both and for Crawl measured in it: two
 section heights (2 h).  Chosen from the gaits' own heights, not from an outcome: the squirming beam stays flat (h
-high), the creeping bump's top rises to about 0.09 m, the crawl's arch to about 0.34 m (its centre line 0.32 m), so
-2 h is a crevice the two low gaits fit under and the crawl's arch does not.  How the passage depends on it:
-``beamloco study terrain --part crevice``."""
+high), the creeping bump's top rises to its centre line's rise (``references.square.bump_rise``) plus h / 2, the
+crawl's arch to that of an arc of pi, L / pi, plus h / 2; 2 h lies between (tests/test_sec4_modes.py checks
+MuJoCo's heights against both).  How the passage depends on it: ``beamloco study terrain --part crevice``."""
 
 add(
     dataclasses.replace(
@@ -156,9 +156,9 @@ add(
 )
 
 WIRE_RADIUS = 0.01
-"""Radius (m) of WireRoll's wire: PillarClimb's pillar radius, the thickness that beam's helix grips (from about 16 mm
-on it does not fit round at any opening; at 2-4 mm the coil hangs loosely and unwinds off within two cycles:
-``beamloco study terrain --part wire``)."""
+"""Radius (m) of WireRoll's wire: PillarClimb's pillar radius, the thickness that beam's helix grips.  Round a thinner
+wire the coil hangs loose and unwinds off; a little thicker still holds, thicker again it sags off half unwound, and
+past that it does not fit round at any opening (``beamloco study terrain --part wire``)."""
 WIRE_HEIGHT = 0.5
 """Height (m) of WireRoll's wire over the floor: the coil hanging from it (its ends up to 0.3 m below the axis while
 it settles) stays clear of the floor."""
