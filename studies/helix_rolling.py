@@ -11,11 +11,13 @@ Parts (``--part``, repeatable; default all):
 * ``roll``: HelixRoll's forward and lateral distance per cycle (along and across its mean heading) and their
   ratio over N, the period and the friction, the no-slip references beside them (round section: contact h/2 below
   the centre line; square section: the corner at the half diagonal).
+* ``resolution``: HelixRoll's lateral / forward ratio against N (20 to 80 in steps of 10) and the reset seed (the
+  start's small joint noise), at the default dt: whether the ratio converges with N.
 * ``climb``: PillarClimb's and PipeClimb's climb per cycle (m) and rise over the run, with the wave as the paper
   has it and reversed, against the no-slip climb; the pillar and pipe radius, E, and (pipe) the number of pieces
   doubled.
 
-    beamloco study helix-rolling                 # all parts, ~8 min on one core
+    beamloco study helix-rolling                 # all parts, ~14 min on one core (resolution: ~6)
     beamloco study helix-rolling --part climb --cycles 3
 """
 
@@ -60,6 +62,30 @@ def part_roll(args: argparse.Namespace) -> Table:
         tail=["", f"References: {round_.forward:+.4f} / {round_.lateral:+.4f} (round), {corner.forward:+.4f} / "
               f"{corner.lateral:+.4f} (corner). The section spins about the centre line at -2 pi per cycle in both "
               "(the axial roll column)."],
+    )
+
+
+RESOLUTION_SEGMENTS = (20, 30, 40, 50, 60, 70, 80)
+RESOLUTION_SEEDS = (0, 1)
+
+
+def part_resolution(args: argparse.Namespace) -> Table:
+    d = make_spec("HelixRoll")
+    p = d.pattern
+    round_ = helix_roll_no_slip(p.amplitude, p.n_waves, direction=p.direction, length=d.length, height=d.height)
+    cases = [Case(f"N = {n}, seed {seed}", {"n_segments": n, "seed": seed})
+             for n in RESOLUTION_SEGMENTS for seed in RESOLUTION_SEEDS]
+    return Table(
+        head=["## HelixRoll (Fig 8a-b): lateral / forward against the resolution and the start", "",
+              f"dt = {d.timestep * 1e3:g} ms throughout (the ratio does not move with dt: halving it at N = 40 and 80 "
+              f"changes it by under 0.01); the no-slip reference's ratio k / kappa = {round_.ratio:.3f}.", "",
+              "| N | seed | forward (m per cycle) | lateral (m per cycle) | lateral / forward | real time x |",
+              "|---|---|---|---|---|---|"],
+        cases=cases,
+        run=lambda case: paper_run("HelixRoll", args.cycles, **case.settings),
+        row=lambda case, r: (f"| {case.settings['n_segments']} | {case.settings['seed']} | {fmt(r['forward'])} "
+                             f"| {fmt(r['lateral'])} | {fmt(r['ratio'], '.3f')} | {r['rt']:.1f} |"
+                             + warned(r["warnings"])),
     )
 
 
@@ -132,7 +158,7 @@ STUDY = Study(
         f"{args.cycles:g} periods per run, the first discarded from the per-cycle figures.",
         "",
     ],
-    parts={"roll": part_roll, "climb": part_climb},
+    parts={"roll": part_roll, "resolution": part_resolution, "climb": part_climb},
     cycles=5.0,
     cycles_help="periods per MuJoCo run, the first discarded from the per-cycle figures",
     doc=__doc__,

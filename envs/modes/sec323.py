@@ -77,9 +77,10 @@ add(
             Check("lateral_speed", ">", 0.0, paper="moves laterally (direction not given; here to its left)"),
             Check("lateral_to_forward", ">", 1.0, figure=True, paper="the lateral motion faster than the forward one",
                   reason="the no-slip rolling helix (numpy reference) moves sideways at k / kappa = pi n h / (T L) = "
-                  "0.79 of its forward speed; MuJoCo's ratio grows with N (0.78 / 0.80 / 1.01 at N = 20 / 40 / 80)",
+                  "0.79 of its forward speed; MuJoCo's ratio scatters round it with N and the start, no trend "
+                  "toward > 1 (0.63-1.01 over N = 20-80 and two seeds, mean 0.79)",
                   evidence="docs/modes/helix.md#helixroll; "
-                  "beamloco study helix-rolling --part roll"),
+                  "beamloco study helix-rolling --part resolution"),
         ),
         paper_result="rolls, moving laterally and forward, the lateral motion faster",
         notes=_MATERIAL,
