@@ -45,8 +45,9 @@ class Terrain:
     """One of Fig 11a's ten terrains: its ``name``, the ``outcome`` a run must reach there (``"moves"``: movement
     efficiency above :data:`MOVES`; ``"past"``: the whole beam beyond the block; ``"through"``: the leading end out
     beyond the crevice; ``"checks"``: the mode's own qualitative checks, its paper figures aside), the terrain
-    fields a ground mode takes to meet it (``overrides``, distances signed toward the way the mode goes on the flat floor where ``ahead``) or the modes
-    built for it (``modes``: their own scene is the terrain), and the outcome in words."""
+    fields a ground mode takes to meet it (``overrides``; the ``ahead`` distances signed toward the way the mode goes
+    on the flat floor) or the modes built for it (``modes``: their own scene is the terrain), and the outcome in
+    words."""
 
     name: str
     outcome: str

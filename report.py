@@ -538,7 +538,8 @@ def update_fig11b(doc: dict, root: pathlib.Path = ROOT) -> bool:
     comparison.efficiency_plot(rows, root / "docs" / "assets" / "fig11b.png",
                                f"Fig 11b measured: {' '.join(doc['command'])}, {doc['generated'][:10]}, "
                                f"MuJoCo {doc['mujoco']}")
-    block = (f"{FIG11B_START}\n_Generated from `{doc.get('results_dir', 'results')}/results.json` by `beamloco readme`: "
+    results = doc.get("results_dir", "results")
+    block = (f"{FIG11B_START}\n_Generated from `{results}/results.json` by `beamloco readme`: "
              f"`{' '.join(doc['command'])}` on {doc['generated']}, {_versions(doc)}, {len(rows)} modes._\n\n"
              f"![Fig 11b measured: movement efficiency against deformation level](assets/fig11b.png)\n\n"
              f"{comparison.efficiency_table(rows)}{FIG11B_END}")

@@ -532,10 +532,11 @@ class ModeSpec:
     def _check_coil(self) -> None:
         st = self.structure
         if self.sled is not None or self.ring:
-            raise ValueError("a coiled start (a pillar, a pipe, a wire with the helical wave) needs a single open beam (no sled, no ring)")
+            raise ValueError("a coiled start (a pillar, a pipe, a wire with the helical wave) needs a single open "
+                             "beam (no sled, no ring)")
         if self.init_tilt != 0.0 or self.rest_curvature_yaw != 0.0:
-            raise ValueError("a coiled start (pillar, pipe, wire) sets the start pose itself: init_tilt and rest_curvature_yaw must "
-                             "be 0")
+            raise ValueError("a coiled start (pillar, pipe, wire) sets the start pose itself: init_tilt and "
+                             "rest_curvature_yaw must be 0")
         if not isinstance(self.pattern, HelixWave) or not {"pitch", "yaw"} <= set(self.dofs):
             raise ValueError("a pillar or a pipe needs the helical wave (pattern HelixWave, dofs pitch and yaw): "
                              "the beam starts coiled in its helix")
@@ -543,8 +544,9 @@ class ModeSpec:
             raise ValueError(f"init_height={self.init_height:g} m: a beam coiled round a wire starts with its helix "
                              "on the wire's axis (wire_height sets how high); init_height must be 0")
         if self.ramp_cycles != 0.0:
-            raise ValueError(f"ramp_cycles={self.ramp_cycles:g}: a beam that starts coiled round a pillar or in a "
-                             "pipe must start in its helix, not straighten into a ramp (use ramp_cycles=0)")
+            raise ValueError(f"ramp_cycles={self.ramp_cycles:g}: a beam that starts coiled round a pillar or a "
+                             "wire, or in a pipe, must start in its helix, not straighten into a ramp "
+                             "(use ramp_cycles=0)")
         half_diagonal = 0.5 * math.hypot(self.height, self.width)
         if st is not None and st.pipe_radius is not None and st.pipe_radius <= half_diagonal:
             raise ValueError(
