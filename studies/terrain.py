@@ -10,7 +10,7 @@ crevices, and Crawl in SquirmCrevice's.  ``--part wire``: WireRoll's coil agains
 direction (+1 tail -> head, WireRoll's; -1, PillarClimb's): whether it stays on the wire (centre of mass within 5 cm
 of its start height), how far it rolls along it, and how many turns round it the beam keeps.
 
-    beamloco study terrain [--part rough|block|crevice] [--modes Slither] [--rms 0 0.0125 0.025 0.05] [--seeds 0 1]
+    beamloco study terrain [--part rough|block|crevice|wire] [--modes Slither] [--rms 0 0.0125 0.025 0.05] [--seeds 0 1]
                            [--heights 0.05 0.1] [--distances 0.1 0.25 0.5] [--clearances 0 0.075 0.1 0.2 0.4]
                            [--radii 0.004 0.01 0.014] [--directions 1 -1]
                            [--cycles C] [--out results/terrain.md]
