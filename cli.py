@@ -5,7 +5,8 @@
 
     beamloco list [-v]
     beamloco run MODE [--cycles C | --seconds S] [--video out.mp4] [--set key=value ...]
-    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--resume] [--no-video] [--set key=value ...]
+    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--resume] [--convergence] [--no-video]
+                       [--set key=value ...]
     beamloco readme [--results DIR] [--rejudge]
     beamloco study [--list | NAME [--help | options]]      (beamloco.studies)
 
@@ -282,6 +283,10 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
         raise UsageError(f"--keyframes={args.keyframes} must be >= 0")
     names = list(dict.fromkeys(resolve_mode(m) for m in (args.modes or list(MODES))))
     overrides = parse_overrides(args.set)
+    if args.convergence and (overrides or args.cycles is not None or args.seconds is not None):
+        raise UsageError("--convergence measures the registered defaults over their own episodes: drop "
+                         + ", ".join(f for f, v in (("--set", overrides), ("--cycles", args.cycles),
+                                                    ("--seconds", args.seconds)) if v not in (None, {})))
     specs = [validate(name, overrides) for name in names]  # every input checked before anything runs
     if not args.no_video:
         code = ensure_rendering(argv, " (--no-video)")
@@ -294,7 +299,7 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
     doc = reproduce(specs, cycles, pathlib.Path(args.out), overrides, settings, argv, seed=args.seed,
                     video=not args.no_video, keyframes=args.keyframes, width=args.width, height=args.height,
                     fps=args.fps, playback=args.playback, no_progress=args.no_progress,
-                    jobs=args.jobs or default_jobs(), resume=args.resume)
+                    jobs=args.jobs or default_jobs(), resume=args.resume, converge=args.convergence)
     return EXIT_OK if doc["passed"] else EXIT_FAIL
 
 
@@ -356,6 +361,9 @@ def build_parser() -> argparse.ArgumentParser:
     p_rep.add_argument("--resume", action="store_true",
                        help="keep the modes an earlier, stopped run in --out finished with the same settings and "
                        "versions (OUT/modes/), run the others")
+    p_rep.add_argument("--convergence", action="store_true",
+                       help="also run each mode's converged rung (2N, dt/2; several times a mode's cost) and store it "
+                       "in assets/convergence.json: the tables give the error against it (defaults only, no --set)")
     common(p_rep)
 
     p_readme = sub.add_parser("readme", help="after 'reproduce': rewrite README.md's generated results table and "

@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 import beamloco
-from beamloco import comparison, versions
+from beamloco import comparison, convergence, versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.modes.spec import EDGE_ONLY
@@ -242,8 +242,10 @@ def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict
 
 def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
     """``doc`` (results.json) with every mode's checks, pass/fail and the counts judged again by the registered
-    specs' current checks on the stored metrics: for a change of the checks alone, without re-running."""
+    specs' current checks on the stored metrics: for a change of the checks alone, without re-running.  Each mode's
+    headline metric is set beside the converged rung stored now (:mod:`beamloco.convergence`)."""
     doc = json.loads(json.dumps(doc))
+    rungs = convergence.load()
     for entry in doc["modes"]:
         spec = MODES[entry["name"]]
         ran = not entry["error"]
@@ -251,6 +253,8 @@ def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
         metrics = {k: (math.nan if v is None else v) for k, v in stored.items()} if ran else None
         entry["checks"] = jsonable(check_entries(spec, metrics))
         entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
+        entry["convergence"] = jsonable(convergence.compare(
+            spec, metrics, entry["cycles"], doc["settings"].get("seed", 0), rungs, entry.get("overrides"))) if ran else None
     doc["passed"] = all(e["passed"] for e in doc["modes"])
     doc["n_passed"] = sum(e["passed"] for e in doc["modes"])
     doc["n_figures"] = sum(c["figure"] for e in doc["modes"] for c in e["checks"])
@@ -258,8 +262,11 @@ def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
     return doc
 
 
-def mode_entry(run: ModeRun) -> dict[str, Any]:
+def mode_entry(run: ModeRun, seed: int = 0, stored: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """One mode's entry of results.json; ``stored``: the converged rungs (:func:`beamloco.convergence.load`)."""
     spec, res = run.spec, run.result
+    conv = (convergence.compare(spec, res.metrics, run.cycles, seed, stored, run.overrides)
+            if res is not None and stored is not None else None)
     checks = check_entries(spec, res.metrics if res else None)
     return jsonable({
         "id": spec.env_id,
@@ -274,6 +281,7 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
         "other_metrics": res.other_metrics if res else {},
         "note": short_run_note(spec, res.metrics) if res else None,
         "real_time_factor": res.real_time_factor if res else None,
+        "convergence": conv,
         "wall_seconds": res.wall_seconds if res else None,
         "wall_seconds_total": run.wall_seconds_total,
         "render_seconds": run.render_seconds,
@@ -291,7 +299,9 @@ def mode_entry(run: ModeRun) -> dict[str, Any]:
 
 
 def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: float, argv: list[str]) -> dict:
-    """The content of results.json."""
+    """The content of results.json; each mode's headline metric beside its stored converged rung
+    (:func:`beamloco.convergence.compare`)."""
+    stored = convergence.load()
     return jsonable({
         "generated": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "command": ["beamloco", *argv],
@@ -309,7 +319,7 @@ def results_document(runs: Sequence[ModeRun], settings: dict[str, Any], wall: fl
             for r in runs for c in r.spec.checks
         ),
         "wall_seconds": wall,
-        "modes": [mode_entry(r) for r in runs],
+        "modes": [mode_entry(r, settings.get("seed", 0), stored) for r in runs],
     })
 
 
@@ -376,25 +386,75 @@ def figures_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
     return "<br>".join(parts) or "-"
 
 
+def rtf_cell(entry: dict[str, Any]) -> str:
+    """``11.7x / 1.25x``: the run's real-time factor and its converged rung's (the rung's alone where stale)."""
+    rtf = f"{entry['real_time_factor']:.3g}x" if entry["real_time_factor"] is not None else "-"
+    conv = entry.get("convergence")
+    if conv and conv.get("converged_rtf") is not None and not conv["stale"]:
+        rtf += f" / {conv['converged_rtf']:.3g}x"
+    return rtf
+
+
+def convergence_cell(entry: dict[str, Any]) -> str:
+    """The headline metric's error against the converged rung (2N, dt / 2): ``efficiency 3.1 % ✓`` (within
+    :data:`~beamloco.convergence.TOLERANCE`), ``12 % (over 5 %)``, ``stale: <why>`` or ``not measured``."""
+    conv = entry.get("convergence")
+    if entry["error"] or conv is None:
+        return "not measured"
+    if conv["stale"]:
+        return f"stale: {_md(conv['stale'])}"
+    head = f"{_md(conv['metric'])} "
+    if conv["error"] is None:
+        return head + f"n/a (converged {format_value(conv['converged'])})"
+    pct = f"{100 * conv['error']:.2g} %" if conv["error"] < 0.1 else f"{100 * conv['error']:.0f} %"
+    cell = head + pct + (" ✓" if conv["within_tolerance"] else f" (over {100 * convergence.TOLERANCE:g} %)")
+    if conv.get("warnings"):
+        cell += f"; the rung warned: {_md(conv['warnings'][0])}"
+    return cell
+
+
+def convergence_note(doc: dict[str, Any]) -> str:
+    """The paragraph under the table: what the error column compares, when and under which versions each stored rung
+    was measured, and the command that measures the modes without one."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    missing = []
+    for e in doc["modes"]:
+        conv = e.get("convergence")
+        if conv is None or conv["stale"]:
+            missing.append(e["name"])
+            continue
+        key = (conv["date"], ", ".join(f"{k} {v}" for k, v in conv["versions"].items()))
+        groups.setdefault(key, []).append(e["name"])
+    text = ("Error vs converged: the headline metric at the default against the same run at twice the segments and "
+            "half the timestep (with the mode's reference solver settings), stored in `assets/convergence.json`; "
+            "real-time factor: the run's / the converged rung's.")
+    for (date, vers), names in groups.items():
+        text += f" Rungs measured {date} ({vers}): {len(names)} modes."
+    if missing:
+        text += (f" No current rung for {', '.join(missing)}: "
+                 f"`beamloco reproduce --convergence --modes {' '.join(missing)}` measures them.")
+    return text
+
+
 def results_table(doc: dict[str, Any], link_prefix: str = "", readme: str = "README.md") -> str:
     """The Markdown table of ``doc`` (results.json): mode, paper figure, paper's result, the qualitative checks
     measured, pass/fail on them, the paper's figures measured beside the paper's (confirmed or not, never a
-    failure), real-time factor, video.  ``link_prefix`` is put before video file names (e.g. ``"results/"``),
+    failure), real-time factors (default / converged), the headline metric's error against converged, video, and
+    the paragraph on the converged rungs.  ``link_prefix`` is put before video file names (e.g. ``"results/"``),
     ``readme`` is the link to README.md from where the table is written (``""`` inside README itself)."""
     lines = [
         "| Mode | Figure | Paper's result | Qualitative checks, measured | Pass/fail | Paper's figures, measured "
-        "| Real-time factor | Video |",
-        "|---|---|---|---|---|---|---|---|",
+        "| Real-time factor | Error vs converged | Video |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for e in doc["modes"]:
-        rtf = f"{e['real_time_factor']:.3g}x" if e["real_time_factor"] is not None else "-"
         video = f"[{e['video']}]({link_prefix}{e['video']})" if e["video"] else "-"
         lines.append(
             f"| {_md(e['name'])} | {_md(e['figure'])} | {_md(e['paper_result'] or e['description'])} | "
-            f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {figures_cell(e, readme)} | {rtf} | "
-            f"{video} |"
+            f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {figures_cell(e, readme)} | {rtf_cell(e)} | "
+            f"{convergence_cell(e)} | {video} |"
         )
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n\n" + convergence_note(doc) + "\n"
 
 
 def verdict_summary(doc: dict[str, Any]) -> str:

@@ -22,7 +22,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from tqdm import tqdm
 
-from beamloco import comparison, versions
+from beamloco import comparison, convergence, versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.runner import RunResult, run_paper_gait
@@ -183,7 +183,8 @@ RUNS = "modes"
 def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.Path, overrides: dict[str, Any],
               settings: dict[str, Any], argv: Sequence[str], *, seed: int = 0, video: bool = True, keyframes: int = 4,
               width: int = view.DEFAULT_WIDTH, height: int = view.DEFAULT_HEIGHT, fps: float = view.DEFAULT_FPS,
-              playback: float = 1.0, no_progress: bool = False, jobs: int = 1, resume: bool = False) -> dict[str, Any]:
+              playback: float = 1.0, no_progress: bool = False, jobs: int = 1, resume: bool = False,
+              converge: bool = False) -> dict[str, Any]:
     """Run every spec's paper gait (``cycles`` periods each), filmed to ``out/<Mode>.mp4`` if ``video``; write
     ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a line per mode and a
     summary.  Returns the results document.
@@ -195,9 +196,17 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
     Every mode that finishes is kept at once in ``out/modes/`` (:data:`RUNS`).  ``resume``: a mode kept there from
     an earlier call with the same spec, run settings, versions and code, that finished without error and whose video is
     in ``out``, is taken from there and not run again (a run killed part-way goes on where it stopped); the others
-    run."""
+    run.
+
+    ``converge``: first run every spec's converged rung (:mod:`beamloco.convergence`: 2N, dt / 2, the same cycles and
+    seed) and store it in :data:`~beamloco.convergence.STORE`, so that the tables give each mode's error against it;
+    only for the registered defaults (no ``overrides``).  With ``resume``, a mode whose stored rung still applies is
+    not run again."""
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs={jobs!r} must be a whole number >= 1")
+    if converge and overrides:
+        raise ValueError(f"converge: the converged rungs measure the registered defaults; this run overrides "
+                         f"{', '.join(sorted(overrides))}")
     out.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
     kwargs = dict(seed=seed, keyframes=keyframes if video else 0, width=width, height=height, fps=fps,
@@ -212,6 +221,8 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
                 runs[i] = kept
                 print(f"{summary_line(kept)}  [kept from an earlier run: {out / RUNS / (spec.name + '.json')}]")
     todo = [i for i in range(len(specs)) if i not in runs]
+    if converge:
+        convergence.measure_all([s.name for s in specs], list(cycles), seed=seed, jobs=jobs, skip_fresh=resume)
 
     def finished(i: int, run: ModeRun) -> None:
         runs[i] = run

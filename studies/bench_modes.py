@@ -1,7 +1,7 @@
 """The per-mode choices of the speed-error ladder (:mod:`beamloco.studies.speed_error`) and the overhead runs
 (:mod:`beamloco.studies.overhead`): each mode's :class:`~beamloco.envs.modes.config.BenchMode` lives beside its spec
 in its family module (:data:`beamloco.envs.modes.spec.BENCH`); here the modes without one get generic choices
-(:func:`bench_mode`), the reference value a ``BenchMode.formula`` names is computed (:func:`formula_value`), and the
+(``beamloco.envs.modes.spec.bench_mode``), the reference value a ``BenchMode.formula`` names is computed (:func:`formula_value`), and the
 modes that have a study of their own are left out of the all-modes runs (:data:`OWN_BENCHMARK`).
 """
 
@@ -11,7 +11,9 @@ import importlib
 
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.modes.config import BenchMode
-from beamloco.envs.modes.spec import BENCH
+from beamloco.envs.modes.spec import bench_mode, run_cycles
+
+__all__ = ["OWN_BENCHMARK", "bench_mode", "default_modes", "formula_value", "run_cycles"]
 
 
 def formula_value(bm: BenchMode, spec: ModeSpec) -> float | None:
@@ -34,23 +36,3 @@ with the study that benchmarks them instead."""
 def default_modes() -> list[str]:
     """The modes an all-modes benchmark run measures: every registered mode but :data:`OWN_BENCHMARK`'s."""
     return [name for name in MODES if name not in OWN_BENCHMARK]
-
-
-def bench_mode(name: str) -> BenchMode:
-    """The benchmark choices of mode ``name``: its entry beside its spec (:data:`beamloco.envs.modes.spec.BENCH`),
-    else defaults whose key metric is the metric of the spec's first quantitative check (``~``), else of its last
-    check, else ``efficiency``."""
-    if name in BENCH:
-        return BENCH[name]
-    checks = MODES[name].checks
-    approx = [c for c in checks if c.op == "~"]
-    metric = approx[0].metric if approx else (checks[-1].metric if checks else "efficiency")
-    return BenchMode(metric=metric, note=f"`{metric}` of the mode's paper-gait run (generic choice: its checks)")
-
-
-def run_cycles(name: str) -> float:
-    """Gait periods per benchmark run of mode ``name``."""
-    spec, bm = MODES[name], bench_mode(name)
-    if bm.cycles is not None:
-        return bm.cycles
-    return min(spec.episode_cycles, spec.settle_cycles + 2.0)

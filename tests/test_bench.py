@@ -41,7 +41,7 @@ def test_reference_setting_is_the_finest_solved_to_convergence() -> None:
     """Slither caps CG at 20 iterations: its errors are measured against the finest grid setting solved by Newton."""
     settings = se.ladder("Slither")
     ref = [s for s in settings if s.reference]
-    assert len(ref) == 1 and dict(ref[0].extra) == dict(bench_modes.BENCH["Slither"].reference)
+    assert len(ref) == 1 and dict(ref[0].extra) == dict(bench_modes.bench_mode("Slither").reference)
     grid = [s for s in settings if not s.extra]
     assert (ref[0].n_segments, ref[0].timestep) == max((s.n_segments, -s.timestep) for s in grid)[:1] + (
         min(s.timestep for s in grid if s.n_segments == ref[0].n_segments),)

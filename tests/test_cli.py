@@ -245,12 +245,17 @@ def test_reproduce_crawl_without_video_is_fast_and_complete(tmp_path):
     assert entry["real_time_factor"] > 0 and entry["wall_seconds"] > 0
     assert entry["settings"]["episode_cycles"] == MODES["Crawl"].episode_cycles
     assert code == (0 if doc["passed"] else 1) and doc["passed"] == entry["passed"]
-    report = (out / "REPORT.md").read_text()
+    text = (out / "REPORT.md").read_text()
     header = ("| Mode | Figure | Paper's result | Qualitative checks, measured | Pass/fail | Paper's figures, measured "
-              "| Real-time factor | Video |")
-    assert header in report
-    row = next(line for line in report.splitlines() if line.startswith("| Crawl |"))
+              "| Real-time factor | Error vs converged | Video |")
+    assert header in text
+    row = next(line for line in text.splitlines() if line.startswith("| Crawl |"))
     assert ("pass" if entry["passed"] else "FAIL") in row and "Fig 1" in row
+    # the shipped converged rung of Crawl (assets/convergence.json) beside the run: its error and both speeds
+    conv = entry["convergence"]
+    assert conv["metric"] == "efficiency" and conv["stale"] is None and 0.0 <= conv["error"] < 1.0
+    assert f"| {report.convergence_cell(entry)} |" in row and f"| {report.rtf_cell(entry)} |" in row
+    assert report.convergence_cell(entry).startswith("efficiency ") and " / " in report.rtf_cell(entry)
 
 
 def _fake_runner(failing: str):

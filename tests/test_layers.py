@@ -35,8 +35,8 @@ LAYERS: list[tuple[str, ...]] = [
     ("beamloco.envs.beam_env", "beamloco.envs"),
     ("beamloco",),
     # 5: running, filming, reporting; the other interfaces
-    ("beamloco.envs.runner", "beamloco.envs.render", "beamloco.dm", "beamloco.rl", "beamloco.report",
-     "beamloco.gallery", "beamloco.comparison"),
+    ("beamloco.envs.runner", "beamloco.convergence", "beamloco.envs.render", "beamloco.dm", "beamloco.rl",
+     "beamloco.report", "beamloco.gallery", "beamloco.comparison"),
     ("beamloco.reproduce",),
     # 6: the command line and the studies
     ("beamloco.studies*", "beamloco.cli", "beamloco.__main__"),

@@ -648,7 +648,7 @@ def add(spec: ModeSpec) -> None:
 
 BENCH: dict[str, BenchMode] = {}
 """Each mode's benchmark choices, registered by its family module beside its spec (:func:`add_bench`); a mode
-without an entry is benchmarked on generic choices (``beamloco.studies.bench_modes.bench_mode``)."""
+without an entry is benchmarked on generic choices (:func:`bench_mode`)."""
 
 
 def add_bench(**entries: BenchMode) -> None:
@@ -657,6 +657,26 @@ def add_bench(**entries: BenchMode) -> None:
         if name not in MODES or name in BENCH:
             raise ValueError(f"bench entry {name!r}: {'no such mode' if name not in MODES else 'registered twice'}")
         BENCH[name] = entry
+
+
+def bench_mode(name: str) -> BenchMode:
+    """The benchmark choices of mode ``name``: its entry beside its spec (:data:`beamloco.envs.modes.spec.BENCH`),
+    else defaults whose key metric is the metric of the spec's first quantitative check (``~``), else of its last
+    check, else ``efficiency``."""
+    if name in BENCH:
+        return BENCH[name]
+    checks = MODES[name].checks
+    approx = [c for c in checks if c.op == "~"]
+    metric = approx[0].metric if approx else (checks[-1].metric if checks else "efficiency")
+    return BenchMode(metric=metric, note=f"`{metric}` of the mode's paper-gait run (generic choice: its checks)")
+
+
+def run_cycles(name: str) -> float:
+    """Gait periods per benchmark run of mode ``name``."""
+    spec, bm = MODES[name], bench_mode(name)
+    if bm.cycles is not None:
+        return bm.cycles
+    return min(spec.episode_cycles, spec.settle_cycles + 2.0)
 
 
 FIXED = ("name", "figure", "description", "shot", "pattern", "metric_groups", "checks", "paper_result", "notes")
