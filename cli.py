@@ -5,8 +5,8 @@
 
     beamloco list [-v]
     beamloco run MODE [--cycles C | --seconds S] [--video out.mp4] [--set key=value ...]
-    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--resume] [--convergence] [--no-video]
-                       [--set key=value ...]
+    beamloco reproduce [--out DIR] [--modes M ...] [--jobs N] [--executor process|ray] [--resume] [--convergence]
+                       [--no-video] [--set key=value ...]
     beamloco readme [--results DIR] [--rejudge]
     beamloco study [--list | NAME [--help | options]]      (beamloco.studies)
 
@@ -36,6 +36,7 @@ from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setti
 from beamloco.report import (
     METRIC_LABELS, NAME_WIDTH, format_metric, format_value, headline_settings, short_run_note, update_readme,
 )
+from beamloco.executor import EXECUTORS, check_executor
 from beamloco.reproduce import default_jobs, progress_bar, reproduce, run_mode
 from beamloco.studies import main as study_main
 
@@ -283,6 +284,10 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
         raise UsageError(f"--keyframes={args.keyframes} must be >= 0")
     names = list(dict.fromkeys(resolve_mode(m) for m in (args.modes or list(MODES))))
     overrides = parse_overrides(args.set)
+    try:
+        check_executor(args.executor)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
     if args.convergence and (overrides or args.cycles is not None or args.seconds is not None):
         raise UsageError("--convergence measures the registered defaults over their own episodes: drop "
                          + ", ".join(f for f, v in (("--set", overrides), ("--cycles", args.cycles),
@@ -299,7 +304,8 @@ def cmd_reproduce(args: argparse.Namespace, argv: Sequence[str]) -> int:
     doc = reproduce(specs, cycles, pathlib.Path(args.out), overrides, settings, argv, seed=args.seed,
                     video=not args.no_video, keyframes=args.keyframes, width=args.width, height=args.height,
                     fps=args.fps, playback=args.playback, no_progress=args.no_progress,
-                    jobs=args.jobs or default_jobs(), resume=args.resume, converge=args.convergence)
+                    jobs=args.jobs or default_jobs(), resume=args.resume, converge=args.convergence,
+                    executor=args.executor)
     return EXIT_OK if doc["passed"] else EXIT_FAIL
 
 
@@ -361,6 +367,9 @@ def build_parser() -> argparse.ArgumentParser:
     p_rep.add_argument("--resume", action="store_true",
                        help="keep the modes an earlier, stopped run in --out finished with the same settings and "
                        "versions (OUT/modes/), run the others")
+    p_rep.add_argument("--executor", choices=EXECUTORS, default="process",
+                       help="where the modes run: local worker processes (process, default) or a Ray cluster (ray: "
+                       "RAY_ADDRESS, or a local one started for the run; pip install 'beamloco[cluster]')")
     p_rep.add_argument("--convergence", action="store_true",
                        help="also run each mode's converged rung (2N, dt/2; several times a mode's cost) and store it "
                        "in assets/convergence.json: the tables give the error against it (defaults only, no --set)")

@@ -16,22 +16,26 @@ one rung that the main table needs.
 
 from __future__ import annotations
 
-import concurrent.futures
 import dataclasses
 import datetime
 import json
 import math
-import multiprocessing
 import os
 import pathlib
 import sys
 import time
 from typing import Any, Callable, Sequence
 
+try:
+    import fcntl
+except ImportError:  # Windows: no advisory locks; the rename alone keeps the file whole
+    fcntl = None
+
 from beamloco import versions
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
 from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
+from beamloco.executor import run_tasks
 
 STORE = pathlib.Path(__file__).resolve().parent / "assets" / "convergence.json"
 """The converged rungs measured so far, one entry per mode (:func:`measure`), written by ``beamloco reproduce
@@ -105,16 +109,23 @@ def load(path: pathlib.Path = STORE) -> dict[str, dict[str, Any]]:
 
 
 def save(entries: dict[str, dict[str, Any]], path: pathlib.Path = STORE) -> None:
-    """Store ``entries`` (by mode) over the rungs in ``path``, the others kept; registry order."""
-    stored = {**load(path), **entries}
-    order = [n for n in MODES if n in stored] + sorted(n for n in stored if n not in MODES)
-    doc = {
-        "about": "converged rungs of the main table (2N, dt/2): beamloco reproduce --convergence [--modes ...]",
-        "tolerance": TOLERANCE,
-        "modes": {n: stored[n] for n in order},
-    }
+    """Store ``entries`` (by mode) over the rungs in ``path``, the others kept; registry order.  The file is
+    replaced whole (written beside it, then renamed), under a lock where the platform has one, so that two runs
+    storing at once lose neither's rung and a reader never sees half a file."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    with open(path.with_suffix(".lock"), "w") as lock:
+        if fcntl is not None:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        stored = {**load(path), **entries}
+        order = [n for n in MODES if n in stored] + sorted(n for n in stored if n not in MODES)
+        doc = {
+            "about": "converged rungs of the main table (2N, dt/2): beamloco reproduce --convergence [--modes ...]",
+            "tolerance": TOLERANCE,
+            "modes": {n: stored[n] for n in order},
+        }
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+        os.replace(tmp, path)
 
 
 def stale_reason(entry: dict[str, Any], spec: ModeSpec, cycles: float, seed: int) -> str | None:
@@ -170,10 +181,13 @@ def _worker(name: str, cycles: float, seed: int) -> dict[str, Any]:
 def measure_all(names: Sequence[str], cycles: Sequence[float], seed: int = 0, jobs: int = 1,
                 path: pathlib.Path = STORE, skip_fresh: bool = False,
                 say: Callable[[str], None] = lambda line: print(line, file=sys.stderr, flush=True),
-                worker: Callable[[str, float, int], dict[str, Any]] = _worker) -> dict[str, dict[str, Any]]:
-    """Run the converged rung of every mode in ``names`` (``cycles[i]`` periods each) in ``jobs`` spawned processes,
-    storing each in ``path`` as soon as it finishes (a run stopped part-way keeps what finished); ``skip_fresh``:
-    modes whose stored rung still applies (:func:`stale_reason`) are not run again.  A line per mode to ``say``."""
+                worker: Callable[[str, float, int], dict[str, Any]] = _worker,
+                executor: str = "process") -> dict[str, dict[str, Any]]:
+    """Run the converged rung of every mode in ``names`` (``cycles[i]`` periods each), ``jobs`` at a time on
+    ``executor`` (:func:`beamloco.executor.run_tasks`; one job and ``"process"``: in this process), storing each in
+    ``path`` as soon as it finishes (a run stopped part-way keeps what finished); ``skip_fresh``: modes whose stored
+    rung still applies (:func:`stale_reason`) are not run again.  A line per mode to ``say``; a rung that fails is
+    named and the others go on (its error is raised at the end)."""
     stored = load(path)
     todo = [(n, c) for n, c in zip(names, cycles)
             if not (skip_fresh and n in stored and stale_reason(stored[n], MODES[n], c, seed) is None)]
@@ -190,13 +204,17 @@ def measure_all(names: Sequence[str], cycles: Sequence[float], seed: int = 0, jo
             f"({entry['real_time_factor']:.3g}x real time, {entry['wall_seconds']:.0f} s; "
             f"{len(done)} of {len(todo)} in {time.perf_counter() - t0:.0f} s)")
 
-    if jobs <= 1 or len(todo) <= 1:
+    if jobs <= 1 and executor == "process":
         for n, c in todo:
             finished(worker(n, c, seed))
         return done
-    ctx = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
-        futures = [pool.submit(worker, n, c, seed) for n, c in todo]
-        for future in concurrent.futures.as_completed(futures):
-            finished(future.result())
+    failed = []
+    for k, result in run_tasks(worker, [(n, c, seed) for n, c in todo], jobs=jobs, executor=executor):
+        if isinstance(result, BaseException):
+            failed.append((todo[k][0], result))
+            say(f"convergence: {todo[k][0]} failed: {type(result).__name__}: {result}")
+        else:
+            finished(result)
+    if failed:
+        raise RuntimeError("convergence: no rung for " + ", ".join(f"{n} ({type(e).__name__}: {e})" for n, e in failed))
     return done

@@ -240,21 +240,33 @@ def check_entries(spec: ModeSpec, metrics: dict[str, float] | None) -> list[dict
     return out
 
 
-def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
-    """``doc`` (results.json) with every mode's checks, pass/fail and the counts judged again by the registered
-    specs' current checks on the stored metrics: for a change of the checks alone, without re-running.  Each mode's
-    headline metric is set beside the converged rung stored now (:mod:`beamloco.convergence`)."""
+def _stored_metrics(entry: dict[str, Any]) -> dict[str, float]:
+    stored = {**entry.get("other_metrics", {}), **entry["metrics"]}  # results.json before the split: all in one
+    return {k: (math.nan if v is None else v) for k, v in stored.items()}
+
+
+def with_convergence(doc: dict[str, Any]) -> dict[str, Any]:
+    """A copy of ``doc`` (results.json) with each mode's headline metric set beside the converged rung stored now
+    (:func:`beamloco.convergence.compare`): a rung measured after the run shows without re-running it."""
     doc = json.loads(json.dumps(doc))
     rungs = convergence.load()
     for entry in doc["modes"]:
+        entry["convergence"] = None if entry["error"] else jsonable(convergence.compare(
+            MODES[entry["name"]], _stored_metrics(entry), entry["cycles"], doc["settings"].get("seed", 0), rungs,
+            entry.get("overrides")))
+    return doc
+
+
+def rejudge(doc: dict[str, Any]) -> dict[str, Any]:
+    """``doc`` (results.json) with every mode's checks, pass/fail and the counts judged again by the registered
+    specs' current checks on the stored metrics: for a change of the checks alone, without re-running."""
+    doc = with_convergence(doc)
+    for entry in doc["modes"]:
         spec = MODES[entry["name"]]
         ran = not entry["error"]
-        stored = {**entry.get("other_metrics", {}), **entry["metrics"]}  # results.json before the split: all in one
-        metrics = {k: (math.nan if v is None else v) for k, v in stored.items()} if ran else None
+        metrics = _stored_metrics(entry) if ran else None
         entry["checks"] = jsonable(check_entries(spec, metrics))
         entry["passed"] = ran and not entry["warnings"] and all(c["pass"] for c in entry["checks"] if not c["figure"])
-        entry["convergence"] = jsonable(convergence.compare(
-            spec, metrics, entry["cycles"], doc["settings"].get("seed", 0), rungs, entry.get("overrides"))) if ran else None
     doc["passed"] = all(e["passed"] for e in doc["modes"])
     doc["n_passed"] = sum(e["passed"] for e in doc["modes"])
     doc["n_figures"] = sum(c["figure"] for e in doc["modes"] for c in e["checks"])
@@ -612,12 +624,12 @@ def update_readme(results: str = "results", files: Sequence[str] = ("README.md",
                   again: bool = False) -> list[str]:
     """Replace the block between :data:`START` and :data:`END` in each of ``files`` (repository paths; those without
     the markers are left alone) with the table of ``results/results.json`` and copy its frames, and the docs' Fig 11b
-    (:func:`update_fig11b`); ``again``: the stored metrics judged by the current checks first (:func:`rejudge`).
-    Returns the files updated."""
+    (:func:`update_fig11b`), each mode beside its converged rung stored now (:func:`with_convergence`); ``again``:
+    the stored metrics judged by the current checks first (:func:`rejudge`).  Returns the files updated."""
     folder = pathlib.Path(results)
     if not folder.is_absolute():
         folder = ROOT / folder
-    doc = json.loads((folder / "results.json").read_text())
+    doc = with_convergence(json.loads((folder / "results.json").read_text()))
     if again:
         doc = rejudge(doc)
         doc["command"] = [*doc["command"], "(verdicts judged again on its stored metrics by the current checks: "

@@ -7,14 +7,13 @@ spec's expectation, filmed and tabulated with no code here.
 
 from __future__ import annotations
 
-import concurrent.futures
 import hashlib
 import json
 import math
-import multiprocessing
 import os
 import pathlib
 import sys
+import tempfile
 import time
 import traceback
 from typing import Any, Callable, Sequence
@@ -26,6 +25,7 @@ from beamloco import comparison, convergence, versions
 from beamloco.envs import render, view
 from beamloco.envs.modes import ModeSpec
 from beamloco.envs.runner import RunResult, run_paper_gait
+from beamloco.executor import ATTEMPTS, WorkerDied, check_executor, run_tasks
 from beamloco.progress import LOG_EVERY
 from beamloco.report import (
     ModeRun, jsonable, mode_entry, readme_link, report_markdown, results_document, spec_settings, summary_line,
@@ -150,9 +150,6 @@ def progress_bar(total: float, disable: bool) -> tqdm:
     )
 
 
-ATTEMPTS = 2
-"""Times a mode is started in :func:`reproduce`'s worker processes before a dying worker fails it."""
-
 
 def default_jobs() -> int:
     """Processes ``reproduce`` uses by default: one per CPU core this process may run on."""
@@ -166,6 +163,21 @@ def _run_in_worker(spec: ModeSpec, overrides: dict[str, Any], cycles: float, kwa
     """One mode in a worker process of :func:`reproduce` (no bar: the parent prints a line per finished mode; a long
     mode prints a line every ~30 s, see :class:`_StepHook`)."""
     return run_mode(spec, overrides, cycles, heartbeat=True, **kwargs)
+
+
+def _run_in_ray(spec: ModeSpec, overrides: dict[str, Any], cycles: float,
+                kwargs: dict[str, Any]) -> tuple[ModeRun, bytes | None]:
+    """One mode on a Ray worker, perhaps on another machine: its video is made in the worker's own temporary folder
+    and comes back as bytes with the run (the driver writes it where :func:`reproduce` names it)."""
+    target = kwargs.get("video")
+    if target is None:
+        return _run_in_worker(spec, overrides, cycles, kwargs), None
+    with tempfile.TemporaryDirectory(prefix="beamloco-") as tmp:
+        local = pathlib.Path(tmp) / pathlib.Path(target).name
+        run = _run_in_worker(spec, overrides, cycles, {**kwargs, "video": local})
+        data = local.read_bytes() if run.video is not None else None
+    run.video = pathlib.Path(target) if data is not None else None
+    return run, data
 
 
 def _order(specs: Sequence[ModeSpec], cycles: Sequence[float]) -> list[int]:
@@ -184,14 +196,15 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
               settings: dict[str, Any], argv: Sequence[str], *, seed: int = 0, video: bool = True, keyframes: int = 4,
               width: int = view.DEFAULT_WIDTH, height: int = view.DEFAULT_HEIGHT, fps: float = view.DEFAULT_FPS,
               playback: float = 1.0, no_progress: bool = False, jobs: int = 1, resume: bool = False,
-              converge: bool = False) -> dict[str, Any]:
+              converge: bool = False, executor: str = "process") -> dict[str, Any]:
     """Run every spec's paper gait (``cycles`` periods each), filmed to ``out/<Mode>.mp4`` if ``video``; write
     ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a line per mode and a
     summary.  Returns the results document.
 
     ``jobs`` > 1 runs the modes in that many worker processes (spawned: each has its own MuJoCo and GL context), a
     mode per task: every mode's run is deterministic and independent of the others, so the table, the videos and the
-    contact sheet are those of a serial run; only the wall times differ (modes share the cores).
+    contact sheet are those of a serial run; only the wall times differ (modes share the cores).  ``executor="ray"``
+    runs them on a Ray cluster instead, ``jobs`` at a time (:mod:`beamloco.executor`), with the same outputs.
 
     Every mode that finishes is kept at once in ``out/modes/`` (:data:`RUNS`).  ``resume``: a mode kept there from
     an earlier call with the same spec, run settings, versions and code, that finished without error and whose video is
@@ -204,6 +217,7 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
     not run again."""
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs={jobs!r} must be a whole number >= 1")
+    check_executor(executor)
     if converge and overrides:
         raise ValueError(f"converge: the converged rungs measure the registered defaults; this run overrides "
                          f"{', '.join(sorted(overrides))}")
@@ -222,21 +236,23 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
                 print(f"{summary_line(kept)}  [kept from an earlier run: {out / RUNS / (spec.name + '.json')}]")
     todo = [i for i in range(len(specs)) if i not in runs]
     if converge:
-        convergence.measure_all([s.name for s in specs], list(cycles), seed=seed, jobs=jobs, skip_fresh=resume)
+        convergence.measure_all([s.name for s in specs], list(cycles), seed=seed, jobs=jobs, skip_fresh=resume,
+                                executor=executor)
 
     def finished(i: int, run: ModeRun) -> None:
         runs[i] = run
         _save_run(out, run, keys[i])
 
     jobs = min(jobs, len(todo)) if todo else 1
-    if jobs == 1:
+    if jobs == 1 and executor == "process":
         _serial(specs, cycles, overrides, videos, kwargs, no_progress, todo, finished)
     else:
-        _parallel(specs, cycles, overrides, videos, kwargs, jobs, no_progress, todo, finished)
+        _parallel(specs, cycles, overrides, videos, kwargs, jobs, no_progress, todo, finished, executor=executor)
     ordered = [runs[i] for i in range(len(specs))]
     wall = time.perf_counter() - t_start
     sheet = _write_frames(ordered, out) if video else None
-    doc = results_document(ordered, {**settings, "jobs": jobs, "resumed": len(specs) - len(todo)}, wall, list(argv))
+    doc = results_document(ordered, {**settings, "jobs": jobs, "executor": executor,
+                                     "resumed": len(specs) - len(todo)}, wall, list(argv))
     (out / "results.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
     rows = comparison.efficiency_rows(doc)
     fig11b = comparison.efficiency_plot(rows, out / "fig11b.png", f"Fig 11b measured: {' '.join(doc['command'])}, "
@@ -245,7 +261,8 @@ def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.P
                                                    fig11b.name if fig11b else None))
     print(f"{verdict_summary(doc)}; wrote {out / 'REPORT.md'}, {out / 'results.json'}"
           + (f", {sum(r.video is not None for r in ordered)} videos and {sheet}" if sheet else "")
-          + f" in {wall:.1f} s ({jobs} process{'es' if jobs > 1 else ''}"
+          + f" in {wall:.1f} s ({jobs} {'Ray task' if executor == 'ray' else 'process'}"
+          + f"{'' if jobs == 1 else 'es' if executor == 'process' else 's'} at a time"
           + (f", {_count(len(specs) - len(todo), 'mode')} kept from an earlier run" if len(todo) < len(specs) else "")
           + ")")
     return doc
@@ -334,43 +351,38 @@ def _serial(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[
 def _parallel(specs: Sequence[ModeSpec], cycles: Sequence[float], overrides: dict[str, Any],
               videos: Sequence[pathlib.Path | None], kwargs: dict[str, Any], jobs: int, no_progress: bool,
               todo: Sequence[int], finished: Callable[[int, ModeRun], None],
-              worker: Callable[..., ModeRun] = _run_in_worker) -> None:
-    """The modes ``todo`` in a pool of ``jobs`` spawned processes; ``finished(i, run)`` and a line per mode as it
-    finishes, a bar over the modes on a terminal.  A worker that dies (killed, out of memory) breaks the pool: the
-    modes not finished then are run again in a new pool, each at most :data:`ATTEMPTS` times in all, then reported
-    failed with the error.  ``worker`` (a module-level function, as :func:`_run_in_worker`) runs one mode."""
-    attempts = {i: 0 for i in todo}
-    ctx = multiprocessing.get_context("spawn")  # no fork of a process that holds MuJoCo, GL or threads
+              worker: Callable[..., Any] | None = None, executor: str = "process") -> None:
+    """The modes ``todo`` on ``executor`` (:func:`beamloco.executor.run_tasks`: ``jobs`` spawned processes, or a Ray
+    cluster), ``jobs`` at a time; ``finished(i, run)`` and a line per mode as it finishes, a bar over the modes on a
+    terminal.  A mode whose worker dies (killed, out of memory) is started again, at most :data:`ATTEMPTS` times in
+    all, then reported failed with the error.  ``worker`` (a module-level function, as :func:`_run_in_worker`) runs
+    one mode; on Ray the default is :func:`_run_in_ray`, which brings the video back from the worker's machine."""
+    worker = worker or (_run_in_ray if executor == "ray" else _run_in_worker)
+    order = [todo[k] for k in _order([specs[i] for i in todo], [cycles[i] for i in todo])]
+    tasks = [(specs[i], overrides, cycles[i], {**kwargs, "video": videos[i]}) for i in order]
+    where = "on Ray" if executor == "ray" else f"{jobs} processes"
     with tqdm(total=len(todo), disable=True if no_progress else None, file=sys.stderr, unit="mode",
-              desc=f"{len(todo)} modes, {jobs} processes") as bar:
-        pending = _order([specs[i] for i in todo], [cycles[i] for i in todo])
-        pending = [todo[k] for k in pending]
-        while pending:
-            with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-                futures = {}
-                for i in pending:
-                    attempts[i] += 1
-                    futures[pool.submit(worker, specs[i], overrides, cycles[i], {**kwargs, "video": videos[i]})] = i
-                pending = []
-                for future in concurrent.futures.as_completed(futures):
-                    i = futures[future]
-                    try:
-                        run = future.result()
-                    except view.RenderBackendError:
-                        pool.shutdown(cancel_futures=True)
-                        raise
-                    except concurrent.futures.process.BrokenProcessPool as err:
-                        if attempts[i] < ATTEMPTS:
-                            pending.append(i)
-                            continue
-                        run = ModeRun(specs[i], overrides, cycles[i], error=f"worker process died: {err}")
-                    except Exception as err:  # noqa: BLE001 - reported in the table, the other modes go on
-                        run = ModeRun(specs[i], overrides, cycles[i], error=f"{type(err).__name__}: {err}")
-                    finished(i, run)
-                    bar.write(summary_line(run))
-                    bar.update(1)
-            if pending:
-                bar.write(f"a worker process died: running {', '.join(specs[i].name for i in pending)} again")
+              desc=f"{len(todo)} modes, {where}") as bar:
+
+        def retry(ks: list[int]) -> None:
+            names = ", ".join(specs[i].name for i in sorted(order[k] for k in ks))
+            bar.write(f"a worker process died: running {names} again")
+
+        for k, result in run_tasks(worker, tasks, jobs=jobs, executor=executor, attempts=ATTEMPTS, on_retry=retry):
+            i = order[k]
+            if isinstance(result, view.RenderBackendError):
+                raise result
+            if isinstance(result, WorkerDied):
+                run = ModeRun(specs[i], overrides, cycles[i], error=str(result))
+            elif isinstance(result, BaseException):  # reported in the table, the other modes go on
+                run = ModeRun(specs[i], overrides, cycles[i], error=f"{type(result).__name__}: {result}")
+            else:
+                run, video = result if isinstance(result, tuple) else (result, None)
+                if video is not None:
+                    videos[i].write_bytes(video)
+            finished(i, run)
+            bar.write(summary_line(run))
+            bar.update(1)
 
 
 def _write_frames(runs: Sequence[ModeRun], out: pathlib.Path) -> pathlib.Path | None:

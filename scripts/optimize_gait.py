@@ -13,7 +13,8 @@ candidate is one constant action held for the paper run's length; its score is a
     python scripts/optimize_gait.py Crawl --fix amplitude=0                 # at the paper's amplitude
     python scripts/optimize_gait.py Crawl --generations 1 --popsize 4 --cycles 2   # a smoke run
 
-Candidates are evaluated in parallel (``--workers``, default one per core).  Writes ``results/rl/<Mode>-cmaes/``
+Candidates are evaluated in parallel (``--workers``, default one per core), in local processes or, with ``--executor
+ray``, on a Ray cluster.  Writes ``results/rl/<Mode>-cmaes/``
 ``record.json`` (best gait, its measurement beside the paper gait's, every generation, the cost) and, unless
 ``--no-video``, ``gait.mp4``.
 """
@@ -36,7 +37,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--sigma0", type=float, default=0.3, help="initial step size (the action range is [-1, 1])")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--cycles", type=float, default=None, help="periods per candidate (default: the paper run)")
-    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="candidates scored at once")
+    ap.add_argument("--executor", choices=("process", "ray"), default="process",
+                    help="score candidates in local processes (default) or on a Ray cluster (RAY_ADDRESS, or a "
+                    "local one; pip install 'beamloco[cluster]')")
     ap.add_argument("--fix", nargs="*", metavar="FIELD=VALUE", help="hold gait fields fixed (amplitude, rate, bias)")
     ap.add_argument("--set", nargs="*", metavar="FIELD=VALUE", help="ModeSpec / pattern overrides")
     ap.add_argument("--defaults", action="store_true",
@@ -55,7 +59,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cfg = OptimizeConfig(
             mode=args.mode, objective=args.objective, generations=args.generations, popsize=args.popsize,
-            sigma0=args.sigma0, seed=args.seed, cycles=args.cycles, workers=args.workers, fixed=parse_fixed(args.fix),
+            sigma0=args.sigma0, seed=args.seed, cycles=args.cycles, workers=args.workers, executor=args.executor,
+            fixed=parse_fixed(args.fix),
             overrides=parse_overrides(args.set), defaults=args.defaults, video=not args.no_video,
             video_cycles=args.video_cycles, out=args.out, argv=list(argv if argv is not None else sys.argv[1:]),
         )

@@ -12,6 +12,7 @@ settling and episode) beside the paper gait measured the same way, and each run 
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -24,6 +25,7 @@ from typing import Any, Callable
 import numpy as np
 
 from beamloco import rl
+from beamloco.executor import check_executor, run_tasks, session
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.versions import LEARNING, versions_record
 
@@ -284,6 +286,10 @@ class OptimizeConfig:
     cycles: float | None = None
     """Periods per candidate (None: the paper run)."""
     workers: int = dataclasses.field(default_factory=lambda: os.cpu_count() or 1)
+    """Candidates scored at once."""
+    executor: str = "process"
+    """Where candidates are scored: ``"process"`` (local worker processes) or ``"ray"`` (a Ray cluster,
+    :mod:`beamloco.executor`)."""
     fixed: dict[int, float] = dataclasses.field(default_factory=dict)
     """Gait fields held fixed: index in :data:`beamloco.rl.GAIT_FIELDS` -> value (:func:`parse_fixed`)."""
     overrides: dict[str, Any] = dataclasses.field(default_factory=dict)
@@ -335,6 +341,7 @@ def check_optimize(cfg: OptimizeConfig) -> None:
         raise ValueError("--generations >= 1, --popsize >= 2, --workers >= 1, 0 < --sigma0 <= 1")
     if not cfg.free:
         raise ValueError("every gait field is fixed: nothing to optimise")
+    check_executor(cfg.executor)
 
 
 def score(mode: str, action: list[float], objective: str, cycles: float | None, settings: dict[str, Any],
@@ -344,6 +351,11 @@ def score(mode: str, action: list[float], objective: str, cycles: float | None, 
     value = rec.get(objective, math.nan)
     rec["objective"] = value if (math.isfinite(value) and not rec["warnings"]) else -math.inf
     return rec
+
+
+def _failed(err: BaseException) -> dict[str, Any]:
+    """A candidate whose worker died or raised: scored as the worst (the search goes on), the reason kept."""
+    return {"objective": -math.inf, "sim_seconds": 0.0, "warnings": [f"{type(err).__name__}: {err}"]}
 
 
 def _search(cfg: OptimizeConfig, settings: dict[str, Any],
@@ -360,13 +372,20 @@ def _search(cfg: OptimizeConfig, settings: dict[str, Any],
     generations: list[dict[str, Any]] = []
     best: dict[str, Any] = {"objective": -math.inf}
     n_eval, sim, t0 = 0, 0.0, time.perf_counter()
-    with ProcessPoolExecutor(max_workers=cfg.workers) as pool:
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(session(cfg.executor, cfg.workers))
+        # local processes: one pool kept warm over the generations; Ray keeps its own workers
+        pool = stack.enter_context(ProcessPoolExecutor(max_workers=cfg.workers)) if cfg.executor == "process" else None
         while not es.stop():
             xs = es.ask()
             actions = [cfg.full(x) for x in xs]
+            tasks = [(cfg.mode, a, cfg.objective, cfg.cycles, settings, cfg.seed) for a in actions]
+            if pool is not None:
+                recs = list(pool.map(score, *zip(*tasks)))
+            else:
+                done = dict(run_tasks(score, tasks, jobs=cfg.workers, executor=cfg.executor))
+                recs = [_failed(done[k]) if isinstance(done[k], BaseException) else done[k] for k in range(len(xs))]
             n = len(xs)
-            recs = list(pool.map(score, [cfg.mode] * n, actions, [cfg.objective] * n, [cfg.cycles] * n,
-                                 [settings] * n, [cfg.seed] * n))
             n_eval, sim = n_eval + n, sim + sum(r["sim_seconds"] for r in recs)
             es.tell(xs, [-r["objective"] if math.isfinite(r["objective"]) else 1e9 for r in recs])
             i = int(np.argmax([r["objective"] for r in recs]))

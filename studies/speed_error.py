@@ -28,6 +28,7 @@ import numpy as np
 
 from beamloco.envs.modes import MODES, ModeSpec
 from beamloco.envs.runner import run_paper_gait
+from beamloco.executor import EXECUTORS, run_tasks
 from beamloco.studies.bench_modes import bench_mode, default_modes, formula_value, run_cycles
 from beamloco.studies.harness import Report, Study, clean, fmt, machine, pct, warned, write_report
 from beamloco.studies.harness import progress as report_progress
@@ -198,26 +199,50 @@ def speed_error(
     variants: bool = True,
     cycles: float | None = None,
     progress: bool = True,
+    jobs: int = 1,
+    executor: str = "process",
 ) -> dict[str, Any]:
     """Measure every mode (default: :func:`default_modes`) over its ladder; the results :func:`write_speed_error`
-    writes."""
+    writes.  ``jobs`` > 1 or ``executor="ray"``: the rungs of all modes run ``jobs`` at a time in worker processes or
+    on a Ray cluster (:mod:`beamloco.executor`); the metrics are those of a serial run, the real-time factors carry
+    the sharing of the cores (serial: one run at a time, the cleanest timings)."""
     modes = default_modes() if modes is None else list(modes)
     for name in modes:
         if name not in MODES:
             raise ValueError(f"unknown mode {name!r}; registered modes: {', '.join(MODES)}")
-    out: dict[str, Any] = {"machine": machine(), "tolerance": TOLERANCE, "modes": {}}
-    for name in modes:
-        settings = ladder(name, segments, timesteps, max_relative_cost, variants)
-        rows = []
-        for k, s in enumerate(settings):
+    out: dict[str, Any] = {"machine": machine(), "tolerance": TOLERANCE, "jobs": jobs, "executor": executor,
+                           "modes": {}}
+    ladders = {name: ladder(name, segments, timesteps, max_relative_cost, variants) for name in modes}
+    tasks = [(name, s, cycles) for name in modes for s in ladders[name]]
+
+    def shown(k: int, row: dict[str, Any], seconds: float) -> None:
+        name, s, _ = tasks[k]
+        if progress:
+            report_progress(f"[{name} {ladders[name].index(s) + 1}/{len(ladders[name])}] {s.label}: "
+                            f"{bench_mode(name).metric}={row['value']:.5g} rtf={row['real_time_factor']:.3g} "
+                            f"({seconds:.1f} s){warned(row['warnings'])}")
+
+    rows: dict[int, dict[str, Any]] = {}
+    t0 = time.perf_counter()
+    if jobs == 1 and executor == "process":
+        for k, task in enumerate(tasks):
+            rows[k] = measure(*task)
+            shown(k, rows[k], time.perf_counter() - t0)
             t0 = time.perf_counter()
-            row = measure(name, s, cycles=cycles)
-            rows.append(row)
-            if progress:
-                report_progress(f"[{name} {k + 1}/{len(settings)}] {s.label}: {bench_mode(name).metric}="
-                                f"{row['value']:.5g} rtf={row['real_time_factor']:.3g} "
-                                f"({time.perf_counter() - t0:.1f} s){warned(row['warnings'])}")
-        out["modes"][name] = analyse(name, rows, settings)
+    else:
+        for k, row in run_tasks(measure, tasks, jobs=jobs, executor=executor):
+            if isinstance(row, BaseException):  # a rung whose worker died or that raised: no value, the reason
+                name, s, _ = tasks[k]
+                row = {"label": s.label, **s.overrides, "value": math.nan, "values": [math.nan],
+                       "real_time_factor": math.nan, "wall_per_sim_second": math.nan,
+                       "warnings": [f"failed: {type(row).__name__}: {row}"]}
+            rows[k] = row
+            shown(k, row, time.perf_counter() - t0)
+    k = 0
+    for name in modes:
+        n = len(ladders[name])
+        out["modes"][name] = analyse(name, [rows[k + j] for j in range(n)], ladders[name])
+        k += n
     return out
 
 
@@ -365,11 +390,15 @@ def _arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--no-variants", action="store_true", help="only the N x dt grid")
     ap.add_argument("--cycles", type=float, default=None, help="gait periods per run (default: per mode)")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--jobs", type=int, default=1, help="rungs run at once (default 1: the cleanest timings)")
+    ap.add_argument("--executor", choices=EXECUTORS, default="process",
+                    help="local worker processes (default) or a Ray cluster (RAY_ADDRESS, or a local one)")
 
 
 def _measure(args: argparse.Namespace) -> Report:
     res = speed_error(args.modes, segments=args.segments, timesteps=[t * 1e-3 for t in args.timesteps_ms],
-                      max_relative_cost=args.max_cost, variants=not args.no_variants, cycles=args.cycles)
+                      max_relative_cost=args.max_cost, variants=not args.no_variants, cycles=args.cycles,
+                      jobs=args.jobs, executor=args.executor)
     if not args.no_plot:
         p = plot_speed_error(res, Path(args.out) / "speed_error.png")
         if p is not None:

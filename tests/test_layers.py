@@ -17,9 +17,10 @@ PACKAGE_DIRS = ("envs", "actuation", "laws", "references", "studies")
 """Sub-packages of ``beamloco`` (the repository root is the package itself)."""
 
 LAYERS: list[tuple[str, ...]] = [
-    # 0: constants and pure numpy, no MuJoCo: versions, the actuation patterns, physical laws, the references
-    ("beamloco.versions", "beamloco.progress", "beamloco.actuation*", "beamloco.laws*", "beamloco.references*",
-     "beamloco.envs.constants", "beamloco.envs.rotations"),
+    # 0: constants and pure numpy, no MuJoCo: versions, progress, the executors, the actuation patterns, physical
+    # laws, the references
+    ("beamloco.versions", "beamloco.progress", "beamloco.executor", "beamloco.actuation*", "beamloco.laws*",
+     "beamloco.references*", "beamloco.envs.constants", "beamloco.envs.rotations"),
     # 1: configuration: the modes as data
     ("beamloco.envs.modes*",),
     # 2: what the builders and the env stand on: options, the medium interface, the gait, frame drawing
