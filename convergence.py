@@ -146,21 +146,24 @@ def stale_reason(entry: dict[str, Any], spec: ModeSpec, cycles: float, seed: int
 def compare(spec: ModeSpec, metrics: dict[str, Any], cycles: float, seed: int, stored: dict[str, dict[str, Any]],
             overrides: dict[str, Any] | None = None) -> dict[str, Any] | None:
     """The headline metric of a default run (``metrics``, ``cycles`` periods from ``seed``) against ``spec``'s stored
-    converged rung: ``{metric, value, converged, error, converged_rtf, rung, date, versions, stale}`` for
-    results.json (``error``: relative, None where it cannot be formed; ``stale``: the reason the rung does not apply,
-    or None; a run with ``overrides`` is not the default the rung measures).  None where no rung is stored."""
+    converged rung: ``{metric, value, converged, error, converged_rtf, rung, date, versions, stale, checks,
+    verdicts_differ, why}`` for results.json (``error``: relative, None where it cannot be formed; ``stale``: the
+    reason the rung does not apply, or None; a run with ``overrides`` is not the default the rung measures).
+    ``checks``: every check of the mode judged on both runs (:func:`check_rows`); ``verdicts_differ``: the
+    quantities whose verdict the converged rung does not share; ``why``: the mode's stated reason where its default
+    is not converged (:attr:`~beamloco.envs.modes.config.BenchMode.unconverged`).  None where no rung is stored."""
     entry = stored.get(spec.name)
     if entry is None:
         return None
-    metric = entry["metric"]
-    value, converged = metrics.get(metric), entry["value"]
-    finite = all(isinstance(v, (int, float)) and math.isfinite(v) for v in (value, converged))
-    error = abs(value - converged) / abs(converged) if finite and converged != 0 else None
+    metric = bench_mode(spec.name).metric  # the rung keeps every metric: a headline chosen since is compared too
+    value, converged = metrics.get(metric), entry["metrics"].get(metric)
+    error = relative_error(value, converged)
+    checks = check_rows(spec, metrics, entry["metrics"])
     stale = (f"this run overrides the defaults ({', '.join(sorted(overrides))})" if overrides
              else stale_reason(entry, spec, cycles, seed))
     return _plain({
         "metric": metric,
-        "unit": entry["unit"],
+        "unit": bench_mode(spec.name).unit,
         "value": value,
         "converged": converged,
         "error": error,
@@ -171,7 +174,35 @@ def compare(spec: ModeSpec, metrics: dict[str, Any], cycles: float, seed: int, s
         "date": entry["date"],
         "versions": {k: entry["versions"].get(k) for k in VERSION_KEYS},
         "stale": stale,
+        "checks": checks,
+        "verdicts_differ": [c["quantity"] for c in checks if c["verdict"] != c["converged_verdict"]],
+        "why": bench_mode(spec.name).unconverged,
+        "evidence": bench_mode(spec.name).unconverged_evidence,
     })
+
+
+def relative_error(value: Any, converged: Any) -> float | None:
+    """``|value - converged| / |converged|``; None where either is not a finite number or ``converged`` is 0."""
+    finite = all(isinstance(v, (int, float)) and math.isfinite(v) for v in (value, converged))
+    return abs(value - converged) / abs(converged) if finite and converged != 0 else None
+
+
+def check_rows(spec: ModeSpec, metrics: dict[str, Any], converged: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every check of ``spec`` (qualitative outcomes and paper figures) judged on a default run's ``metrics`` and
+    on the converged rung's: ``{quantity, figure, value, converged, error, verdict, converged_verdict}``.  The
+    verdicts are the convergence that matters most: a pass, or a confirmed figure, that the converged run does not
+    share is a resolution artefact.  The stored metrics hold None for a non-finite value."""
+    def finite(d: dict[str, Any]) -> dict[str, float]:
+        return {k: (math.nan if v is None else v) for k, v in d.items()}
+
+    metrics, converged = finite(metrics), finite(converged)
+    rows = []
+    for c in spec.checks:
+        value, fine = c.measure(metrics), c.measure(converged)
+        rows.append({"quantity": c.quantity, "figure": c.figure, "value": value, "converged": fine,
+                     "error": relative_error(value, fine), "verdict": c.verdict(value),
+                     "converged_verdict": c.verdict(fine)})
+    return rows
 
 
 def _worker(name: str, cycles: float, seed: int) -> dict[str, Any]:

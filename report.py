@@ -407,9 +407,15 @@ def rtf_cell(entry: dict[str, Any]) -> str:
     return rtf
 
 
-def convergence_cell(entry: dict[str, Any]) -> str:
+def _percent(error: float) -> str:
+    return f"{100 * error:.2g} %" if error < 0.1 else f"{100 * error:.0f} %"
+
+
+def convergence_cell(entry: dict[str, Any], readme: str = "README.md") -> str:
     """The headline metric's error against the converged rung (2N, dt / 2): ``efficiency 3.1 % ✓`` (within
-    :data:`~beamloco.convergence.TOLERANCE`), ``12 % (over 5 %)``, ``stale: <why>`` or ``not measured``."""
+    :data:`~beamloco.convergence.TOLERANCE`), ``12 % (over 5 %)``, ``stale: <why>`` or ``not measured``; then each
+    check whose verdict the rung does not share (``at the converged rung: past_obstacle = 0.0066 m FAIL``), and
+    where either is so, the mode's stated reason with its measurement (:attr:`BenchMode.unconverged`)."""
     conv = entry.get("convergence")
     if entry["error"] or conv is None:
         return "not measured"
@@ -417,11 +423,21 @@ def convergence_cell(entry: dict[str, Any]) -> str:
         return f"stale: {_md(conv['stale'])}"
     head = f"{_md(conv['metric'])} "
     if conv["error"] is None:
-        return head + f"n/a (converged {format_value(conv['converged'])})"
-    pct = f"{100 * conv['error']:.2g} %" if conv["error"] < 0.1 else f"{100 * conv['error']:.0f} %"
-    cell = head + pct + (" ✓" if conv["within_tolerance"] else f" (over {100 * convergence.TOLERANCE:g} %)")
+        cell = head + f"n/a (default {format_value(conv['value'])}, converged {format_value(conv['converged'])})"
+    else:
+        cell = head + _percent(conv["error"]) + (
+            " ✓" if conv["within_tolerance"] else f" (over {100 * convergence.TOLERANCE:g} %)")
+    rows = {c["quantity"]: c for c in conv.get("checks", ())}
+    differ = [rows[q] for q in conv.get("verdicts_differ", ()) if q in rows]
+    if differ:
+        cell += "<br>at the converged rung: " + ", ".join(
+            f"{_md(c['quantity'])} = {format_value(c['converged'])} {c['converged_verdict']}" for c in differ)
+    if conv.get("why") and (differ or not conv["within_tolerance"]):
+        cell += f"<br>why: {_md(conv['why'])}"
+        if conv.get("evidence"):
+            cell += f" ({_evidence_link(conv['evidence'], readme)})"
     if conv.get("warnings"):
-        cell += f"; the rung warned: {_md(conv['warnings'][0])}"
+        cell += f"<br>the rung warned: {_md(conv['warnings'][0])}"
     return cell
 
 
@@ -448,6 +464,30 @@ def convergence_note(doc: dict[str, Any]) -> str:
     return text
 
 
+def convergence_checks_table(doc: dict[str, Any]) -> str:
+    """REPORT.md's section on convergence check by check: every check's quantity at the default and at the converged
+    rung (2N, dt / 2), the relative error and both verdicts, a verdict the rung does not share in bold."""
+    lines = ["## Convergence, check by check", "",
+             "Every check of every mode with a current converged rung: the quantity at the default and at the rung "
+             "(twice the segments, half the timestep; `assets/convergence.json`), its relative error, and the verdict "
+             "of each. A verdict the converged run does not share is in bold: that outcome is the resolution's, not "
+             "the model's.", "",
+             "| Mode | Quantity | Default | Converged | Error | Verdict: default / converged |",
+             "|---|---|---|---|---|---|"]
+    for e in doc["modes"]:
+        conv = e.get("convergence")
+        if not conv or conv["stale"]:
+            continue
+        for c in conv.get("checks", ()):
+            err = _percent(c["error"]) if c["error"] is not None else "n/a"
+            verdicts = f"{c['verdict']} / {c['converged_verdict']}"
+            if c["verdict"] != c["converged_verdict"]:
+                verdicts = f"**{verdicts}**"
+            lines.append(f"| {_md(e['name'])} | {_md(c['quantity'])} | {format_value(c['value'])} | "
+                         f"{format_value(c['converged'])} | {err} | {verdicts} |")
+    return "\n".join(lines) + "\n"
+
+
 def results_table(doc: dict[str, Any], link_prefix: str = "", readme: str = "README.md") -> str:
     """The Markdown table of ``doc`` (results.json): mode, paper figure, paper's result, the qualitative checks
     measured, pass/fail on them, the paper's figures measured beside the paper's (confirmed or not, never a
@@ -464,7 +504,7 @@ def results_table(doc: dict[str, Any], link_prefix: str = "", readme: str = "REA
         lines.append(
             f"| {_md(e['name'])} | {_md(e['figure'])} | {_md(e['paper_result'] or e['description'])} | "
             f"{measured_cell(e)} | {'pass' if e['passed'] else '**FAIL**'} | {figures_cell(e, readme)} | {rtf_cell(e)} | "
-            f"{convergence_cell(e)} | {video} |"
+            f"{convergence_cell(e, readme)} | {video} |"
         )
     return "\n".join(lines) + "\n\n" + convergence_note(doc) + "\n"
 
@@ -508,6 +548,7 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
         if fig11b:
             lines += [f"![Fig 11b measured: movement efficiency against deformation level]({fig11b})", ""]
         lines += [comparison.efficiency_table(rows)]
+    lines += [convergence_checks_table(doc)]
     video = (f"videos {s['width']}x{s['height']} at {s['fps']:g} fps, {s['playback']:g}x real time, "
              f"via MUJOCO_GL={doc['gl_backend']}") if s["video"] else "no video"
     over = ", ".join(f"`{k}={format_value(v)}`" for k, v in s["overrides"].items()) or "none"

@@ -15,6 +15,7 @@ from typing import Sequence
 STUDIES: dict[str, str] = {
     "arch-fidelity": "arch_fidelity",
     "crawl-period": "crawl_period",
+    "default-spread": "default_spread",
     "evaluate-policy": "evaluate_policy",
     "gait-resolution": "gait_resolution",
     "helix-rolling": "helix_rolling",

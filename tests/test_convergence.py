@@ -106,3 +106,62 @@ def test_every_shipped_rung_measures_the_current_defaults() -> None:
         if why:
             stale[name] = why
     assert not stale, stale
+
+
+def test_every_check_is_judged_on_both_runs_and_a_verdict_the_rung_does_not_share_is_named() -> None:
+    """JumpObstacle's three checks on a default that clears the block and a rung that clips it (the numbers are the
+    test's): the comparison names the check whose verdict differs, the cell shows it with the mode's reason."""
+    spec = MODES["JumpObstacle"]
+    default = {"airborne_time": 1.03, "past_obstacle": 0.12, "obstacle_contact_time": 0.0}
+    fine = {"airborne_time": 1.07, "past_obstacle": 0.007, "obstacle_contact_time": 0.15}
+    rows = convergence.check_rows(spec, default, fine)
+    assert [r["quantity"] for r in rows] == [c.quantity for c in spec.checks]
+    contact = next(r for r in rows if r["quantity"] == "obstacle_contact_time")
+    assert (contact["verdict"], contact["converged_verdict"]) == ("pass", "FAIL") and contact["error"] == 1.0
+    stored = {"JumpObstacle": {**_rung("JumpObstacle", 0.15, 1.0), "metric": "obstacle_contact_time",
+                               "metrics": fine}}
+    conv = convergence.compare(spec, default, 1.0, 0, stored)
+    # the headline is the mode's current one (past_obstacle), read from the rung's stored metrics
+    assert conv["metric"] == "past_obstacle" and conv["converged"] == 0.007 and not conv["within_tolerance"]
+    assert conv["verdicts_differ"] == ["obstacle_contact_time"] and conv["why"] and conv["evidence"]
+    cell = report.convergence_cell({"name": "JumpObstacle", "error": None, "real_time_factor": 2.0,
+                                    "convergence": conv}, readme="../README.md")
+    assert "at the converged rung: obstacle_contact_time = 0.15 FAIL" in cell
+    assert "why: the first jump lands just past the block" in cell
+    assert "(../docs/benchmarks.md#defaults-against-the-converged-rung)" in cell
+    # a None (non-finite, as JSON stores it) on either side is judged as NaN: no verdict, no error
+    missing = convergence.check_rows(spec, {**default, "past_obstacle": None}, fine)
+    assert missing[1]["error"] is None and missing[1]["verdict"] == "FAIL"
+
+
+def test_the_report_tabulates_every_check_of_every_current_rung() -> None:
+    conv = convergence.compare(MODES["TurnOverLeft"], {"flip": -3.09}, 1.0, 0,
+                               {"TurnOverLeft": _rung("TurnOverLeft", -3.0, 1.0)})
+    table = report.convergence_checks_table({"modes": [{"name": "TurnOverLeft", "convergence": conv},
+                                                       {"name": "Crawl", "convergence": None}]})
+    assert "| TurnOverLeft | flip | -3.09 | -3 | 3 % | pass / pass |" in table and "Crawl" not in table
+
+
+def test_the_default_spread_study_splits_the_rung_into_seeds_n_and_dt(tmp_path) -> None:
+    from beamloco.studies import default_spread
+
+    labels = [(label, over, seed) for label, over, seed in default_spread.rungs("Spin", (1,))]
+    fine = convergence.fine_overrides(MODES["Spin"])
+    assert labels[0] == ("default", {}, 0) and labels[1] == ("default, seed 1", {}, 1)
+    assert labels[2][1] == {"n_segments": fine["n_segments"]}
+    assert labels[3][1] == {"timestep": fine["timestep"], "frame_skip": fine["frame_skip"]} and labels[4][1] == fine
+    r = default_spread.measure("TurnOverLeft", {"n_segments": 10}, 0)
+    assert r["headline"] == "flip" and r["checks"][0]["verdict"] in ("pass", "FAIL") and math.isfinite(r["value"])
+    for name in default_spread.MODES_DEFAULT:
+        assert name in MODES
+
+
+def test_every_stated_reason_names_its_measurement() -> None:
+    """A mode that says why its default is not converged says where the spread is measured (test_docs checks the
+    link resolves)."""
+    from beamloco.envs.modes.spec import bench_mode
+
+    stated = [name for name in MODES if bench_mode(name).unconverged]
+    assert {"JumpBackward", "JumpObstacle", "Spin", "HelixRoll"} <= set(stated)
+    for name in stated:
+        assert bench_mode(name).unconverged_evidence.startswith("docs/"), name

@@ -16,6 +16,7 @@ import pytest
 
 import beamloco
 from beamloco.envs.modes import MODES
+from beamloco.envs.modes.spec import bench_mode
 
 ROOT = pathlib.Path(beamloco.__file__).resolve().parent
 DOCS = ROOT / "docs"
@@ -72,17 +73,22 @@ def test_slug_is_mkdocs_default() -> None:
 
 
 EVIDENCE = [(spec.name, c) for spec in MODES.values() for c in spec.checks if c.evidence]
+UNCONVERGED = [(name, bench_mode(name)) for name in MODES if bench_mode(name).unconverged]
 
 
 def test_some_checks_carry_evidence() -> None:
     assert {name for name, _ in EVIDENCE} >= {"Crawl", "Slither", "JumpForward", "HelixRoll"}
 
 
-@pytest.mark.parametrize("name, check", EVIDENCE, ids=[f"{n}-{c.metric}" for n, c in EVIDENCE])
-def test_evidence_names_a_docs_page_and_one_of_its_headings(name, check) -> None:
-    where, _, command = (part.strip() for part in check.evidence.partition(";"))
+@pytest.mark.parametrize("name, evidence", [(n, c.evidence) for n, c in EVIDENCE]
+                         + [(n, b.unconverged_evidence) for n, b in UNCONVERGED],
+                         ids=[f"{n}-{c.metric}" for n, c in EVIDENCE] + [f"{n}-unconverged" for n, _ in UNCONVERGED])
+def test_evidence_names_a_docs_page_and_one_of_its_headings(name, evidence) -> None:
+    """A paper figure's evidence (``Check.evidence``) and an unconverged default's (``BenchMode.unconverged_evidence``,
+    which every stated reason must have)."""
+    where, _, command = (part.strip() for part in evidence.partition(";"))
     path, sep, anchor = where.partition("#")
-    assert path.startswith("docs/") and path.endswith(".md") and sep and anchor, (name, check.evidence)
+    assert path.startswith("docs/") and path.endswith(".md") and sep and anchor, (name, evidence)
     page = ROOT / path
     assert page.is_file(), f"{name}: {path} does not exist"
     assert anchor in anchors(page), f"{name}: no heading of {path} has the anchor #{anchor}: {sorted(anchors(page))}"

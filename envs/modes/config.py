@@ -404,6 +404,13 @@ class BenchMode:
     """Overrides of the runs whose metric is measured at every setting; a setting's error is the largest over them
     (the first probe is the paper gait itself; more probes catch a resolution that only the default gait hides).
     A further probe's error is taken relative to ``max(|its finest value|, |the first probe's finest value|)``."""
+    unconverged: str = ""
+    """Why this mode's default is knowingly not converged (its headline metric more than 5 % from the converged rung,
+    or a check whose verdict the rung does not share), in one line; the main table shows it beside the measured
+    error.  Empty: the default is meant to be converged, and a miss is shown as a miss."""
+    unconverged_evidence: str = ""
+    """Where the spread behind :attr:`unconverged` is measured: ``docs/<page>.md#anchor``, then optionally
+    ``; <command>`` (as :attr:`~beamloco.envs.modes.spec.Check.evidence`; ``tests/test_docs.py`` checks both)."""
 
 
 def from_rest(metric: str, unit: str, note: str) -> BenchMode:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from beamloco.actuation import BendPattern, crawl_bend
@@ -444,7 +445,13 @@ _APEX = (
 )
 add_bench(
     JumpForward=from_rest("max_clearance", "m", _APEX),
-    JumpBackward=from_rest("max_clearance", "m", _APEX),
+    JumpBackward=dataclasses.replace(
+        from_rest("max_clearance", "m", _APEX),
+        unconverged="the take-off's push is under-resolved at dt = 1 ms: the first apex falls with the timestep more "
+        "than with N, and the landing moves with both",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; "
+        "beamloco study default-spread --modes JumpBackward",
+    ),
     Hop=from_rest(
         "max_rise_speed",
         "m/s",

@@ -104,5 +104,10 @@ def _turning(note: str) -> BenchMode:
 
 add_bench(
     SlitherTurn=_turning("steady turn rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
-    Spin=_turning("steady spin rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
+    Spin=dataclasses.replace(
+        _turning("steady spin rate over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)"),
+        unconverged="N = 20 spins faster than N = 40 (the error is N's: halving the timestep hardly moves it); "
+        "the spin's check passes at every rung",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes Spin",
+    ),
 )

@@ -164,6 +164,10 @@ add_bench(
         formula_label="no formula in the paper; column: the no-slip rolling helix's forward speed "
         "(references/helix.py)",
         note="steady speed along the mean heading over cycles 1-3 (ramp 0.5 cycle, 1 cycle discarded)",
+        unconverged="its lateral rolling, and so the paper's lateral-to-forward figure, scatters with N and the start "
+        "with no trend (the forward speed is converged): no N converges it, and the converged rung's value is one "
+        "draw of that scatter",
+        unconverged_evidence="docs/modes/helix.md#helixroll; beamloco study helix-rolling --part resolution",
     ),
     PillarClimb=_climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded; the episode)"),
     PipeClimb=_climbing("rise of the centre of mass per cycle over cycles 1-3 (1 cycle discarded)"),

@@ -7,8 +7,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from beamloco.envs.modes.config import TerrainConfig
-from beamloco.envs.modes.spec import MODES, Check, add
+from beamloco.envs.modes.config import BenchMode, TerrainConfig
+from beamloco.envs.modes.spec import MODES, Check, add, add_bench
 
 ROUGH_RMS = 0.025
 """RMS height (m) of SlitherRough's ground: half the section height h = 0.05 m (the issue's "of order h").  The paper
@@ -192,4 +192,33 @@ add(
         "closed round the wire and screws along it toward its tail; with PillarClimb's wave direction, or round a "
         "wire of 2-4 mm, it unwinds and falls.",
     )
+)
+
+
+# --- benchmark choices (beamloco study speed-error, and the main table's error column) ------------------------------
+add_bench(
+    SlitherRough=BenchMode(
+        metric="speed_kept_rough",
+        note="steady speed along the heading over the flat-floor twin's (the paper figure)",
+        unconverged="the beam stalls on the bumps and what is left of its speed is noise: the ratio scatters over "
+        "seeds, N and dt, every value far under the paper's half",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes SlitherRough",
+    ),
+    SquirmCrevice=BenchMode(
+        metric="through_obstacle",
+        unit="m",
+        note="how far the foremost segment ends past the crevice's far side",
+        unconverged="the error is N's (halving the timestep hardly moves it): N = 40 squirms through slower than "
+        "N = 80, which costs several times the default's time; the checks pass at every rung",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes SquirmCrevice",
+    ),
+    JumpObstacle=BenchMode(
+        metric="past_obstacle",
+        unit="m",
+        note="how far the leading end lands past the block's far face (its first jump)",
+        unconverged="the first jump lands just past the block, and the landing is the jump's least converged "
+        "quantity (JumpBackward): at dt / 2 the beam clips the block, at 2N it lands nearer to it, at both it "
+        "touches it; the pass rests on the default's resolution",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes JumpObstacle",
+    ),
 )
