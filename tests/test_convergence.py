@@ -127,7 +127,7 @@ def test_every_check_is_judged_on_both_runs_and_a_verdict_the_rung_does_not_shar
     cell = report.convergence_cell({"name": "JumpObstacle", "error": None, "real_time_factor": 2.0,
                                     "convergence": conv}, readme="../README.md")
     assert "at the converged rung: obstacle_contact_time = 0.15 FAIL" in cell
-    assert "why: the first jump lands just past the block" in cell
+    assert "why: where the first jump lands is its least converged quantity" in cell
     assert "(../docs/benchmarks.md#defaults-against-the-converged-rung)" in cell
     # a None (non-finite, as JSON stores it) on either side is judged as NaN: no verdict, no error
     missing = convergence.check_rows(spec, {**default, "past_obstacle": None}, fine)

@@ -447,8 +447,9 @@ add_bench(
     JumpForward=from_rest("max_clearance", "m", _APEX),
     JumpBackward=dataclasses.replace(
         from_rest("max_clearance", "m", _APEX),
-        unconverged="the take-off's push is under-resolved at dt = 1 ms: the first apex falls with the timestep more "
-        "than with N, and the landing moves with both",
+        unconverged="the first apex is not monotone in the timestep (one halving lowers it, the next raises it, at "
+        "N = 80 and at 160): it scatters in a band round its mean, the default at the band's top and the converged "
+        "rung at its bottom",
         unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; "
         "beamloco study default-spread --modes JumpBackward",
     ),

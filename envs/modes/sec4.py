@@ -51,8 +51,12 @@ add(
 
 JUMP_BLOCK_HEIGHT = 0.1
 """Height (m) of JumpObstacle's block: two section heights (2 h), above the issue's "at least h"."""
-JUMP_BLOCK_DISTANCE = -0.2
-"""Distance (m) from JumpBackward's tail to the block behind it (negative: behind the tail, the way it jumps)."""
+JUMP_BLOCK_DISTANCE = -0.1
+"""Distance (m) from JumpBackward's tail to the block behind it (negative: behind the tail, the way it jumps).  The
+paper gives none.  The landing is the jump's least converged quantity, so the block is placed on every resolution's
+landing, not the default's alone: the farthest, in 0.05 m steps, that the first jump clears without touching on
+every rung of N = 80-160 x dt = 0.25-1 ms (0.15 m is touched at dt = 0.5 ms; beamloco study default-spread
+--modes JumpObstacle, and the grid in docs/modes/terrain.md)."""
 
 add(
     dataclasses.replace(
@@ -67,7 +71,7 @@ add(
             Check("obstacle_contact_time", "<", 1e-9, paper="over it in flight: never touches the block"),
         ),
         paper_result="the modes may \"jump ... over an obstacle\" (Sec 4)",
-        notes="JumpBackward (Fig 3f-g) with a block 2 h = 0.1 m high and 0.1 m deep 0.2 m behind its tail (the way "
+        notes="JumpBackward (Fig 3f-g) with a block 2 h = 0.1 m high and 0.1 m deep 0.1 m behind its tail (the way "
         "it jumps).  Its first jump carries the whole beam over the block without touching it and lands beyond it; "
         "past_obstacle is how far its rearmost segment (the head, which leads the backward jump) ends past the "
         "block's far face.",
@@ -216,9 +220,9 @@ add_bench(
         metric="past_obstacle",
         unit="m",
         note="how far the leading end lands past the block's far face (its first jump)",
-        unconverged="the first jump lands just past the block, and the landing is the jump's least converged "
-        "quantity (JumpBackward): at dt / 2 the beam clips the block, at 2N it lands nearer to it, at both it "
-        "touches it; the pass rests on the default's resolution",
+        unconverged="where the first jump lands is its least converged quantity (JumpBackward's apex and landing "
+        "are not monotone in the timestep), so how far past the block it lands moves several-fold between rungs; "
+        "the block is placed where every rung clears it, so the checks pass at each",
         unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes JumpObstacle",
     ),
 )
