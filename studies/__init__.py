@@ -31,6 +31,7 @@ STUDIES: dict[str, str] = {
     "slither-siblings": "slither_siblings",
     "slither-validate": "slither_validate",
     "speed-error": "speed_error",
+    "step-profile": "step_profile",
     "square-waves": "square_waves",
     "swim-fluid": "swim_fluid",
     "terrain": "terrain",

@@ -122,3 +122,29 @@ def test_harness_runs_the_chosen_parts_in_order(tmp_path) -> None:
     assert text.index("| 10 | 100 |") < text.index("| 1 | 1 |")
     data = json.loads((tmp_path / "sq.json").read_text())
     assert data["large"] == [{"case": 10, "value": 100}] and [r["value"] for r in data["small"]] == [1, 4]
+
+
+def test_step_profile_accounts_for_every_dof_and_times_the_step(tmp_path) -> None:
+    from beamloco.studies import step_profile
+
+    r = step_profile.profile("Slither", {}, 0.25)
+    assert sum(r["dofs"].values()) == r["nv"] and r["dofs"]["root"] == 6 and r["dofs"]["foot"] == 20
+    assert r["physics_steps"] == round(0.25 * 4.0 / 0.001) and r["us_per_step"] > 0
+    assert 0 < r["constraint_share"] < 1 and 0 <= r["collision_share"] < 1 and 0 < r["mujoco_share"] <= 1.01
+    assert r["contacts"] > 0 and r["constraint_rows"] >= r["contacts"] and r["solver_iterations"] >= 1
+    cg = step_profile.profile("Crawl", {"solver": "CG"}, 0.25)
+    assert cg["solver"] == "CG"
+    with pytest.raises(ValueError, match="solver"):
+        step_profile.profile("Crawl", {"solver": "Jacobi"}, 0.25)
+    text = studies.get("step-profile").run(["--part", "profile", "--modes", "Crawl", "--cycles", "0.25",
+                                             "--set", "solver_iterations=10", "--out", str(tmp_path / "p.md")])
+    assert "| Crawl | N = 20, dt = 2 ms, NEWTON (cap 10) |" in text and "`solver_iterations=10`" in text
+
+
+def test_step_profile_tried_gives_the_error_against_the_stored_rung() -> None:
+    from beamloco import convergence
+    from beamloco.studies import step_profile
+
+    r = step_profile.tried("TurnOverLeft", {"solver_iterations": 10})
+    stored = convergence.load()["TurnOverLeft"]["metrics"]["flip"]
+    assert r["converged"] == stored and r["error"] == pytest.approx(abs(r["value"] - stored) / abs(stored))
