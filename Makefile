@@ -6,6 +6,8 @@
 #   make rl          add the learning extra from the lock (PyTorch CPU build, Stable-Baselines3, CMA-ES) for
 #                    scripts/train.py, scripts/optimize_gait.py and their tests (skipped without it); .ci/run does this
 #   make cluster     add the cluster extra from the lock (Ray) for --executor ray and its tests; .ci/run does this
+#   make warp        add the warp extra from the lock (MuJoCo Warp, warp-lang) for make_vec(..., device=...) and its
+#                    tests on Warp's CPU device; .ci/run does this
 #   make lock        re-resolve requirements/lock*.txt to the newest releases, keeping requirements/pins.txt
 #   make test-latest the suite on the newest releases (no lock), in .venv-latest: drift shows before the lock moves
 #   make versions    every mode's headline metrics under the lock and under the newest MuJoCo, side by side
@@ -18,12 +20,14 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 RL_STAMP := $(VENV)/.installed-rl
 CLUSTER_STAMP := $(VENV)/.installed-cluster
+WARP_STAMP := $(VENV)/.installed-warp
 LATEST := .venv-latest
 LOCKER := .venv-lock
 
 LOCK    := requirements/lock.txt
 LOCK_RL := requirements/lock-rl.txt
 LOCK_CLUSTER := requirements/lock-cluster.txt
+LOCK_WARP := requirements/lock-warp.txt
 PINS    := requirements/pins.txt
 # PyTorch's CPU build comes from PyTorch's own index (plain `torch` on PyPI is a CUDA build of several GB).  The
 # index is passed only where it answers: on a closed network the wheel must lie in a pip find-links folder.
@@ -34,7 +38,7 @@ TORCH_FLAG   = $(shell $(PYTHON) -c "import sys, urllib.request as u; u.urlopen(
 COMPILE = $(LOCKER)/bin/pip-compile -q --allow-unsafe --strip-extras --no-emit-index-url --no-emit-find-links \
           --upgrade -c $(PINS)
 
-.PHONY: reproduce test readme docs gallery rl cluster lock test-latest latest-install versions clean
+.PHONY: reproduce test readme docs gallery rl cluster warp lock test-latest latest-install versions clean
 
 reproduce: $(STAMP)
 	$(BIN)/beamloco reproduce
@@ -80,12 +84,21 @@ $(CLUSTER_STAMP): $(RL_STAMP) $(LOCK_CLUSTER)
 	$(BIN)/python -m beamloco.versions --check $(LOCK_CLUSTER)
 	touch $(CLUSTER_STAMP)
 
+warp: $(WARP_STAMP)
+
+# MuJoCo Warp and warp-lang (a ~150 MB wheel), resolved within the learning lock (its torch, CPU build)
+$(WARP_STAMP): $(RL_STAMP) $(LOCK_WARP)
+	$(BIN)/python -m pip install -q -r $(LOCK_WARP)
+	$(BIN)/python -m beamloco.versions --check $(LOCK_WARP)
+	touch $(WARP_STAMP)
+
 lock: $(PINS) pyproject.toml
 	test -x $(LOCKER)/bin/pip-compile || { $(PYTHON) -m venv $(LOCKER) && $(LOCKER)/bin/pip install -q pip-tools==7.7.0; }
 	$(COMPILE) --extra test --extra plot --extra dm --extra docs -o $(LOCK) pyproject.toml
 	$(COMPILE) $(TORCH_FLAG) -c $(LOCK) --extra test --extra plot --extra dm --extra docs --extra rl -o $(LOCK_RL) \
 	    pyproject.toml requirements/torch.in
 	$(COMPILE) -c $(LOCK_RL) --extra cluster -o $(LOCK_CLUSTER) pyproject.toml
+	$(COMPILE) -c $(LOCK_RL) --extra warp -o $(LOCK_WARP) pyproject.toml
 
 # the newest release of everything (PyTorch: the lock's CPU build), beside the lock's .venv
 test-latest: latest-install
@@ -97,7 +110,7 @@ versions: $(STAMP) latest-install
 latest-install:
 	test -x $(LATEST)/bin/python || $(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/python -m pip install -q --no-deps $(TORCH_FLAG) "$(TORCH_PIN)"
-	$(LATEST)/bin/python -m pip install -q --upgrade --upgrade-strategy eager -e '.[test,plot,dm,rl,cluster]' "$(TORCH_PIN)"
+	$(LATEST)/bin/python -m pip install -q --upgrade --upgrade-strategy eager -e '.[test,plot,dm,rl,cluster,warp]' "$(TORCH_PIN)"
 	$(LATEST)/bin/python -m beamloco.versions
 
 clean:

@@ -345,7 +345,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # listed for --help only: main() hands "study ..." (and its old name "bench ...") to beamloco.studies.main
     sub.add_parser("study", help="run a study: 'beamloco study --list' names them, 'beamloco study NAME -h' says what "
-                   "one measures and writes ('beamloco bench [speed-error|overhead]' is 'beamloco study ...')",
+                   "one measures and writes ('beamloco bench [speed-error|overhead|warp]' is 'beamloco study ...')",
                    add_help=False)
 
     p_run = sub.add_parser("run", help="run one mode's paper gait and print its measurements")
@@ -391,8 +391,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``beamloco`` console script and ``python -m beamloco``; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["bench"]:  # the old name of two studies: bench [speed-error (default) | overhead] ...
-        argv = ["study", *([] if argv[1:2] in (["speed-error"], ["overhead"]) else ["speed-error"]), *argv[1:]]
+    if argv[:1] == ["bench"]:  # studies of speed: bench [speed-error (default) | overhead | warp] ...
+        if argv[1:2] == ["warp"]:
+            argv = ["study", "warp", *argv[2:]]
+        else:
+            argv = ["study", *([] if argv[1:2] in (["speed-error"], ["overhead"]) else ["speed-error"]), *argv[1:]]
     if argv[:1] == ["study"]:
         return study_main(argv[1:])
     try:

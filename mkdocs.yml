@@ -38,6 +38,7 @@ nav:
   - Gallery: gallery.md
   - What the videos show: videos.md
   - Learning: learning.md
+  - Batched worlds on MuJoCo Warp: warp.md
   - Benchmarks: benchmarks.md
   - MuJoCo versions: mujoco-versions.md
   - API: api.md

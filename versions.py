@@ -21,6 +21,8 @@ LEARNING = ("torch", "stable-baselines3", "cma")
 """Distributions named in learning records (besides :data:`CORE`)."""
 DM = ("dm-control",)
 """Named where the dm_control interface ran."""
+WARP = ("mujoco-warp", "warp-lang", "torch")
+"""Named where the MuJoCo Warp backend ran (``versions(*WARP)``)."""
 
 LOCK = pathlib.Path(__file__).resolve().parent / "requirements" / "lock-rl.txt"
 """The full lock of a repository checkout (absent from an installed wheel): every package of every extra."""
@@ -93,7 +95,7 @@ def lock_summary(found: dict[str, str]) -> str:
 
 _LABELS = {"beamloco": "beamloco", "mujoco": "MuJoCo", "gymnasium": "Gymnasium", "numpy": "NumPy",
            "dm-control": "dm_control", "torch": "PyTorch", "stable-baselines3": "Stable-Baselines3", "cma": "cma",
-           "python": "Python"}
+           "mujoco-warp": "MuJoCo Warp", "warp-lang": "Warp", "python": "Python"}
 
 
 def versions_line(record: dict[str, str]) -> str:

@@ -35,6 +35,7 @@ STUDIES: dict[str, str] = {
     "square-waves": "square_waves",
     "swim-fluid": "swim_fluid",
     "terrain": "terrain",
+    "warp": "warp_backend",
     "terrains": "coverage",
     "wheeling": "wheeling",
 }

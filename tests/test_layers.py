@@ -36,7 +36,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("beamloco.envs.beam_env", "beamloco.envs"),
     ("beamloco",),
     # 5: running, filming, reporting; the other interfaces
-    ("beamloco.envs.runner", "beamloco.convergence", "beamloco.envs.render", "beamloco.dm", "beamloco.rl",
+    ("beamloco.envs.runner", "beamloco.convergence", "beamloco.warp_vec", "beamloco.envs.render", "beamloco.dm", "beamloco.rl",
      "beamloco.report", "beamloco.gallery", "beamloco.comparison"),
     ("beamloco.reproduce",),
     # 6: the command line and the studies

@@ -39,8 +39,12 @@ def test_the_lock_pins_every_requirement_within_pyprojects_ranges(lock, extras) 
 def test_the_learning_lock_extends_the_main_lock_and_keeps_the_pins() -> None:
     main, rl, pins = versions.lock_pins(LOCK), versions.lock_pins(LOCK_RL), versions.lock_pins(PINS)
     assert {k: rl[k] for k in main} == main, "lock-rl.txt must pin what lock.txt pins, at the same releases"
-    assert pins and all(rl[k] == v for k, v in pins.items()), (pins, {k: rl.get(k) for k in pins})
+    warp = versions.lock_pins(LOCK_RL.parent / "lock-warp.txt")
+    assert {k: warp[k] for k in rl if k in warp} == {k: rl[k] for k in rl if k in warp}, "lock-warp extends lock-rl"
+    kept = {**rl, **warp}  # each pin in the lock that installs it: MuJoCo Warp's in the warp extra's
+    assert pins and all(kept[k] == v for k, v in pins.items()), (pins, {k: kept.get(k) for k in pins})
     assert pins["mujoco"] == main["mujoco"] and pins["torch"].endswith("+cpu")
+    assert pins["mujoco-warp"] == pins["mujoco"], "MuJoCo Warp at MuJoCo's own release"
 
 
 def test_make_installs_the_lock_and_ci_runs_readmes_test_command() -> None:

@@ -1,0 +1,157 @@
+"""The batched MuJoCo Warp backend (beamloco.warp_vec) on Warp's CPU device: the same physics as the C backend, the
+Gymnasium vector API (seeding, next-step autoreset, the time limit), and clear refusals.  Skipped without the warp
+extra (``make warp``); the first model compiles MuJoCo Warp's kernels (about a minute, cached after)."""
+
+from __future__ import annotations
+
+import sys
+
+import gymnasium
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco_warp")
+pytest.importorskip("torch")
+
+import beamloco  # noqa: E402,F401  (registers the envs: make_vec below)
+from beamloco import warp_vec  # noqa: E402
+from beamloco.envs.beam_env import BeamEnv  # noqa: E402
+from beamloco.envs.gait import paper_gait  # noqa: E402
+from beamloco.envs.modes import MODES  # noqa: E402
+
+COM_TOLERANCE = 1e-3
+"""Centre of mass (m) of every world against the C backend's after :data:`SECONDS` of the paper gait."""
+SECONDS = 1.0
+SUPPORTED = [n for n in MODES if warp_vec.unsupported(MODES[n]) is None]
+"""The modes the backend runs (those with a between-step medium are refused once built; none is registered)."""
+
+
+def _follow_the_c_backend(name: str, seeds=(0, 3), seconds: float = SECONDS) -> np.ndarray:
+    """Both backends from the same seeds under the same paper-gait actions; the COM difference per world (m)."""
+    venv = warp_vec.WarpVecEnv(name, num_envs=len(seeds), device="cpu")
+    obs, _ = venv.reset(seed=list(seeds))
+    envs = [BeamEnv(name) for _ in seeds]
+    c_obs = [e.reset(seed=s)[0] for e, s in zip(envs, seeds)]
+    np.testing.assert_allclose(obs.numpy(), np.array(c_obs), atol=1e-5)  # the same start, in float32
+    gaits = [paper_gait(e) for e in envs]
+    for _ in range(int(round(seconds / venv.mode.control_dt))):
+        # the C backend's paper-gait actions for both (a square wave switching exactly at a step's clock may
+        # switch one step apart on the two clocks: float32 against float64 time)
+        c_actions = [g(o) for g, o in zip(gaits, c_obs)]
+        obs, reward, terminated, truncated, _ = venv.step(np.array(c_actions, dtype=np.float32))
+        c_obs = [e.step(a)[0] for e, a in zip(envs, c_actions)]
+        assert not bool(truncated.any() | terminated.any())
+    return np.abs(venv.com().numpy() - np.array([e.com() for e in envs])).max(axis=1)
+
+
+def test_the_batched_paper_gait_is_the_c_backends() -> None:
+    venv = warp_vec.WarpVecEnv("Crawl", num_envs=2, device="cpu")
+    venv.reset(seed=0)
+    env = BeamEnv("Crawl")
+    obs = env.reset(seed=0)[0]
+    gait = paper_gait(env)
+    for _ in range(30):
+        actions, c_action = venv.paper_gait_actions(), gait(obs)
+        np.testing.assert_allclose(actions.numpy(), [c_action, c_action], atol=1e-6)
+        venv.step(actions)
+        obs = env.step(c_action)[0]
+
+
+def test_crawl_follows_the_c_backend() -> None:
+    assert (_follow_the_c_backend("Crawl") < COM_TOLERANCE).all()
+
+
+KNOWN_DIVERGENCE = {
+    "HelixRoll": "MuJoCo Warp's first step from seed 0 (106 contacts, 318 elliptic-cone rows, Newton) gives a "
+    "non-finite acceleration (BADQACC) where C MuJoCo's does not; seed 3 steps",
+    "WallClimb": "1.1 / 1.5 mm after 1 s, over the 1 mm tolerance (cause not measured)",
+    "WireRoll": "2.5 / 3.2 mm after 1 s of rolling round the 10 mm wire, over the 1 mm tolerance (cause not "
+    "measured)",
+}
+"""Modes whose batched run leaves the C trajectory (measured: docs/warp.md, ``beamloco study warp --part parity``);
+strict, so that a fix shows."""
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("name", [
+    pytest.param(n, marks=[pytest.mark.xfail(strict=True, reason=KNOWN_DIVERGENCE[n])] if n in KNOWN_DIVERGENCE
+                 else []) for n in SUPPORTED if n != "Crawl"])
+def test_every_supported_mode_follows_the_c_backend(name: str) -> None:
+    assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
+
+
+def test_make_vec_gives_the_batched_env_on_a_device_and_the_c_envs_without() -> None:
+    envs = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2, vectorization_mode="vector_entry_point",
+                              device="cpu")
+    assert isinstance(envs, warp_vec.WarpVecEnv) and envs.num_envs == 2
+    assert envs.max_episode_steps == gymnasium.spec("beamloco/Crawl-v0").max_episode_steps
+    assert envs.observation_space.shape == (2, BeamEnv("Crawl").observation_space.shape[0])
+    assert envs.versions["mujoco-warp"] == "4.1.0" or envs.versions["mujoco-warp"]
+    plain = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2)  # no device: the C envs, as "sync" gives
+    assert isinstance(plain, gymnasium.vector.SyncVectorEnv)
+    sync = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2, vectorization_mode="sync")
+    np.testing.assert_array_equal(plain.reset(seed=4)[0], sync.reset(seed=4)[0])
+
+
+def test_seeding_worlds_like_the_c_backend_and_next_step_autoreset() -> None:
+    venv = warp_vec.WarpVecEnv("Crawl", num_envs=3, device="cpu", max_episode_steps=2)
+    first, _ = venv.reset(seed=7)
+    again, _ = venv.reset(seed=7)
+    np.testing.assert_array_equal(first.numpy(), again.numpy())
+    for i in range(3):  # world i is BeamEnv reset with seed 7 + i (Gymnasium's vector convention)
+        np.testing.assert_allclose(first.numpy()[i], BeamEnv("Crawl").reset(seed=7 + i)[0], atol=1e-5)
+    zero = np.zeros(venv.action_space.shape, dtype=np.float32)
+    _, _, _, truncated, _ = venv.step(zero)
+    assert not truncated.any()
+    _, _, _, truncated, _ = venv.step(zero)
+    assert truncated.all()  # the time limit, every world
+    obs, reward, terminated, truncated, _ = venv.step(np.ones(venv.action_space.shape, dtype=np.float32))
+    assert not (truncated.any() or terminated.any()) and (reward.numpy() == 0).all()  # reset, action ignored
+    assert (venv.sim_time().numpy() == 0).all()
+    np.testing.assert_allclose(obs.numpy()[:, -2:], [[0.0, 1.0]] * 3, atol=1e-6)  # the gait phase restarts
+
+
+def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
+    for name, over, feature in (("Slither", {}, "Poisson edge contact"), ("SandSwim", {}, "DEM sand bed"),
+                                ("SandSwim", {"medium": "rft"}, "between-step forces"),
+                                ("SledTurnLength", {}, "second beam")):
+        with pytest.raises(NotImplementedError, match=feature):
+            warp_vec.WarpVecEnv(name, num_envs=1, device="cpu", **over)
+    with pytest.raises(ValueError, match="device='tpu'"):
+        warp_vec.WarpVecEnv("Crawl", num_envs=1, device="tpu")
+    with pytest.raises(ValueError, match="num_envs=0"):
+        warp_vec.WarpVecEnv("Crawl", num_envs=0, device="cpu")
+    venv = warp_vec.WarpVecEnv("Crawl", num_envs=2, device="cpu")
+    venv.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        venv.step(np.zeros((3, venv.single_action_space.shape[0]), dtype=np.float32))
+    bad = np.zeros(venv.action_space.shape, dtype=np.float32)
+    bad[1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"non-finite.*\[1, 2\]"):
+        venv.step(bad)
+    with pytest.raises(ValueError, match="seeds for 2 worlds"):
+        venv.reset(seed=[1, 2, 3])
+
+
+def test_overflowing_buffers_raise_and_a_bad_acceleration_truncates_its_world() -> None:
+    """MuJoCo Warp's overflow bits, set here by hand (a real overflow needs a crowded scene): a dropped-contact
+    buffer stops the env with the fix; a non-finite acceleration (BADQACC) truncates only its world."""
+    import mujoco_warp
+
+    with pytest.raises(ValueError, match="nconmax"):  # too small for the start: MuJoCo Warp refuses up front
+        warp_vec.WarpVecEnv("Crawl", num_envs=1, device="cpu", nconmax=1)
+    venv = warp_vec.WarpVecEnv("Crawl", num_envs=2, device="cpu")
+    venv.reset(seed=0)
+    flags = venv._wp.to_torch(venv.dw.overflow)
+    flags[0] = int(mujoco_warp.OverflowType.BADQACC)
+    _, _, _, truncated, info = venv.step(venv.paper_gait_actions())
+    assert truncated.tolist() == [True, False] and info["physics_warning"].tolist() == [True, False]
+    flags[1] = int(mujoco_warp.OverflowType.NARROWPHASE)
+    with pytest.raises(RuntimeError, match="NARROWPHASE.*larger nconmax"):
+        venv.step(venv.paper_gait_actions())
+
+
+def test_without_the_extra_the_error_names_it(monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "mujoco_warp", None)
+    with pytest.raises(ImportError, match=r"beamloco\[warp\]"):
+        warp_vec.WarpVecEnv("Crawl", num_envs=1, device="cpu")

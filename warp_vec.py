@@ -1,0 +1,375 @@
+"""Many beams in one batched MuJoCo Warp model: a Gymnasium ``VectorEnv`` of ``num_envs`` worlds of one mode.
+
+``gymnasium.make_vec("beamloco/Crawl-v0", num_envs=1024, vectorization_mode="vector_entry_point", device="cuda")``
+returns a :class:`WarpVecEnv`; ``device="cpu"`` runs MuJoCo Warp's CPU device (no GPU: development and the tests).
+Without ``device`` the id's vector entry point gives what ``vectorization_mode="sync"`` gives (C MuJoCo, one
+:class:`~beamloco.envs.beam_env.BeamEnv` per world), so plain ``gymnasium.make_vec(id, num_envs)`` is unchanged.
+
+**Arrays**: observations, rewards, terminations and truncations are ``torch`` tensors on the env's device (float32,
+bool), and actions are taken as tensors (or anything ``torch.as_tensor`` reads).  Torch because the GPU learners
+(rsl-rl, skrl, SB3) consume tensors; they are zero-copy views of MuJoCo Warp's arrays (``warp.to_torch``).  MuJoCo
+Warp computes in float32, so the spaces are float32 too.
+
+**What runs where, per step**: the action is clipped and scaled into ``ctrl`` (the same map as
+:class:`BeamEnv`'s curvature actions), ``frame_skip`` MuJoCo Warp steps, then the observation, the reward terms,
+the runaway check and the time limit, all on the device.  The one host round trip per step is the step refinement's
+decision: the next step's subdivision r (as :class:`BeamEnv`'s, from the fastest segment's turn rate) is chosen per
+*batch*, the largest any world needs, which costs one scalar read; a world that needs more than
+``MAX_SUBSTEPS`` is truncated with its warning, as in :class:`BeamEnv`.  Resets (``reset`` and the autoreset of
+worlds whose episode ended) run :class:`BeamEnv`'s own reset on the host for those worlds, so a world reset with
+seed s starts exactly where ``BeamEnv`` reset with seed s starts, then upload that state.
+
+**Autoreset**: Gymnasium 1.x's default (next-step): the step after a world's episode ended resets it and returns its
+first observation with reward 0, ignoring its action.  **Episode end**: the id's ``max_episode_steps`` (truncation,
+per world), a non-finite state or a velocity above ``SPEED_LIMIT`` (truncation); never termination.
+
+**Supported**: the modes on the ground or a structure with body contact and curvature actions.  What MuJoCo Warp or
+this backend cannot do yet raises ``NotImplementedError`` naming it: the Poisson edge contact (per-world edge heights;
+MuJoCo Warp refuses the model's disabled midphase), a medium's between-step forces (surface buoyancy, granular
+resistance, the DEM bed), a sled's second beam, ``action_mode="gait"``.
+
+Install: ``pip install 'beamloco[warp]'`` (``make warp``): ``mujoco-warp`` and ``warp-lang`` at the lock's releases.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from beamloco import versions
+from beamloco.envs.beam import second_beam
+from beamloco.envs.beam_env import MAX_SUBSTEPS, REFINE_MARGIN, SPEED_LIMIT, BeamEnv
+from beamloco.envs.gait import gait_targets
+from beamloco.envs.modes import MODES, ModeSpec, make_spec
+
+DEVICES = ("cpu", "cuda")
+"""Device names accepted (``"cuda:1"`` names a GPU by index)."""
+CONTACTS_PER_GEOM = 4
+"""Contact slots per world per colliding geom (``nconmax = CONTACTS_PER_GEOM * ngeom``, at least 64): a box on the
+floor makes up to four.  The buffers are checked after every step: an overflow raises with the fix."""
+ROWS_PER_CONTACT = 4
+"""Constraint rows per contact slot (pyramidal friction with condim 3: 4; elliptic: 3)."""
+
+
+def _imports():
+    try:
+        import mujoco_warp
+        import torch
+        import warp
+    except ImportError as err:
+        raise ImportError(
+            f"the MuJoCo Warp backend needs mujoco-warp, warp-lang and torch ({err.name} is missing): "
+            "pip install 'beamloco[warp]' (or make warp)") from err
+    return warp, mujoco_warp, torch
+
+
+def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | None = None) -> str | None:
+    """Why mode ``spec`` cannot run on this backend (None: it can): from the spec alone, then, given the built
+    C-backend ``env``, from what its medium adds between steps."""
+    if action_mode != "curvature":
+        return f"action_mode={action_mode!r} (only 'curvature' on the MuJoCo Warp backend)"
+    if spec.contact == "edges":
+        return ("the Poisson edge contact (contact='edges': per-world edge heights each step, and MuJoCo Warp "
+                "refuses the model's disabled midphase)")
+    if spec.medium == "sand":
+        return "the DEM sand bed (medium='sand')"
+    if second_beam(spec) is not None:
+        return "a sled's second beam following the first (SledConfig)"
+    if env is not None and env.between_steps is not None:
+        return f"the {spec.medium!r} medium's between-step forces (surface buoyancy, granular resistance)"
+    return None
+
+
+class WarpVecEnv(gymnasium.vector.VectorEnv):
+    """``num_envs`` worlds of mode ``mode`` (with ``overrides``) stepping together in MuJoCo Warp on ``device``."""
+
+    metadata = {"autoreset_mode": gymnasium.vector.AutoresetMode.NEXT_STEP}
+
+    def __init__(self, mode: str = "Crawl", num_envs: int = 1, device: str = "cuda",
+                 max_episode_steps: int | None = None, nconmax: int | None = None, njmax: int | None = None,
+                 action_mode: str = "curvature", **overrides: Any) -> None:
+        if not (isinstance(num_envs, int) and num_envs >= 1):
+            raise ValueError(f"num_envs={num_envs!r} must be a whole number >= 1")
+        if not (isinstance(device, str) and device.split(":")[0] in DEVICES):
+            raise ValueError(f"device={device!r}: one of {', '.join(DEVICES)} (or 'cuda:<index>')")
+        if max_episode_steps is not None and not (isinstance(max_episode_steps, int) and max_episode_steps >= 1):
+            raise ValueError(f"max_episode_steps={max_episode_steps!r} must be a whole number >= 1 or None")
+        wp, mjw, torch = _imports()
+        self._wp, self._mjw, self._torch = wp, mjw, torch
+        spec = make_spec(mode, **overrides)
+        why = unsupported(spec, action_mode)  # before building: a DEM bed takes minutes to load
+        if why:
+            raise NotImplementedError(f"{spec.name} on MuJoCo Warp: {why} is not supported yet")
+        self.template = BeamEnv(spec, action_mode=action_mode)
+        """The C-backend env of the same spec: its model, ids and scales, and the resets of every world."""
+        why = unsupported(spec, action_mode, self.template)
+        if why:
+            raise NotImplementedError(f"{spec.name} on MuJoCo Warp: {why} is not supported yet")
+        env, m = self.template, self.template.model
+        self.mode = env.mode
+        self.versions = versions.versions_record(*versions.WARP)
+        """The releases this env runs under, MuJoCo Warp's and Warp's among them."""
+        self.num_envs = num_envs
+        self.device = device
+        self.max_episode_steps = max_episode_steps
+        self.single_action_space = spaces.Box(-1.0, 1.0, env.action_space.shape, dtype=np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, env.observation_space.shape, dtype=np.float32)
+        self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
+        self.observation_space = gymnasium.vector.utils.batch_space(self.single_observation_space, num_envs)
+        ncollide = int(np.count_nonzero((m.geom_contype != 0) | (m.geom_conaffinity != 0)))
+        self.nconmax = int(nconmax or max(64, CONTACTS_PER_GEOM * ncollide))
+        self.njmax = int(njmax or ROWS_PER_CONTACT * self.nconmax + 6 * m.neq + m.njnt)
+        env.reset(seed=0)
+        with wp.ScopedDevice(device), warnings.catch_warnings():
+            # the floor's friction is 0 by design: MuJoCo takes the larger of a pair's coefficients (fricmix
+            # "max", MuJoCo Warp's too), so the segment's acts and the floor's 0 never reaches a contact
+            warnings.filterwarnings("ignore", message=r"geom \d+: friction\[0\] \(0\.0\) < MJ_MINMU")
+            self.mw = mjw.put_model(m)
+            self.mw.opt.warn_overflow = 0  # checked after every step (_overflows), not printed per world
+            self.dw = mjw.put_data(m, env.data, nworld=num_envs, nconmax=self.nconmax, njmax=self.njmax)
+        t = lambda a: wp.to_torch(a)  # noqa: E731  (zero-copy views)
+        d = self.dw
+        self._qpos, self._qvel, self._ctrl, self._time = t(d.qpos), t(d.qvel), t(d.ctrl), t(d.time)
+        self._subtree_com, self._subtree_linvel = t(d.subtree_com), t(d.subtree_linvel)
+        self._xpos, self._xquat, self._cvel = t(d.xpos), t(d.xquat), t(d.cvel)
+        self._timestep = t(self.mw.opt.timestep)
+        dev = self._qpos.device
+        f32 = dict(device=dev, dtype=torch.float32)
+        idx = dict(device=dev, dtype=torch.long)
+        self._joint_qpos = torch.as_tensor(env.joint_qpos, **idx)
+        self._joint_dof = torch.as_tensor(env._joint_dof, **idx)
+        self._q_scale = torch.as_tensor(env._q_scale, **f32)
+        self._qd_scale = torch.as_tensor(env._qd_scale, **f32)
+        self._ctrl_scale = torch.as_tensor(env._ctrl_scale, **f32)
+        self._segments = torch.as_tensor(env.all_segment_bodies, **idx)
+        self._axial_dof = torch.as_tensor(env._axial_dof, **idx)
+        self._axial_scale = torch.as_tensor(env._axial_scale, **f32)
+        self._root_body, self._root_dof = env.root_body, env._root_dof
+        self._head, self._tail = env._head_body, env._tail_body
+        self._n_drive = env.ctrl_limit.size
+        self._dt = float(env.mode.timestep)
+        self._rate2_resolved = float(env._rate2_resolved)
+        self._forward_weight = float(env._forward_weight)
+        self._ctrl_cost = float(env.mode.ctrl_cost_weight)
+        self._phase_rate = float(env._phase_rate)
+        ov = mjw.OverflowType
+        self._buffer_bits = int(ov.NEFC | ov.NJMAX_NNZ | ov.BROADPHASE | ov.NARROWPHASE | ov.CCD | ov.HFIELD
+                                | ov.NVMAX | ov.EPA_HORIZON)
+        self._substeps = 1
+        self._steps = torch.zeros(num_envs, **idx)
+        self._autoreset = torch.zeros(num_envs, device=dev, dtype=torch.bool)
+        self._rngs: list[np.random.Generator] = []
+        self._x0 = torch.zeros(num_envs, **f32)
+
+    # ----------------------------------------------------------------------------------------------- resets
+    def _reset_worlds(self, worlds: list[int]) -> None:
+        """Reset the given worlds: :class:`BeamEnv`'s reset on the host with each world's generator, uploaded."""
+        torch, env = self._torch, self.template
+        qpos, qvel = [], []
+        for i in worlds:
+            env.np_random = self._rngs[i]
+            env.reset()
+            qpos.append(env.data.qpos.copy())
+            qvel.append(env.data.qvel.copy())
+        sel = torch.as_tensor(worlds, device=self._qpos.device, dtype=torch.long)
+        mask = self._wp.array(np.isin(np.arange(self.num_envs), worlds), dtype=bool, device=self.device)
+        with self._wp.ScopedDevice(self.device):
+            self._mjw.reset_data(self.mw, self.dw, reset=mask)
+        self._qpos[sel] = torch.as_tensor(np.array(qpos), dtype=torch.float32, device=self._qpos.device)
+        self._qvel[sel] = torch.as_tensor(np.array(qvel), dtype=torch.float32, device=self._qpos.device)
+        self._time[sel] = 0.0
+        self._steps[sel] = 0
+        with self._wp.ScopedDevice(self.device):
+            self._mjw.forward(self.mw, self.dw)
+            self._mjw.subtree_vel(self.mw, self.dw)
+        self._x0[sel] = self._subtree_com[sel, self._root_body, 0]
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
+        """Reset every world: seeds ``seed + i`` (or the list's), Gymnasium's vector convention."""
+        super().reset(seed=seed if isinstance(seed, int) or seed is None else None)
+        if seed is None:
+            seeds = [None] * self.num_envs
+        elif isinstance(seed, int):
+            seeds = [seed + i for i in range(self.num_envs)]
+        else:
+            if len(seed) != self.num_envs:
+                raise ValueError(f"seed: {len(seed)} seeds for {self.num_envs} worlds")
+            seeds = list(seed)
+        if seed is not None or not self._rngs:
+            self._rngs = [np.random.default_rng(s) for s in seeds]
+        self._reset_worlds(list(range(self.num_envs)))
+        self._substeps = 1
+        self._timestep[:] = self._dt
+        self._autoreset[:] = False
+        return self._observation(), {}
+
+    # ----------------------------------------------------------------------------------------------- step
+    def step(self, actions: Any):
+        torch = self._torch
+        dev = self._qpos.device
+        a = torch.as_tensor(actions, dtype=torch.float32, device=dev)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"actions have shape {tuple(a.shape)}, expected {self.action_space.shape}")
+        if not bool(torch.isfinite(a).all()):
+            bad = torch.nonzero(~torch.isfinite(a))[:5].tolist()
+            raise ValueError(f"actions contain non-finite values (first [world, index]: {bad})")
+        a = a.clamp(-1.0, 1.0)
+        restart = torch.nonzero(self._autoreset).flatten().tolist()
+        self._ctrl[:, : self._n_drive] = a * self._ctrl_scale
+        x_before = self._subtree_com[:, self._root_body, 0].clone()
+        r = self._substeps
+        self._timestep[:] = self._dt / r
+        with self._wp.ScopedDevice(self.device):
+            for _ in range(self.mode.frame_skip * r):
+                self._mjw.step(self.mw, self.dw)
+            self._mjw.subtree_vel(self.mw, self.dw)
+        self._timestep[:] = self._dt
+        badqacc = self._overflows()
+        x_com = self._subtree_com[:, self._root_body, 0]
+        reward_forward = self._forward_weight * (x_com - x_before)
+        reward_ctrl = -self._ctrl_cost * (a * a).sum(dim=1)
+        qvel = self._qvel[:, self._root_dof:]
+        finite = torch.isfinite(self._qpos).all(dim=1) & torch.isfinite(qvel).all(dim=1) & ~badqacc
+        runaway = (qvel * qvel).sum(dim=1) > SPEED_LIMIT**2
+        rate2 = self._rate2()
+        need = torch.sqrt(rate2) * self._dt / self.mode.max_step_rotation
+        too_fast = need > MAX_SUBSTEPS
+        self._steps += 1
+        truncated = ~finite | runaway | too_fast
+        if self.max_episode_steps is not None:
+            truncated |= self._steps >= self.max_episode_steps
+        terminated = torch.zeros_like(truncated)
+        # the next step's refinement, per batch: the finest any live world needs (one scalar to the host)
+        live = finite & ~runaway & ~too_fast
+        worst = float(torch.where(live, need, torch.zeros_like(need)).max()) if self.num_envs else 0.0
+        self._substeps = 1 if worst <= 1.0 else min(MAX_SUBSTEPS, 1 << math.ceil(math.log2(REFINE_MARGIN * worst)))
+        reward = torch.where(truncated & (~finite | runaway), reward_ctrl, reward_forward + reward_ctrl)
+        info = {"reward_forward": reward_forward, "reward_ctrl": reward_ctrl, "substeps": r,
+                "displacement": x_com - self._x0,
+                "physics_warning": ~finite | runaway | too_fast}
+        if restart:  # next-step autoreset: those worlds start again, their action ignored
+            self._reset_worlds(restart)
+            sel = torch.as_tensor(restart, device=dev, dtype=torch.long)
+            reward[sel] = 0.0
+            truncated[sel] = False
+            terminated[sel] = False
+            info["physics_warning"][sel] = False
+        obs = torch.nan_to_num(self._observation(), nan=0.0, posinf=0.0, neginf=0.0)
+        self._autoreset = terminated | truncated
+        return obs, reward, terminated, truncated, info
+
+    def _overflows(self):
+        """MuJoCo Warp's per-world overflow bits since the last step (then cleared).  A buffer overflow drops
+        contacts or constraint rows, a silent wrong result: refuse to go on, naming the buffer.  A non-finite
+        acceleration (BADQACC, as C MuJoCo's warning) truncates its world.  The solver's iteration-cap bits are not
+        failures and pass, as C MuJoCo's capped solves do.  Returns the BADQACC mask."""
+        flags = self._wp.to_torch(self.dw.overflow)
+        buffers = int(flags.max()) & self._buffer_bits if self.num_envs else 0
+        if buffers:
+            names = [f.name for f in self._mjw.OverflowType if f.value and buffers & f.value]
+            raise RuntimeError(
+                f"{self.mode.name} on MuJoCo Warp: buffers overflowed ({', '.join(names)}; nconmax={self.nconmax}, "
+                f"njmax={self.njmax} per world): pass larger nconmax= / njmax= to make_vec")
+        bad = (flags & int(self._mjw.OverflowType.BADQACC)) != 0
+        self.dw.overflow.zero_()
+        return bad
+
+    def _rate2(self):
+        """Per world: the step refinement's rate squared (:meth:`BeamEnv.step_rate2`), from the last step."""
+        w = self._cvel[:, self._segments, :3]
+        rate2 = (w * w).sum(dim=2).max(dim=1).values
+        if self._axial_dof.numel():
+            ax = self._qvel[:, self._axial_dof] * self._axial_scale
+            rate2 = rate2.maximum((ax * ax).max(dim=1).values)
+        return rate2
+
+    # ----------------------------------------------------------------------------------------------- observation
+    def _observation(self):
+        """:meth:`BeamEnv.observation` for every world: joint angles and rates (scaled), the centre of mass's
+        velocity in the heading frame, yaw rate, height, the tail frame's tilt, the gait phase."""
+        torch = self._torch
+        heading = self._heading()
+        c, s = torch.cos(heading), torch.sin(heading)
+        v = self._subtree_linvel[:, self._root_body]
+        q = self._xquat[:, self._root_body]
+        w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+        tilt = torch.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], dim=1)
+        phase = self._phase_rate * self._clock()
+        return torch.cat([
+            self._qpos[:, self._joint_qpos] * self._q_scale,
+            self._qvel[:, self._joint_dof] * self._qd_scale,
+            torch.stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1], v[:, 2],
+                         self._qvel[:, self._root_dof + 5], self._subtree_com[:, self._root_body, 2]], dim=1),
+            tilt,
+            torch.stack([torch.sin(phase), torch.cos(phase)], dim=1),
+        ], dim=1)
+
+    def _heading(self):
+        """:meth:`BeamEnv.heading` per world (from the tail's and head's poses; a ring from its tail's y axis)."""
+        torch = self._torch
+
+        def axis(body: int, k: int):
+            q = self._xquat[:, body]
+            w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+            if k == 0:
+                return 1 - 2 * (y * y + z * z), 2 * (x * y + w * z)
+            return 2 * (x * y - w * z), 1 - 2 * (x * x + z * z)
+
+        if self.mode.ring:
+            yx, yy = axis(self._tail, 1)
+            return torch.atan2(-yx, yy)
+        half = 0.5 * self.template.layout.ds
+        hx, hy = axis(self._head, 0)
+        tx, ty = axis(self._tail, 0)
+        ph, pt = self._xpos[:, self._head], self._xpos[:, self._tail]
+        return torch.atan2(ph[:, 1] - pt[:, 1] + half * (hy + ty), ph[:, 0] - pt[:, 0] + half * (hx + tx))
+
+    # ----------------------------------------------------------------------------------------------- measurements
+    def com(self):
+        """Centre of mass of every world's beam (m, world frame), shape (num_envs, 3)."""
+        return self._subtree_com[:, self._root_body].clone()
+
+    def qpos(self):
+        """Every world's ``qpos`` (float32), shape (num_envs, nq)."""
+        return self._qpos.clone()
+
+    def _clock(self):
+        """Every world's time since its reset (s), as control steps x control period: MuJoCo Warp's float32
+        ``time`` drifts from the float64 clock of :class:`BeamEnv` by ~1e-7 s per step."""
+        return self._steps.to(self._torch.float64) * self.mode.control_dt
+
+    def sim_time(self):
+        """Every world's simulated time since its reset (s), float64."""
+        return self._clock()
+
+    def paper_gait_actions(self):
+        """The paper gait's actions for every world at its own clock (the middle of the coming control interval),
+        as :func:`beamloco.envs.gait.paper_gait` gives :class:`BeamEnv`.  Evaluated on the host, once per distinct
+        clock (worlds in step share one), and uploaded: the patterns are numpy."""
+        torch, env = self._torch, self.template
+        times = self._clock().detach().cpu().numpy()
+        out = np.empty((self.num_envs, self._n_drive), dtype=np.float32)
+        for t in np.unique(times):
+            t_bar = (t + 0.5 * self.mode.control_dt) / self.mode.period
+            ctrl = gait_targets(self.mode, env.layout.joint_s_bar, t_bar)
+            out[times == t] = np.clip(ctrl / env.ctrl_limit, -1.0, 1.0)
+        return torch.as_tensor(out, device=self._qpos.device)
+
+    def close(self, **kwargs: Any) -> None:
+        self.template.close()
+
+
+def make_vec(num_envs: int = 1, mode: str = "Crawl", device: str | None = None, **kwargs: Any):
+    """The ids' vector entry point: :class:`WarpVecEnv` where ``device`` is given, else what
+    ``vectorization_mode="sync"`` gives (one C-backend env per world, with the id's time limit)."""
+    if device is None:
+        spec = MODES[mode]
+        steps = kwargs.pop("max_episode_steps", None)
+        return gymnasium.vector.SyncVectorEnv([
+            (lambda: gymnasium.make(spec.env_id, max_episode_steps=steps, **kwargs)) for _ in range(num_envs)])
+    return WarpVecEnv(mode=mode, num_envs=num_envs, device=device, **kwargs)
