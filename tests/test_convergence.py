@@ -94,13 +94,15 @@ def test_convergence_refuses_overrides_and_other_cycles(capsys) -> None:
     assert "--cycles" in capsys.readouterr().err
 
 
-def test_every_shipped_rung_measures_the_current_defaults() -> None:
+def test_every_shipped_rung_measures_the_current_defaults(registered) -> None:
     """A change of a mode's defaults (or its episode) must re-run its rung: ``beamloco reproduce --convergence
-    --modes <Mode>``; otherwise the tables would set an error against a rung of another model."""
+    --modes <Mode>``; otherwise the tables would set an error against a rung of another model.  (The registered
+    specs: the suite runs SandSwim on a smaller test bed.)"""
     stale = {}
+    assert set(convergence.load()) == set(MODES), "every registered mode has a rung"
     for name, entry in convergence.load().items():
         assert name in MODES, f"{name}: a rung for an unregistered mode"
-        spec = MODES[name]
+        spec = registered(name)
         why = convergence.stale_reason({**entry, "versions": convergence.versions.versions()}, spec,
                                        spec.episode_cycles, 0)
         if why:
