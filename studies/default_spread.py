@@ -23,7 +23,8 @@ from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
 from beamloco.studies.harness import Study, Table, fmt
 
-MODES_DEFAULT = ("JumpBackward", "JumpObstacle", "Spin", "SlitherRough", "SquirmCrevice", "HelixRoll")
+MODES_DEFAULT = ("JumpBackward", "JumpObstacle", "Spin", "SlitherRough", "SquirmCrevice", "CreepCrevice",
+                 "HelixRoll")
 """The modes whose default the main table finds unconverged (measured: docs/benchmarks.md, "Defaults against the
 converged rung")."""
 SEEDS = (1, 2)

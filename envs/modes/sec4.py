@@ -216,6 +216,15 @@ add_bench(
         "N = 80, which costs several times the default's time; the checks pass at every rung",
         unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes SquirmCrevice",
     ),
+    CreepCrevice=BenchMode(
+        metric="through_obstacle",
+        unit="m",
+        note="how far the foremost segment ends past the crevice's far side",
+        unconverged="the error is N's (halving the timestep moves it the other way, by less): N = 80 creeps into "
+        "the crevice a little less far than N = 160, and the distance in is a small part of the creep; the "
+        "checks pass at every rung",
+        unconverged_evidence="docs/benchmarks.md#defaults-against-the-converged-rung; beamloco study default-spread --modes CreepCrevice",
+    ),
     JumpObstacle=BenchMode(
         metric="past_obstacle",
         unit="m",
