@@ -153,7 +153,6 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         self._head, self._tail = env._head_body, env._tail_body
         self._n_drive = env.ctrl_limit.size
         self._dt = float(env.mode.timestep)
-        self._rate2_resolved = float(env._rate2_resolved)
         self._forward_weight = float(env._forward_weight)
         self._ctrl_cost = float(env.mode.ctrl_cost_weight)
         self._phase_rate = float(env._phase_rate)
