@@ -155,7 +155,8 @@ def compare(spec: ModeSpec, metrics: dict[str, Any], cycles: float, seed: int, s
     entry = stored.get(spec.name)
     if entry is None:
         return None
-    metric = bench_mode(spec.name).metric  # the rung keeps every metric: a headline chosen since is compared too
+    bm = bench_mode(spec.name)
+    metric = bm.metric  # the rung keeps every metric: a headline chosen since is compared too
     value, converged = metrics.get(metric), entry["metrics"].get(metric)
     error = relative_error(value, converged)
     checks = check_rows(spec, metrics, entry["metrics"])
@@ -163,7 +164,7 @@ def compare(spec: ModeSpec, metrics: dict[str, Any], cycles: float, seed: int, s
              else stale_reason(entry, spec, cycles, seed))
     return _plain({
         "metric": metric,
-        "unit": bench_mode(spec.name).unit,
+        "unit": bm.unit,
         "value": value,
         "converged": converged,
         "error": error,
@@ -176,8 +177,8 @@ def compare(spec: ModeSpec, metrics: dict[str, Any], cycles: float, seed: int, s
         "stale": stale,
         "checks": checks,
         "verdicts_differ": [c["quantity"] for c in checks if c["verdict"] != c["converged_verdict"]],
-        "why": bench_mode(spec.name).unconverged,
-        "evidence": bench_mode(spec.name).unconverged_evidence,
+        "why": bm.unconverged,
+        "evidence": bm.unconverged_evidence,
     })
 
 

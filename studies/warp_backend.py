@@ -140,23 +140,28 @@ def _title(args: argparse.Namespace) -> list[str]:
 
 
 def parity(name: str, seconds: float, seeds: tuple[int, ...] = (0, 3)) -> dict[str, Any]:
-    """Two worlds of ``name`` on Warp's CPU device and two C-backend envs, the same seeds and paper-gait actions."""
+    """Two worlds of ``name`` on Warp's CPU device and two C-backend envs, the same seeds and the C backend's
+    paper-gait actions for both (a square wave switching exactly at a step's clock may switch one step apart on the
+    two clocks: float32 against float64 time): the largest start difference of the observations, each world's
+    centre-of-mass difference (m) at the end, whether any world was truncated."""
     venv = WarpVecEnv(name, num_envs=len(seeds), device="cpu")
-    venv.reset(seed=list(seeds))
+    start, _ = venv.reset(seed=list(seeds))
     envs = [BeamEnv(name) for _ in seeds]
     obs = [e.reset(seed=s)[0] for e, s in zip(envs, seeds)]
+    start_difference = float(np.abs(start.numpy() - np.array(obs)).max())
     gaits = [paper_gait(e) for e in envs]
     truncated = False
     for _ in range(int(round(seconds / venv.mode.control_dt))):
         actions = [g(o) for g, o in zip(gaits, obs)]
         out = venv.step(np.array(actions, dtype=np.float32))
         obs = [e.step(a)[0] for e, a in zip(envs, actions)]
-        truncated = truncated or bool(out[3].any())
-    diff = np.abs(venv.com().numpy() - np.array([e.com() for e in envs])).max()
+        truncated = truncated or bool(out[2].any() or out[3].any())
+    per_world = np.abs(venv.com().numpy() - np.array([e.com() for e in envs])).max(axis=1)
     moved = max(abs(e.displacement()) for e in envs)
     venv.close()
-    return {"mode": name, "seconds": seconds, "com_difference": float(diff), "c_displacement": float(moved),
-            "truncated": truncated}
+    return {"mode": name, "seconds": seconds, "start_difference": start_difference,
+            "com_difference": float(per_world.max()), "com_differences": per_world.tolist(),
+            "c_displacement": float(moved), "truncated": truncated}
 
 
 def part_parity(args: argparse.Namespace) -> Table:

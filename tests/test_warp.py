@@ -15,6 +15,7 @@ pytest.importorskip("torch")
 
 import beamloco  # noqa: E402,F401  (registers the envs: make_vec below)
 from beamloco import warp_vec  # noqa: E402
+from beamloco.studies import warp_backend  # noqa: E402
 from beamloco.envs.beam_env import BeamEnv  # noqa: E402
 from beamloco.envs.gait import paper_gait  # noqa: E402
 from beamloco.envs.modes import MODES  # noqa: E402
@@ -26,22 +27,13 @@ SUPPORTED = [n for n in MODES if warp_vec.unsupported(MODES[n]) is None]
 """The modes the backend runs (those with a between-step medium are refused once built; none is registered)."""
 
 
-def _follow_the_c_backend(name: str, seeds=(0, 3), seconds: float = SECONDS) -> np.ndarray:
-    """Both backends from the same seeds under the same paper-gait actions; the COM difference per world (m)."""
-    venv = warp_vec.WarpVecEnv(name, num_envs=len(seeds), device="cpu")
-    obs, _ = venv.reset(seed=list(seeds))
-    envs = [BeamEnv(name) for _ in seeds]
-    c_obs = [e.reset(seed=s)[0] for e, s in zip(envs, seeds)]
-    np.testing.assert_allclose(obs.numpy(), np.array(c_obs), atol=1e-5)  # the same start, in float32
-    gaits = [paper_gait(e) for e in envs]
-    for _ in range(int(round(seconds / venv.mode.control_dt))):
-        # the C backend's paper-gait actions for both (a square wave switching exactly at a step's clock may
-        # switch one step apart on the two clocks: float32 against float64 time)
-        c_actions = [g(o) for g, o in zip(gaits, c_obs)]
-        obs, reward, terminated, truncated, _ = venv.step(np.array(c_actions, dtype=np.float32))
-        c_obs = [e.step(a)[0] for e, a in zip(envs, c_actions)]
-        assert not bool(truncated.any() | terminated.any())
-    return np.abs(venv.com().numpy() - np.array([e.com() for e in envs])).max(axis=1)
+def _follow_the_c_backend(name: str, seconds: float = SECONDS) -> np.ndarray:
+    """Both backends from seeds 0 and 3 under the same paper-gait actions (``beamloco study warp --part parity``'s
+    run): the same start, no world ended; the COM difference per world (m)."""
+    r = warp_backend.parity(name, seconds)
+    assert r["start_difference"] <= 1e-5  # the same start, in float32
+    assert not r["truncated"]
+    return np.array(r["com_differences"])
 
 
 def test_the_batched_paper_gait_is_the_c_backends() -> None:
