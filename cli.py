@@ -31,7 +31,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 import beamloco
-from beamloco.envs import view
+from beamloco.envs import render, view
 from beamloco.envs.modes import MODES, ModeSpec, make_spec, override_keys, setting
 from beamloco.report import (
     METRIC_LABELS, NAME_WIDTH, format_metric, format_value, headline_settings, short_run_note, update_readme,
@@ -274,7 +274,8 @@ def cmd_run(args: argparse.Namespace, argv: Sequence[str]) -> int:
     for warning in res.warnings:
         print(f"  physics warning: {warning}")
     if run.video is not None:
-        print(f"  video: {run.video} ({run.video_frames} frames, {args.width}x{args.height}, {args.fps:g} fps)")
+        speed = f", {run.video_playback:g}x real time" if run.video_playback != 1 else ""
+        print(f"  video: {run.video} ({run.video_frames} frames, {args.width}x{args.height}, {args.fps:g} fps{speed})")
     print("PASS" if run.passed else "FAIL")
     return EXIT_OK if run.passed else EXIT_FAIL
 
@@ -339,8 +340,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--height", type=_frame_size, default=view.DEFAULT_HEIGHT, help="video height (px, 480)")
         p.add_argument("--fps", type=_positive(float, "--fps", 240), default=view.DEFAULT_FPS,
                        help="video frame rate (30)")
-        p.add_argument("--playback", type=_positive(float, "--playback", 1000), default=1.0,
-                       help="video speed relative to real time (1)")
+        p.add_argument("--playback", type=_positive(float, "--playback", 1000), default=None,
+                       help="video speed relative to real time (default: 1, or the smallest whole factor that "
+                            f"keeps a video within {render.LONGEST_REAL_TIME_VIDEO:g} s)")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     # listed for --help only: main() hands "study ..." (and its old name "bench ...") to beamloco.studies.main

@@ -154,6 +154,8 @@ class ModeRun:
     """Wall time (s) of the whole run, rendering and encoding included."""
     video: pathlib.Path | None = None
     video_frames: int = 0
+    video_playback: float = 1.0
+    """How many times faster than real time the video plays."""
     render_seconds: float = 0.0
     """Wall time (s) spent drawing and encoding the video and keyframes (part of ``wall_seconds_total``)."""
     keyframes: list[tuple[float, np.ndarray]] = dataclasses.field(default_factory=list)
@@ -302,6 +304,7 @@ def mode_entry(run: ModeRun, seed: int = 0, stored: dict[str, dict[str, Any]] | 
         "warnings": res.warnings if res else [],
         "video": run.video.name if run.video else None,
         "video_frames": run.video_frames,
+        "video_playback": run.video_playback,
         "frame": f"frames/{spec.name}.png" if run.keyframes else None,
         "keyframe_times": [t for t, _ in run.keyframes],
         "overrides": run.overrides,
@@ -549,7 +552,13 @@ def report_markdown(doc: dict[str, Any], sheet: str | None, readme: str = "READM
             lines += [f"![Fig 11b measured: movement efficiency against deformation level]({fig11b})", ""]
         lines += [comparison.efficiency_table(rows)]
     lines += [convergence_checks_table(doc)]
-    video = (f"videos {s['width']}x{s['height']} at {s['fps']:g} fps, {s['playback']:g}x real time, "
+    if s.get("playback") is None:  # each mode's own (render.video_playback)
+        fast = [f"{e['name']} {e['video_playback']:g}x" for e in doc["modes"] if e.get("video_playback", 1) != 1]
+        speed = (f"real time, runs over {render.LONGEST_REAL_TIME_VIDEO:g} s faster ({', '.join(fast)})" if fast
+                 else "real time")
+    else:
+        speed = f"{s['playback']:g}x real time"
+    video = (f"videos {s['width']}x{s['height']} at {s['fps']:g} fps, {speed}, "
              f"via MUJOCO_GL={doc['gl_backend']}") if s["video"] else "no video"
     over = ", ".join(f"`{k}={format_value(v)}`" for k, v in s["overrides"].items()) or "none"
     lines += [

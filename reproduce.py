@@ -91,12 +91,14 @@ def run_mode(
     width: int = view.DEFAULT_WIDTH,
     height: int = view.DEFAULT_HEIGHT,
     fps: float = view.DEFAULT_FPS,
-    playback: float = 1.0,
+    playback: float | None = None,
     bar: tqdm | None = None,
     heartbeat: bool = False,
 ) -> ModeRun:
     """Run ``spec``'s paper gait for ``cycles`` periods; film it to ``video`` and keep ``keyframes`` frames if asked.
 
+    ``playback``: how many times faster than real time the video plays; None: real time, or faster for a run longer
+    than :data:`~beamloco.envs.render.LONGEST_REAL_TIME_VIDEO` (:func:`~beamloco.envs.render.video_playback`).
     ``heartbeat``: a line on stderr every ~30 s of wall time (where no bar shows: a log, a worker process).
     Exceptions from the simulation are caught and returned in :attr:`ModeRun.error` (a failing mode never stops the
     others); :class:`~beamloco.envs.view.RenderBackendError` is raised (nothing can be filmed at all).
@@ -104,6 +106,9 @@ def run_mode(
     run = ModeRun(spec, overrides, cycles)
     duration = cycles * spec.period
     recorder = None
+    if playback is None:
+        playback = render.video_playback(duration)
+    run.video_playback = playback
     if video is not None or keyframes > 0:
         # keyframes are picked after the run from what happened in it (take-off, apex, turn, gait phases)
         recorder = render.VideoRecorder(video, spec, fps=fps, playback=playback, keyframes=keyframes)
@@ -195,7 +200,7 @@ RUNS = "modes"
 def reproduce(specs: Sequence[ModeSpec], cycles: Sequence[float], out: pathlib.Path, overrides: dict[str, Any],
               settings: dict[str, Any], argv: Sequence[str], *, seed: int = 0, video: bool = True, keyframes: int = 4,
               width: int = view.DEFAULT_WIDTH, height: int = view.DEFAULT_HEIGHT, fps: float = view.DEFAULT_FPS,
-              playback: float = 1.0, no_progress: bool = False, jobs: int = 1, resume: bool = False,
+              playback: float | None = None, no_progress: bool = False, jobs: int = 1, resume: bool = False,
               converge: bool = False, executor: str = "process") -> dict[str, Any]:
     """Run every spec's paper gait (``cycles`` periods each), filmed to ``out/<Mode>.mp4`` if ``video``; write
     ``out/results.json``, ``out/REPORT.md`` and (with video) the contact sheet and frames; print a line per mode and a
@@ -331,6 +336,7 @@ def _load_run(out: pathlib.Path, spec: ModeSpec, overrides: dict[str, Any], cycl
                        np.zeros((0, 3)))
     return ModeRun(spec, overrides, cycles, result=result, wall_seconds_total=entry["wall_seconds_total"],
                    video=video, video_frames=entry["video_frames"], render_seconds=entry.get("render_seconds", 0.0),
+                   video_playback=entry.get("video_playback", 1.0),
                    keyframes=list(zip((float(t) for t in times), frames)))
 
 

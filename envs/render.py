@@ -30,6 +30,31 @@ from beamloco.envs.modes import ModeSpec
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
 from beamloco.envs.view import DEFAULT_FPS, beam_bodies, overlay_title
 
+
+LONGEST_REAL_TIME_VIDEO = 20.0
+"""Seconds of simulated time a video shows in real time by default; a longer run plays faster
+(:func:`video_playback`)."""
+
+
+def video_playback(duration: float) -> float:
+    """The default speed of a video of a ``duration`` (s) run: real time (1) up to :data:`LONGEST_REAL_TIME_VIDEO`,
+    else the smallest whole factor that brings the video within it (a 40 s turn plays in 20 s at 2x, the factor
+    burned into every frame).
+
+    Why: a clip of a slow turn or crawl is easier to follow in a talk, and its progress easier to see, at twice the
+    speed; and every frame costs as much to draw and encode as a second of a fast mode's simulation
+    (``python scripts/frame_cost.py``), so the main job's longest runs draw half the frames."""
+    if not (duration >= 0 and math.isfinite(duration)):
+        raise ValueError(f"duration={duration!r} must be a finite number of seconds >= 0")
+    return float(max(1, math.ceil(duration / LONGEST_REAL_TIME_VIDEO - 1e-9)))
+
+
+ENCODER_PRESET = "veryfast"
+"""libx264's speed preset for the videos.  At the same quality setting it gives files of about the same size and look
+as x264's default (``medium``) in about half the encoder's CPU time, which the modes drawing beside each other in
+``make reproduce`` share (``python scripts/frame_cost.py --preset medium`` against the default)."""
+
+
 @dataclasses.dataclass(frozen=True)
 class _Snapshot:
     """The state needed to draw one frame: time (s), positions, mocap poses; ``repeat`` video frames, ``key``: a
@@ -104,6 +129,8 @@ class VideoRecorder:
         self.path = None if path is None else pathlib.Path(path)
         self.spec = spec
         self.fps = float(fps)
+        self.playback = float(playback)
+        """How many times faster than real time the video plays (shown in every frame where not 1)."""
         self.frame_dt = playback / self.fps
         """Simulated time (s) between two video frames."""
         self.n_frames = 0
@@ -217,7 +244,7 @@ class VideoRecorder:
                     quality=7,
                     macro_block_size=2,
                     ffmpeg_log_level="error",
-                    output_params=["-movflags", "+faststart"],
+                    output_params=["-movflags", "+faststart", "-preset", ENCODER_PRESET],
                 )
             done = 0
             for i, snap in enumerate(snapshots):
@@ -227,7 +254,7 @@ class VideoRecorder:
                 done += 1
                 _restore(model, data, snap)
                 tracker.set(lookats[i], distances[i])
-                frame = view.draw(data, overlay_title(self.spec, snap.time))
+                frame = view.draw(data, overlay_title(self.spec, snap.time, self.playback))
                 if i in labels:
                     self.keyframes.append((snap.time, frame))
                     self.keyframe_labels.append(labels[i])

@@ -372,9 +372,11 @@ def beam_bodies(m: mujoco.MjModel, spec: ModeSpec, bodies: np.ndarray, ds: float
     return ids, radii
 
 
-def overlay_title(spec: ModeSpec, time: float) -> str:
-    """The text burned into video frames: ``"Crawl (Fig 1)"`` and, below it, ``"t = 3.20 s   cycle 1.60"``."""
-    return f"{spec.name} ({spec.figure})\nt = {time:.2f} s   cycle {time / spec.period:.2f}"
+def overlay_title(spec: ModeSpec, time: float, playback: float = 1.0) -> str:
+    """The text burned into video frames: ``"Crawl (Fig 1)"`` and, below it, ``"t = 3.20 s   cycle 1.60"``, with
+    ``"   2x speed"`` after it for a video that plays ``playback`` = 2 times faster than real time."""
+    speed = f"   {playback:g}x speed" if playback != 1 else ""
+    return f"{spec.name} ({spec.figure})\nt = {time:.2f} s   cycle {time / spec.period:.2f}{speed}"
 
 
 # ------------------------------------------------------------------------------------------------ the marks

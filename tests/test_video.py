@@ -305,6 +305,32 @@ def test_frame_count_printed_is_the_mp4s(gl, tmp_path, capsys, fps, playback):
     assert f"({n} frames" in capsys.readouterr().out
 
 
+def test_a_long_run_plays_faster_and_says_so(gl, tmp_path, monkeypatch, capsys):
+    """Past LONGEST_REAL_TIME_VIDEO of simulated time a video plays at the smallest whole factor that keeps it within
+    that length: half the frames, the factor in the frame's text, in ``run``'s line and in the results."""
+    assert [render.video_playback(d) for d in (0.0, 4.0, 20.0, 20.5, 40.0, 41.0)] == [1, 1, 1, 2, 2, 3]
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="duration"):
+            render.video_playback(bad)
+    assert "2x speed" in view.overlay_title(MODES["Crawl"], 1.0, 2.0)
+    assert "speed" not in view.overlay_title(MODES["Crawl"], 1.0)
+    monkeypatch.setattr(render, "LONGEST_REAL_TIME_VIDEO", 1.0)
+    titles: list[str] = []
+    draw = view.BeamView.draw
+    monkeypatch.setattr(view.BeamView, "draw", lambda self, data, title=None: titles.append(title) or draw(
+        self, data, title))
+    path = tmp_path / "crawl.mp4"
+    assert cli.main(["run", "Crawl", "--seconds", "1.5", "--video", str(path), "--width", "64", "--height", "48",
+                     "--fps", "10", "--no-progress"]) in (0, 1)
+    n = len(iio.imread(path))
+    assert n == int(1.5 / (2.0 / 10) + 1e-6) + 1  # 2x: a frame every 0.2 s simulated
+    assert "2x real time" in capsys.readouterr().out
+    assert titles and all("2x speed" in t for t in titles)
+    run = reproduce.run_mode(MODES["Crawl"], {}, cycles=0.5, video=tmp_path / "c.mp4", width=64, height=48, fps=10,
+                             playback=1.0)  # an explicit speed is kept
+    assert run.video_playback == 1.0 and run.video_frames == 11
+
+
 def test_frame_count_when_drawing_fails_part_way(gl, tmp_path, monkeypatch):
     """The count is what the file holds, not what the run asked for, and an older file at the path is replaced."""
     path = tmp_path / "crawl.mp4"
