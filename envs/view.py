@@ -80,6 +80,41 @@ def _overlay_font(height: int) -> tuple[mujoco.mjtFont, int]:
     return fitting[-1] if fitting else _FONTS[0][:2]
 
 
+def ground_height(model: mujoco.MjModel, option: mujoco.MjvOption) -> float | None:
+    """The height (m) of the lowest infinite, level, opaque plane ``option`` draws (a floor, a seabed), or None."""
+    heights = []
+    for g in np.nonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)[0]:
+        mat = model.geom_matid[g]
+        opaque = model.geom_rgba[g, 3] >= 1.0 and (mat < 0 or model.mat_rgba[mat, 3] >= 1.0)
+        level = model.geom_bodyid[g] == 0 and np.allclose(model.geom_quat[g], (1.0, 0.0, 0.0, 0.0))
+        shown = option.geomgroup[min(int(model.geom_group[g]), len(option.geomgroup) - 1)]
+        if model.geom_size[g, 0] == 0 and model.geom_size[g, 1] == 0 and opaque and level and shown:
+            heights.append(float(model.geom_pos[g, 2]))
+    return min(heights) if heights else None
+
+
+def sky_visible(camera: mujoco.MjvGLCamera, aspect: float, ground: float) -> bool:
+    """Whether any ray of ``camera``'s view (width / height ``aspect``) misses the level plane at height ``ground``
+    (m) before the far clipping plane: then some sky shows.  The rays that hit a plane from above within a distance
+    form a convex set, so the four corner rays decide (a ray up or level misses)."""
+    if camera.orthographic:
+        return True
+    f, u, p = np.asarray(camera.forward), np.asarray(camera.up), np.asarray(camera.pos)
+    r = np.cross(f, u)
+    near, top, bottom, far = camera.frustum_near, camera.frustum_top, camera.frustum_bottom, camera.frustum_far
+    # a width of 0: MuJoCo sets it from the frame's aspect
+    half = camera.frustum_width / 2 if camera.frustum_width > 0 else 0.5 * (top - bottom) * aspect
+    for v in (top, bottom):
+        for h in (camera.frustum_center - half, camera.frustum_center + half):
+            d = f * near + u * v + r * h
+            if d[2] >= 0:
+                return True
+            depth = (ground - p[2]) / d[2] * near  # along the view axis
+            if depth <= 0 or depth > 0.98 * far:
+                return True
+    return False
+
+
 class FrameRenderer:
     """An off-screen MuJoCo renderer that draws a text overlay into the frame (``mjr_overlay``, MuJoCo's own font).
 
@@ -93,6 +128,8 @@ class FrameRenderer:
             raise ValueError(f"frame size {width}x{height} must be at least 16x16 pixels")
         self.height, self.width = int(height), int(width)
         self._model = model
+        self.always_sky = False
+        """Draw the sky in every frame, also where the ground hides it (for measuring what skipping it saves)."""
         # the off-screen framebuffer is allocated from the model's <visual><global offwidth offheight>
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
@@ -112,6 +149,9 @@ class FrameRenderer:
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._con)
         self.scene = mujoco.MjvScene(model, maxgeom=10_000)
         self.option = mujoco.MjvOption()
+        self.ground = ground_height(model, self.option)
+        """Height (m) of the lowest opaque infinite level plane drawn (None: none): where it fills the whole view,
+        the sky is not drawn (:func:`sky_visible`)."""
         self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
         self._buffer = np.empty((self.height, self.width, 3), dtype=np.uint8)
 
@@ -131,6 +171,10 @@ class FrameRenderer:
         mujoco.mjv_updateScene(self._model, data, self.option, None, camera, mujoco.mjtCatBit.mjCAT_ALL, self.scene)
         if decorate is not None:
             decorate(self.scene)
+        # the sky is drawn over the whole frame before the scene: where the ground fills the view it is all painted
+        # over, the same pixels at a cost of a fifth of the frame (python scripts/frame_cost.py --always-sky)
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = self.always_sky or self.ground is None or sky_visible(
+            self.scene.camera[0], self.width / self.height, self.ground)
         mujoco.mjr_render(self._rect, self.scene, self._con)
         for text, where in ((title, mujoco.mjtGridPos.mjGRID_TOPLEFT), (footer, mujoco.mjtGridPos.mjGRID_BOTTOMLEFT)):
             if text:

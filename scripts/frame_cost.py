@@ -5,6 +5,7 @@
     python scripts/frame_cost.py Hop --seconds 2 --width 320 --height 240
     python scripts/frame_cost.py --render-threads 1    # Mesa's rasterizer on one thread
     python scripts/frame_cost.py --preset medium       # x264's default preset instead of the videos' own
+    python scripts/frame_cost.py --always-sky          # the sky drawn also where the ground hides all of it
 
 Each case films the mode's paper gait for ``--seconds`` at 30 fps with :class:`beamloco.envs.render.VideoRecorder`
 and times every frame it draws and encodes (its ``progress`` callback); printed is the median wall time, and the CPU
@@ -74,13 +75,23 @@ def main() -> None:
     parser.add_argument("--render-threads", type=int, default=None,
                         help="Mesa llvmpipe's threads (LP_NUM_THREADS; default: Mesa's, one per core)")
     parser.add_argument("--preset", default=render.ENCODER_PRESET, help="libx264's speed preset")
+    parser.add_argument("--always-sky", action="store_true",
+                        help="draw the sky in every frame, also where the ground hides all of it")
     args = parser.parse_args()
     if args.render_threads is not None:
         os.environ["LP_NUM_THREADS"] = str(args.render_threads)  # read by Mesa at the first GL context
     render.ENCODER_PRESET = args.preset
+    if args.always_sky:
+        init = view.FrameRenderer.__init__
+
+        def sky(self, *a, **k):
+            init(self, *a, **k)
+            self.always_sky = True
+
+        view.FrameRenderer.__init__ = sky
     threads = os.environ.get("LP_NUM_THREADS", "Mesa's default")
     print(f"{args.width} x {args.height}, {args.seconds:g} s at 30 fps; LP_NUM_THREADS={threads}, "
-          f"x264 preset {args.preset}; each cell: median wall ms / mean CPU ms (drawing + encoder) per frame")
+          f"x264 preset {args.preset}{', sky always drawn' if args.always_sky else ''}; each cell: median wall ms / mean CPU ms (drawing + encoder) per frame")
     print(f"| mode (segments) | {' | '.join(CASES)} |")
     print(f"|---|{'---|' * len(CASES)}")
     for name in args.modes:

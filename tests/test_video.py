@@ -85,6 +85,27 @@ def test_overlay_text_is_burned_into_the_frame(gl):
     assert view.overlay_title(env.mode, 3.2).endswith(f"t = 3.20 s   cycle {3.2 / env.mode.period:.2f}")
 
 
+@pytest.mark.parametrize("name, sky", [("Crawl", False), ("Spin", False), ("Swim", False), ("WallClimb", True)])
+def test_the_sky_is_skipped_only_where_the_ground_hides_all_of_it(gl, name, sky):
+    """Where every ray of the view meets the ground (a floor, Swim's seabed) the frame without the sky is the same,
+    pixel for pixel, as with it; a near-level view of a climb draws it."""
+    env = BeamEnv(name, render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.zeros(env.action_space.shape))
+    env.render()  # the first frame starts the marks (a one-point trail)
+    frame = env.render()
+    renderer = env._view.renderer
+    assert renderer.ground is not None
+    assert bool(renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX]) == sky
+    renderer.always_sky = True
+    with_sky = env.render()
+    np.testing.assert_array_equal(frame, with_sky)  # drawn in both, or hidden in both
+    if sky:  # and it is there: the pale sky in the top row, not black
+        assert frame[0].mean() > 150
+    env.close()
+
+
 def test_tracking_camera_follows_with_a_lag():
     spec = MODES["Crawl"]
     cam = view.TrackingCamera(spec, follow_time=1.0, max_lag=10.0)
