@@ -20,7 +20,10 @@ worlds whose episode ended) run :class:`BeamEnv`'s own reset on the host for tho
 seed s starts exactly where ``BeamEnv`` reset with seed s starts, then upload that state.
 
 **Autoreset**: Gymnasium 1.x's default (next-step): the step after a world's episode ended resets it and returns its
-first observation with reward 0, ignoring its action.  **Episode end**: the id's ``max_episode_steps`` (truncation,
+first observation with reward 0, ignoring its action.  ``autoreset_mode=AutoresetMode.SAME_STEP`` (what GPU learners
+such as skrl, rsl-rl and MuJoCo Playground's expect: no step is spent on a reset) resets a world in the step that
+ended its episode and returns its first observation, the last one in ``info["final_obs"]`` (rows of the worlds in
+``info["_final_obs"]``).  **Episode end**: the id's ``max_episode_steps`` (truncation,
 per world), a non-finite state or a velocity above ``SPEED_LIMIT`` (truncation); never termination.
 
 **Supported**: the modes on the ground or a structure with body contact and curvature actions.  What MuJoCo Warp or
@@ -92,13 +95,23 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
 
     def __init__(self, mode: str = "Crawl", num_envs: int = 1, device: str = "cuda",
                  max_episode_steps: int | None = None, nconmax: int | None = None, njmax: int | None = None,
-                 action_mode: str = "curvature", **overrides: Any) -> None:
+                 action_mode: str = "curvature",
+                 autoreset_mode: gymnasium.vector.AutoresetMode | str = gymnasium.vector.AutoresetMode.NEXT_STEP,
+                 **overrides: Any) -> None:
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError(f"num_envs={num_envs!r} must be a whole number >= 1")
         if not (isinstance(device, str) and device.split(":")[0] in DEVICES):
             raise ValueError(f"device={device!r}: one of {', '.join(DEVICES)} (or 'cuda:<index>')")
         if max_episode_steps is not None and not (isinstance(max_episode_steps, int) and max_episode_steps >= 1):
             raise ValueError(f"max_episode_steps={max_episode_steps!r} must be a whole number >= 1 or None")
+        modes = (gymnasium.vector.AutoresetMode.NEXT_STEP, gymnasium.vector.AutoresetMode.SAME_STEP)
+        try:
+            autoreset_mode = gymnasium.vector.AutoresetMode(autoreset_mode)
+        except ValueError:
+            autoreset_mode = None
+        if autoreset_mode not in modes:
+            raise ValueError(f"autoreset_mode: one of {', '.join(m.value for m in modes)}")
+        self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
         wp, mjw, torch = _imports()
         self._wp, self._mjw, self._torch = wp, mjw, torch
         spec = make_spec(mode, **overrides)
@@ -259,7 +272,15 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
             terminated[sel] = False
             info["physics_warning"][sel] = False
         obs = torch.nan_to_num(self._observation(), nan=0.0, posinf=0.0, neginf=0.0)
-        self._autoreset = terminated | truncated
+        done = terminated | truncated
+        if self.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP:
+            ended = torch.nonzero(done).flatten().tolist()
+            info["final_obs"], info["_final_obs"] = obs.clone(), done.clone()
+            if ended:  # those worlds start again now: the observation returned is their first
+                self._reset_worlds(ended)
+                obs = torch.nan_to_num(self._observation(), nan=0.0, posinf=0.0, neginf=0.0)
+        else:
+            self._autoreset = done
         return obs, reward, terminated, truncated, info
 
     def _overflows(self):
@@ -305,7 +326,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
             torch.stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1], v[:, 2],
                          self._qvel[:, self._root_dof + 5], self._subtree_com[:, self._root_body, 2]], dim=1),
             tilt,
-            torch.stack([torch.sin(phase), torch.cos(phase)], dim=1),
+            torch.stack([torch.sin(phase), torch.cos(phase)], dim=1).to(torch.float32),  # the clock is float64
         ], dim=1)
 
     def _heading(self):
@@ -329,6 +350,11 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         return torch.atan2(ph[:, 1] - pt[:, 1] + half * (hy + ty), ph[:, 0] - pt[:, 0] + half * (hx + tx))
 
     # ----------------------------------------------------------------------------------------------- measurements
+    @property
+    def torch_device(self):
+        """The ``torch.device`` the tensors live on (``device`` names Warp's)."""
+        return self._qpos.device
+
     def com(self):
         """Centre of mass of every world's beam (m, world frame), shape (num_envs, 3)."""
         return self._subtree_com[:, self._root_body].clone()

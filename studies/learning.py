@@ -34,6 +34,10 @@ HYPERPARAMETERS = ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "
 """The learner's settings kept in record.json (those the algorithm has)."""
 
 
+BACKENDS = ("sb3", "warp")
+"""Training backends of ``scripts/train.py --backend``."""
+
+
 def _check_mode(mode: str) -> None:
     if mode not in MODES:
         raise ValueError(f"mode={mode!r} is not a beamloco mode; known: {', '.join(MODES)}")
@@ -50,7 +54,12 @@ class TrainConfig:
     steps: int = 200_000
     """Environment steps in all (all workers)."""
     envs: int = dataclasses.field(default_factory=lambda: os.cpu_count() or 1)
-    """Worker processes."""
+    """Worker processes (``backend="sb3"``), or worlds of the batched env (``"warp"``)."""
+    backend: str = "sb3"
+    """``"sb3"``: Stable-Baselines3 on C MuJoCo processes (:func:`train`); ``"warp"``: skrl's PPO on one batched
+    MuJoCo Warp env (:func:`beamloco.studies.learning_warp.train_warp`)."""
+    device: str = "cuda"
+    """Warp's device for ``backend="warp"`` (``"cpu"``: Warp's CPU device, no GPU)."""
     seed: int = 0
     eval_every: int = 20_000
     """Environment steps between evaluations (and checkpoints)."""
@@ -82,6 +91,8 @@ def train_settings(cfg: TrainConfig) -> dict[str, Any]:
     """The overrides a run trains under: :func:`beamloco.rl.training_settings` (ValueError where none are known,
     unless ``allow_unclean``: the defaults), then ``cfg.overrides``."""
     _check_mode(cfg.mode)
+    if cfg.backend not in BACKENDS:
+        raise ValueError(f"backend={cfg.backend!r}: one of {', '.join(BACKENDS)}")
     if cfg.steps <= 0 or cfg.envs <= 0 or cfg.eval_every <= 0:
         raise ValueError(f"steps {cfg.steps}, envs {cfg.envs} and eval_every {cfg.eval_every} must be positive")
     try:

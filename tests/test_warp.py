@@ -88,6 +88,7 @@ def test_make_vec_gives_the_batched_env_on_a_device_and_the_c_envs_without() -> 
 def test_seeding_worlds_like_the_c_backend_and_next_step_autoreset() -> None:
     venv = warp_vec.WarpVecEnv("Crawl", num_envs=3, device="cpu", max_episode_steps=2)
     first, _ = venv.reset(seed=7)
+    assert first.dtype == venv._torch.float32  # as the space says
     again, _ = venv.reset(seed=7)
     np.testing.assert_array_equal(first.numpy(), again.numpy())
     for i in range(3):  # world i is BeamEnv reset with seed 7 + i (Gymnasium's vector convention)
@@ -101,6 +102,28 @@ def test_seeding_worlds_like_the_c_backend_and_next_step_autoreset() -> None:
     assert not (truncated.any() or terminated.any()) and (reward.numpy() == 0).all()  # reset, action ignored
     assert (venv.sim_time().numpy() == 0).all()
     np.testing.assert_allclose(obs.numpy()[:, -2:], [[0.0, 1.0]] * 3, atol=1e-6)  # the gait phase restarts
+
+
+def test_same_step_autoreset_returns_the_first_observation_and_keeps_the_last() -> None:
+    venv = warp_vec.WarpVecEnv("Crawl", num_envs=2, device="cpu", max_episode_steps=2, autoreset_mode="SameStep")
+    assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
+    first, _ = venv.reset(seed=3)
+    ones = np.ones(venv.action_space.shape, dtype=np.float32)
+    obs, _, _, truncated, info = venv.step(ones)
+    assert not truncated.any() and not info["_final_obs"].any()
+    obs, reward, _, truncated, info = venv.step(ones)
+    assert truncated.all() and info["_final_obs"].all()  # ended this step, and already reset
+    assert (venv.sim_time().numpy() == 0).all()
+    for i in range(2):  # world i's second start: BeamEnv reset with seed 3 + i, then reset again
+        env = BeamEnv("Crawl")
+        env.reset(seed=3 + i)
+        np.testing.assert_allclose(obs.numpy()[i], env.reset()[0], atol=1e-5)
+    assert not np.allclose(info["final_obs"].numpy(), first.numpy(), atol=1e-3)  # where the episode ended
+    assert (reward.numpy() != 0).all()  # the last step's reward, not a reset's 0
+    obs, reward, _, truncated, _ = venv.step(ones)
+    assert not truncated.any() and (reward.numpy() != 0).all()  # the action of the next step is not ignored
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        warp_vec.WarpVecEnv("Crawl", num_envs=1, device="cpu", autoreset_mode="Disabled")
 
 
 def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
