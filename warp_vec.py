@@ -26,10 +26,11 @@ ended its episode and returns its first observation, the last one in ``info["fin
 ``info["_final_obs"]``).  **Episode end**: the id's ``max_episode_steps`` (truncation,
 per world), a non-finite state or a velocity above ``SPEED_LIMIT`` (truncation); never termination.
 
-**Supported**: the modes on the ground or a structure with body contact and curvature actions.  What MuJoCo Warp or
-this backend cannot do yet raises ``NotImplementedError`` naming it: the Poisson edge contact (per-world edge heights;
-MuJoCo Warp refuses the model's disabled midphase), a medium's between-step forces (surface buoyancy, granular
-resistance, the DEM bed), a sled's second beam, ``action_mode="gait"``.
+**Supported**: the modes on the ground, on a structure or in water with body contact or the Poisson edge contact, and
+curvature actions.  The edge contact's sphere heights are written per world on the device before every control step
+(``Model.geom_pos`` batched: every world has its own), from that world's shape, as :class:`BeamEnv` writes its own.
+What MuJoCo Warp or this backend cannot do yet raises ``NotImplementedError`` naming it: a medium's between-step
+forces (surface buoyancy, granular resistance, the DEM bed), a sled's second beam, ``action_mode="gait"``.
 
 Install: ``pip install 'beamloco[warp]'`` (``make warp``): ``mujoco-warp`` and ``warp-lang`` at the lock's releases.
 """
@@ -41,6 +42,7 @@ import warnings
 from typing import Any
 
 import gymnasium
+import mujoco
 import numpy as np
 from gymnasium import spaces
 
@@ -76,11 +78,12 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
     C-backend ``env``, from what its medium adds between steps."""
     if action_mode != "curvature":
         return f"action_mode={action_mode!r} (only 'curvature' on the MuJoCo Warp backend)"
-    if spec.contact == "edges":
-        return ("the Poisson edge contact (contact='edges': per-world edge heights each step, and MuJoCo Warp "
-                "refuses the model's disabled midphase)")
     if spec.medium == "sand":
         return "the DEM sand bed (medium='sand')"
+    if spec.terrain is not None and spec.terrain.rough_rms:
+        # measured before it was refused: SlitherRough's batched worlds left the C trajectory by 0.04 and 0.31 m
+        # within 1 s of the paper gait where C moved 6 mm (MuJoCo Warp 4.1.0's convex height-field contacts)
+        return f"the rough ground's height field (rough_rms={spec.terrain.rough_rms:g} m)"
     if second_beam(spec) is not None:
         return "a sled's second beam following the first (SledConfig)"
     if env is not None and env.between_steps is not None:
@@ -142,7 +145,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
             # the floor's friction is 0 by design: MuJoCo takes the larger of a pair's coefficients (fricmix
             # "max", MuJoCo Warp's too), so the segment's acts and the floor's 0 never reaches a contact
             warnings.filterwarnings("ignore", message=r"geom \d+: friction\[0\] \(0\.0\) < MJ_MINMU")
-            self.mw = mjw.put_model(m)
+            self.mw = self._put_model(mjw, m, env, num_envs)
             self.mw.opt.warn_overflow = 0  # checked after every step (_overflows), not printed per world
             self.dw = mjw.put_data(m, env.data, nworld=num_envs, nconmax=self.nconmax, njmax=self.njmax)
         t = lambda a: wp.to_torch(a)  # noqa: E731  (zero-copy views)
@@ -172,11 +175,57 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         ov = mjw.OverflowType
         self._buffer_bits = int(ov.NEFC | ov.NJMAX_NNZ | ov.BROADPHASE | ov.NARROWPHASE | ov.CCD | ov.HFIELD
                                 | ov.NVMAX | ov.EPA_HORIZON)
+        self._edges = None
+        if env.mode.contact == "edges":  # the Poisson edge heights, per world (Model.geom_pos batched)
+            self._edges = (self._geom_pos_z(), torch.as_tensor(env.edge_left, **idx),
+                           torch.as_tensor(env.edge_right, **idx), torch.as_tensor(env.edge_rest_z, **f32))
+            self._yaw = env._yaw_slice
+            self._axial = env._axial_slice
         self._substeps = 1
         self._steps = torch.zeros(num_envs, **idx)
         self._autoreset = torch.zeros(num_envs, device=dev, dtype=torch.bool)
         self._rngs: list[np.random.Generator] = []
         self._x0 = torch.zeros(num_envs, **f32)
+
+    @staticmethod
+    def _put_model(mjw: Any, m: Any, env: BeamEnv, num_envs: int) -> Any:
+        """The device model.  With the Poisson edge contact, every world gets its own geom positions (the edge
+        spheres move with each world's shape), and the C model's disabled midphase is cleared on the way: C MuJoCo's
+        midphase tests a body's bounding-volume tree built at compile time, which a lowered edge sphere leaves, so
+        the C backend switches it off; MuJoCo Warp has no midphase (its broadphase bounds each geom where it is now)
+        and refuses the bit."""
+        if env.mode.contact != "edges":
+            return mjw.put_model(m)
+        flags = int(m.opt.disableflags)
+        m.opt.disableflags = flags & ~int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
+        try:
+            return mjw.put_model(m, batch_sizes={"geom_pos": num_envs})
+        finally:
+            m.opt.disableflags = flags
+
+    def _geom_pos_z(self):
+        """Every world's geom heights in their bodies (m), a view of the batched ``Model.geom_pos``."""
+        return self._wp.to_torch(self.mw.geom_pos)[..., 2]
+
+    def _update_edges(self) -> None:
+        """:meth:`BeamEnv.update_contact_geometry` for every world: the left and right bottom edges lowered by the
+        Poisson effect of the current curvature and axial strain (:func:`beamloco.envs.beam.edge_offsets`)."""
+        if self._edges is None:
+            return
+        torch, spec = self._torch, self.mode
+        z, left, right, rest = self._edges
+        q = self._qpos[:, self._joint_qpos] / self.template.layout.ds
+
+        def per_segment(j):  # BeamEnv's joint_to_segment: the mean of the two neighbouring joints, one at the ends
+            return torch.cat([j[:, :1], 0.5 * (j[:, :-1] + j[:, 1:]), j[:, -1:]], dim=1)
+
+        n = spec.n_segments
+        zero = torch.zeros((self.num_envs, n), device=q.device, dtype=q.dtype)
+        kappa = per_segment(q[:, self._yaw]) if self._yaw is not None else zero
+        eps = per_segment(q[:, self._axial]) if self._axial is not None else zero
+        half, k = 0.5 * spec.width, -spec.poisson * 0.5 * spec.height
+        z[:, left] = rest - k * (eps - kappa * half)
+        z[:, right] = rest - k * (eps + kappa * half)
 
     # ----------------------------------------------------------------------------------------------- resets
     def _reset_worlds(self, worlds: list[int]) -> None:
@@ -196,6 +245,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         self._qvel[sel] = torch.as_tensor(np.array(qvel), dtype=torch.float32, device=self._qpos.device)
         self._time[sel] = 0.0
         self._steps[sel] = 0
+        self._update_edges()  # (BeamEnv's reset sets them from the start's shape too)
         with self._wp.ScopedDevice(self.device):
             self._mjw.forward(self.mw, self.dw)
             self._mjw.subtree_vel(self.mw, self.dw)
@@ -234,6 +284,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         restart = torch.nonzero(self._autoreset).flatten().tolist()
         self._ctrl[:, : self._n_drive] = a * self._ctrl_scale
         x_before = self._subtree_com[:, self._root_body, 0].clone()
+        self._update_edges()  # once per control step, from the shape at its start, as BeamEnv
         r = self._substeps
         self._timestep[:] = self._dt / r
         with self._wp.ScopedDevice(self.device):

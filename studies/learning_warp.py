@@ -149,7 +149,7 @@ def train_warp(cfg: TrainConfig, ppo: PPOSettings = PPOSettings()) -> dict[str, 
     torch = _skrl()[0]
     import warp
 
-    warp.config.quiet = True  # not a line per kernel module loaded: the run's own lines are the output
+    warp.config.log_level = warp.LOG_WARNING  # not a line per kernel module loaded: the run's lines are its output
     try:
         venv = warp_vec.WarpVecEnv(cfg.mode, num_envs=cfg.envs, device=cfg.device,
                                    max_episode_steps=rl.episode_steps(cfg.mode), action_mode=cfg.action_mode,

@@ -91,6 +91,7 @@ def plot_wall(records: list[tuple[str, dict[str, Any]]], path: pathlib.Path) -> 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     modes = sorted({rec["mode"] for _, rec in runs})
     fig, axes = plt.subplots(1, len(modes), figsize=(4.5 * len(modes), 3.4), squeeze=False)
@@ -106,6 +107,7 @@ def plot_wall(records: list[tuple[str, dict[str, Any]]], path: pathlib.Path) -> 
         paper = next(rec["paper_gait"]["eta_forward"] for _, rec in runs if rec["mode"] == mode)
         ax.axhline(paper, color="k", ls="--", label="paper gait")
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # decades only: the minor labels overlap
         ax.set_xlabel("training wall time (s)")
         ax.set_ylabel("eta forward (distance per period / L)")
         ax.set_title(mode)

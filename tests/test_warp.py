@@ -49,13 +49,36 @@ def test_the_batched_paper_gait_is_the_c_backends() -> None:
         obs = env.step(c_action)[0]
 
 
-def test_crawl_follows_the_c_backend() -> None:
-    assert (_follow_the_c_backend("Crawl") < COM_TOLERANCE).all()
+@pytest.mark.parametrize("name", ["Crawl", "Slither"])
+def test_body_and_edge_contact_follow_the_c_backend(name: str) -> None:
+    """Crawl (body contact) and Slither (the Poisson edge spheres, their heights per world on the device)."""
+    assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
+
+
+def test_every_world_has_its_own_poisson_edge_heights() -> None:
+    """Two Slither worlds driven apart: each one's edge spheres sit where BeamEnv puts them for that world's shape."""
+    venv = warp_vec.WarpVecEnv("Slither", num_envs=2, device="cpu")
+    venv.reset(seed=0)
+    a = np.zeros(venv.action_space.shape, dtype=np.float32)
+    a[0], a[1] = 1.0, -1.0
+    for _ in range(3):
+        venv.step(a)
+    venv._update_edges()
+    z = venv._geom_pos_z().numpy()
+    env = venv.template
+    for i in range(2):
+        env.data.qpos[:] = venv.qpos().numpy()[i]
+        env.update_contact_geometry()
+        for edges in (env.edge_left, env.edge_right):
+            np.testing.assert_allclose(z[i, edges], env.model.geom_pos[edges, 2], atol=1e-7)
+    assert not np.allclose(z[0, env.edge_left], z[1, env.edge_left], atol=1e-7)  # bent the other way
 
 
 KNOWN_DIVERGENCE = {
     "HelixRoll": "MuJoCo Warp's first step from seed 0 (106 contacts, 318 elliptic-cone rows, Newton) gives a "
     "non-finite acceleration (BADQACC) where C MuJoCo's does not; seed 3 steps",
+    "SlitherTurn": "MuJoCo Warp's first step from seed 0 gives a non-finite state (the world is truncated) where C "
+    "MuJoCo steps; seed 3 follows within 0.04 mm",
     "WallClimb": "1.1 / 1.5 mm after 1 s, over the 1 mm tolerance (cause not measured)",
     "WireRoll": "2.5 / 3.2 mm after 1 s of rolling round the 10 mm wire, over the 1 mm tolerance (cause not "
     "measured)",
@@ -67,7 +90,7 @@ strict, so that a fix shows."""
 @pytest.mark.long
 @pytest.mark.parametrize("name", [
     pytest.param(n, marks=[pytest.mark.xfail(strict=True, reason=KNOWN_DIVERGENCE[n])] if n in KNOWN_DIVERGENCE
-                 else []) for n in SUPPORTED if n != "Crawl"])
+                 else []) for n in SUPPORTED if n not in ("Crawl", "Slither")])
 def test_every_supported_mode_follows_the_c_backend(name: str) -> None:
     assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
 
@@ -127,7 +150,7 @@ def test_same_step_autoreset_returns_the_first_observation_and_keeps_the_last() 
 
 
 def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
-    for name, over, feature in (("Slither", {}, "Poisson edge contact"), ("SandSwim", {}, "DEM sand bed"),
+    for name, over, feature in (("SandSwim", {}, "DEM sand bed"), ("SlitherRough", {}, "height field"),
                                 ("SandSwim", {"medium": "rft"}, "between-step forces"),
                                 ("SledTurnLength", {}, "second beam")):
         with pytest.raises(NotImplementedError, match=feature):
