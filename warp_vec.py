@@ -29,8 +29,9 @@ per world), a non-finite state or a velocity above ``SPEED_LIMIT`` (truncation);
 **Supported**: the modes on the ground, on a structure or in water with body contact or the Poisson edge contact, and
 curvature actions.  The edge contact's sphere heights are written per world on the device before every control step
 (``Model.geom_pos`` batched: every world has its own), from that world's shape, as :class:`BeamEnv` writes its own.
-What MuJoCo Warp or this backend cannot do yet raises ``NotImplementedError`` naming it: a medium's between-step
-forces (surface buoyancy, granular resistance, the DEM bed), a sled's second beam, ``action_mode="gait"``.
+A sled's second beam follows the first's command on the device (:class:`BeamEnv`'s follower map).  What MuJoCo Warp
+or this backend cannot do yet raises ``NotImplementedError`` naming it: a medium's between-step forces (surface
+buoyancy, granular resistance, the DEM bed), the rough ground's height field, ``action_mode="gait"``.
 
 Install: ``pip install 'beamloco[warp]'`` (``make warp``): ``mujoco-warp`` and ``warp-lang`` at the lock's releases.
 """
@@ -47,7 +48,6 @@ import numpy as np
 from gymnasium import spaces
 
 from beamloco import versions
-from beamloco.envs.beam import second_beam
 from beamloco.envs.beam_env import MAX_SUBSTEPS, REFINE_MARGIN, SPEED_LIMIT, BeamEnv
 from beamloco.envs.gait import gait_targets
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
@@ -84,8 +84,6 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
         # measured before it was refused: SlitherRough's batched worlds left the C trajectory by 0.04 and 0.31 m
         # within 1 s of the paper gait where C moved 6 mm (MuJoCo Warp 4.1.0's convex height-field contacts)
         return f"the rough ground's height field (rough_rms={spec.terrain.rough_rms:g} m)"
-    if second_beam(spec) is not None:
-        return "a sled's second beam following the first (SledConfig)"
     if env is not None and env.between_steps is not None:
         return f"the {spec.medium!r} medium's between-step forces (surface buoyancy, granular resistance)"
     return None
@@ -175,6 +173,11 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         ov = mjw.OverflowType
         self._buffer_bits = int(ov.NEFC | ov.NJMAX_NNZ | ov.BROADPHASE | ov.NARROWPHASE | ov.CCD | ov.HFIELD
                                 | ov.NVMAX | ov.EPA_HORIZON)
+        self._follow = None
+        if env._follow is not None:  # a sled's second beam follows the first's command (BeamEnv._write_ctrl)
+            drive2 = env._drive2 if env._drive2 is not None else np.ones(len(env._follow_limit))
+            self._follow = (torch.as_tensor(env._follow.T, **f32), torch.as_tensor(env._follow_limit, **f32),
+                            torch.as_tensor(drive2, **f32))
         self._edges = None
         if env.mode.contact == "edges":  # the Poisson edge heights, per world (Model.geom_pos batched)
             self._edges = (self._geom_pos_z(), torch.as_tensor(env.edge_left, **idx),
@@ -283,6 +286,10 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         a = a.clamp(-1.0, 1.0)
         restart = torch.nonzero(self._autoreset).flatten().tolist()
         self._ctrl[:, : self._n_drive] = a * self._ctrl_scale
+        if self._follow is not None:  # the second beam: the first's command mapped onto its joints, clipped
+            follow_t, limit, drive2 = self._follow
+            c2 = (self._ctrl[:, : self._n_drive] @ follow_t).clamp(-limit, limit) * drive2
+            self._ctrl[:, self._n_drive : self._n_drive + c2.shape[1]] = c2
         x_before = self._subtree_com[:, self._root_body, 0].clone()
         self._update_edges()  # once per control step, from the shape at its start, as BeamEnv
         r = self._substeps

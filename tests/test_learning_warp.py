@@ -63,8 +63,8 @@ def test_a_tiny_batched_run_updates_the_policy_and_writes_the_sb3_record(tmp_pat
 def test_what_the_batched_backend_cannot_train_is_refused_up_front(tmp_path) -> None:
     with pytest.raises(ValueError, match="PPO only"):
         train_warp(_config(tmp_path, algo="sac"), TINY)
-    with pytest.raises(ValueError, match="second beam.*--backend sb3"):
-        train_warp(TrainConfig(mode="SledTurnLength", backend="warp", device="cpu", envs=2, steps=8, eval_every=8,
+    with pytest.raises(ValueError, match="height field.*--backend sb3"):
+        train_warp(TrainConfig(mode="SlitherRough", backend="warp", device="cpu", envs=2, steps=8, eval_every=8,
                                out=tmp_path / "s"), TINY)
     with pytest.raises(ValueError, match="less than one rollout"):
         train_warp(_config(tmp_path, steps=8), TINY)

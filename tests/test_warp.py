@@ -49,9 +49,13 @@ def test_the_batched_paper_gait_is_the_c_backends() -> None:
         obs = env.step(c_action)[0]
 
 
-@pytest.mark.parametrize("name", ["Crawl", "Slither"])
-def test_body_and_edge_contact_follow_the_c_backend(name: str) -> None:
-    """Crawl (body contact) and Slither (the Poisson edge spheres, their heights per world on the device)."""
+FAMILIES = ("Crawl", "SledTurnLength", "Slither", "Wheel", "RingWheel", "PillarClimb", "Swim")
+"""One mode of each family, in the fast suite: body contact, a sled's second beam following the first, the Poisson
+edge spheres (their heights per world on the device), the wheels, a ring's weld, a structure, the fluid."""
+
+
+@pytest.mark.parametrize("name", FAMILIES)
+def test_one_mode_of_each_family_follows_the_c_backend(name: str) -> None:
     assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
 
 
@@ -77,6 +81,8 @@ def test_every_world_has_its_own_poisson_edge_heights() -> None:
 KNOWN_DIVERGENCE = {
     "HelixRoll": "MuJoCo Warp's first step from seed 0 (106 contacts, 318 elliptic-cone rows, Newton) gives a "
     "non-finite acceleration (BADQACC) where C MuJoCo's does not; seed 3 steps",
+    "SledRollOver": "0.4 / 4.9 mm after 1 s of its quick roll (seeds 0 / 3), over the 1 mm tolerance (cause not "
+    "measured)",
     "SlitherTurn": "MuJoCo Warp's first step from seed 0 gives a non-finite state (the world is truncated) where C "
     "MuJoCo steps; seed 3 follows within 0.04 mm",
     "WallClimb": "1.1 / 1.5 mm after 1 s, over the 1 mm tolerance (cause not measured)",
@@ -90,7 +96,7 @@ strict, so that a fix shows."""
 @pytest.mark.long
 @pytest.mark.parametrize("name", [
     pytest.param(n, marks=[pytest.mark.xfail(strict=True, reason=KNOWN_DIVERGENCE[n])] if n in KNOWN_DIVERGENCE
-                 else []) for n in SUPPORTED if n not in ("Crawl", "Slither")])
+                 else []) for n in SUPPORTED if n not in FAMILIES])
 def test_every_supported_mode_follows_the_c_backend(name: str) -> None:
     assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
 
@@ -151,8 +157,7 @@ def test_same_step_autoreset_returns_the_first_observation_and_keeps_the_last() 
 
 def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
     for name, over, feature in (("SandSwim", {}, "DEM sand bed"), ("SlitherRough", {}, "height field"),
-                                ("SandSwim", {"medium": "rft"}, "between-step forces"),
-                                ("SledTurnLength", {}, "second beam")):
+                                ("SandSwim", {"medium": "rft"}, "between-step forces")):
         with pytest.raises(NotImplementedError, match=feature):
             warp_vec.WarpVecEnv(name, num_envs=1, device="cpu", **over)
     with pytest.raises(ValueError, match="device='tpu'"):
