@@ -184,6 +184,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
                            torch.as_tensor(env.edge_right, **idx), torch.as_tensor(env.edge_rest_z, **f32))
             self._yaw = env._yaw_slice
             self._axial = env._axial_slice
+        self._gait: Any = False  # the paper gait's table on the device, made when first asked (_gait_table)
         self._substeps = 1
         self._steps = torch.zeros(num_envs, **idx)
         self._autoreset = torch.zeros(num_envs, device=dev, dtype=torch.bool)
@@ -430,17 +431,49 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         """Every world's simulated time since its reset (s), float64."""
         return self._clock()
 
+    def _host_gait(self, steps: np.ndarray) -> np.ndarray:
+        """The paper gait's actions at the given control-step clocks, on the host (as :func:`paper_gait`: the
+        pattern at the middle of the coming control interval), float32, shape (len(steps), n_actuators)."""
+        env, dt = self.template, self.mode.control_dt
+        out = np.empty((len(steps), self._n_drive), dtype=np.float32)
+        for i, k in enumerate(steps):
+            t_bar = (float(k) * dt + 0.5 * dt) / self.mode.period
+            out[i] = np.clip(gait_targets(self.mode, env.layout.joint_s_bar, t_bar) / env.ctrl_limit, -1.0, 1.0)
+        return out
+
+    def _gait_table(self):
+        """The paper gait as a table on the device: the actions of every control step of the ramp and of one period
+        after it, ``(rows, ramp_steps, period_steps)``; a later step plays the row a whole number of periods before
+        it.  None where that would not be exact: a period that is not a whole number of control steps, or a
+        pattern that does not repeat (checked against a second period computed on the host)."""
+        spec = self.mode
+        period = spec.period / spec.control_dt
+        if abs(period - round(period)) > 1e-9:
+            return None
+        period = int(round(period))
+        ramp = int(math.ceil(spec.ramp_cycles * period - 1e-9)) if spec.ramp_cycles > 0 else 0
+        rows = self._host_gait(np.arange(ramp + period))
+        again = self._host_gait(np.arange(ramp + period, ramp + 2 * period))
+        if not np.allclose(again, rows[ramp:], rtol=0.0, atol=1e-6):
+            return None
+        return self._torch.as_tensor(rows, device=self._qpos.device), ramp, period
+
     def paper_gait_actions(self):
         """The paper gait's actions for every world at its own clock (the middle of the coming control interval),
-        as :func:`beamloco.envs.gait.paper_gait` gives :class:`BeamEnv`.  Evaluated on the host, once per distinct
-        clock (worlds in step share one), and uploaded: the patterns are numpy."""
-        torch, env = self._torch, self.template
-        times = self._clock().detach().cpu().numpy()
+        as :func:`beamloco.envs.gait.paper_gait` gives :class:`BeamEnv`.  On the device, from a table of the ramp
+        and one period computed once (:meth:`_gait_table`): no host work per step.  A pattern that does not repeat
+        is evaluated on the host, once per distinct clock (worlds in step share one), and uploaded."""
+        torch = self._torch
+        if self._gait is False:
+            self._gait = self._gait_table()
+        if self._gait is not None:
+            rows, ramp, period = self._gait
+            k = self._steps
+            return rows[torch.where(k < ramp + period, k, ramp + (k - ramp) % period)]
+        steps = self._steps.detach().cpu().numpy()
         out = np.empty((self.num_envs, self._n_drive), dtype=np.float32)
-        for t in np.unique(times):
-            t_bar = (t + 0.5 * self.mode.control_dt) / self.mode.period
-            ctrl = gait_targets(self.mode, env.layout.joint_s_bar, t_bar)
-            out[times == t] = np.clip(ctrl / env.ctrl_limit, -1.0, 1.0)
+        for k in np.unique(steps):
+            out[steps == k] = self._host_gait(np.array([k]))[0]
         return torch.as_tensor(out, device=self._qpos.device)
 
     def close(self, **kwargs: Any) -> None:

@@ -54,6 +54,18 @@ FAMILIES = ("Crawl", "SledTurnLength", "Slither", "Wheel", "RingWheel", "PillarC
 edge spheres (their heights per world on the device), the wheels, a ring's weld, a structure, the fluid."""
 
 
+@pytest.mark.parametrize("name", ["Crawl", "Slither"])
+def test_the_paper_gait_table_on_the_device_is_the_host_pattern(name: str) -> None:
+    """Past the ramp and across the table's wrap: every world's row is the pattern at its own clock."""
+    venv = warp_vec.WarpVecEnv(name, num_envs=6, device="cpu")
+    venv.reset(seed=0)
+    rows, ramp, period = venv._gait_table()
+    assert rows.shape[0] == ramp + period and (ramp > 0) == (MODES[name].ramp_cycles > 0)
+    clocks = np.array([0, 1, ramp + period - 1, ramp + period, ramp + 3 * period + 7, 40 * period + 3])
+    venv._steps[:] = venv._torch.as_tensor(clocks)
+    np.testing.assert_allclose(venv.paper_gait_actions().numpy(), venv._host_gait(clocks), rtol=0, atol=1e-6)
+
+
 @pytest.mark.parametrize("name", FAMILIES)
 def test_one_mode_of_each_family_follows_the_c_backend(name: str) -> None:
     assert (_follow_the_c_backend(name) < COM_TOLERANCE).all()
