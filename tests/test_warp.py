@@ -95,8 +95,9 @@ KNOWN_DIVERGENCE = {
     "non-finite acceleration (BADQACC) where C MuJoCo's does not; seed 3 steps",
     "SledRollOver": "0.4 / 4.9 mm after 1 s of its quick roll (seeds 0 / 3), over the 1 mm tolerance (cause not "
     "measured)",
-    "SlitherTurn": "MuJoCo Warp's first step from seed 0 gives a non-finite state (the world is truncated) where C "
-    "MuJoCo steps; seed 3 follows within 0.04 mm",
+    "SlitherTurn": "MuJoCo Warp's first solve from seed 0 gives a non-finite qacc (the world is truncated) where C "
+    "MuJoCo steps: its boxes rest on the floor at zero distance, and MuJoCo Warp's contact set there differs "
+    "(72 box-floor contacts against C's 24); seed 3 follows within 0.04 mm",
     "WallClimb": "1.1 / 1.5 mm after 1 s, over the 1 mm tolerance (cause not measured)",
     "WireRoll": "2.5 / 3.2 mm after 1 s of rolling round the 10 mm wire, over the 1 mm tolerance (cause not "
     "measured)",
