@@ -30,7 +30,6 @@ from beamloco.envs.modes import ModeSpec
 from beamloco.envs.rotations import CONJ, quat_mul, quat_rotvec
 from beamloco.envs.view import DEFAULT_FPS, beam_bodies, overlay_title
 
-
 LONGEST_REAL_TIME_VIDEO = 20.0
 """Seconds of simulated time a video shows in real time by default; a longer run plays faster
 (:func:`video_playback`)."""
@@ -51,7 +50,7 @@ def video_playback(duration: float) -> float:
 
 ENCODER_PRESET = "veryfast"
 """libx264's speed preset for the videos.  At the same quality setting it gives files of about the same size and look
-as x264's default (``medium``) in about half the encoder's CPU time, which the modes drawing beside each other in
+as x264's default (``medium``) for less of the encoder's CPU time, which the modes drawing beside each other in
 ``make reproduce`` share (``python scripts/frame_cost.py --preset medium`` against the default)."""
 
 

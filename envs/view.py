@@ -172,7 +172,7 @@ class FrameRenderer:
         if decorate is not None:
             decorate(self.scene)
         # the sky is drawn over the whole frame before the scene: where the ground fills the view it is all painted
-        # over, the same pixels at a cost of a fifth of the frame (python scripts/frame_cost.py --always-sky)
+        # over, so leaving it out gives the same pixels for less work (python scripts/frame_cost.py --always-sky)
         self.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = self.always_sky or self.ground is None or sky_visible(
             self.scene.camera[0], self.width / self.height, self.ground)
         mujoco.mjr_render(self._rect, self.scene, self._con)
