@@ -6,7 +6,8 @@ Without ``device`` the id's vector entry point gives what ``vectorization_mode="
 :class:`~beamloco.envs.beam_env.BeamEnv` per world), so plain ``gymnasium.make_vec(id, num_envs)`` is unchanged.
 
 **Arrays**: observations, rewards, terminations and truncations are ``torch`` tensors on the env's device (float32,
-bool), and actions are taken as tensors (or anything ``torch.as_tensor`` reads).  Torch because the GPU learners
+bool), and actions are taken as tensors (or anything ``torch.as_tensor`` reads); ``numpy=True`` returns numpy
+arrays instead (a copy to the host every step: for tools that take numpy, at that cost).  Torch because the GPU learners
 (rsl-rl, skrl, SB3) consume tensors; they are zero-copy views of MuJoCo Warp's arrays (``warp.to_torch``).  MuJoCo
 Warp computes in float32, so the spaces are float32 too.
 
@@ -98,7 +99,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
                  max_episode_steps: int | None = None, nconmax: int | None = None, njmax: int | None = None,
                  action_mode: str = "curvature",
                  autoreset_mode: gymnasium.vector.AutoresetMode | str = gymnasium.vector.AutoresetMode.NEXT_STEP,
-                 **overrides: Any) -> None:
+                 numpy: bool = False, **overrides: Any) -> None:
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError(f"num_envs={num_envs!r} must be a whole number >= 1")
         if not (isinstance(device, str) and device.split(":")[0] in DEVICES):
@@ -113,6 +114,10 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         if autoreset_mode not in modes:
             raise ValueError(f"autoreset_mode: one of {', '.join(m.value for m in modes)}")
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
+        if not isinstance(numpy, bool):
+            raise ValueError(f"numpy={numpy!r} must be True or False")
+        self.numpy = numpy
+        """Return numpy arrays (copied to the host every step) instead of the device's tensors."""
         wp, mjw, torch = _imports()
         self._wp, self._mjw, self._torch = wp, mjw, torch
         spec = make_spec(mode, **overrides)
@@ -272,7 +277,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         self._substeps = 1
         self._timestep[:] = self._dt
         self._autoreset[:] = False
-        return self._observation(), {}
+        return self._out(self._observation()), {}
 
     # ----------------------------------------------------------------------------------------------- step
     def step(self, actions: Any):
@@ -340,7 +345,15 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
                 obs = torch.nan_to_num(self._observation(), nan=0.0, posinf=0.0, neginf=0.0)
         else:
             self._autoreset = done
-        return obs, reward, terminated, truncated, info
+        if self.numpy:
+            info = {k: self._out(v) for k, v in info.items()}
+        return self._out(obs), self._out(reward), self._out(terminated), self._out(truncated), info
+
+    def _out(self, value: Any) -> Any:
+        """``value`` as returned: the tensor itself, or (``numpy=True``) a numpy copy on the host."""
+        if self.numpy and isinstance(value, self._torch.Tensor):
+            return value.detach().cpu().numpy()
+        return value
 
     def _overflows(self):
         """MuJoCo Warp's per-world overflow bits since the last step (then cleared).  A buffer overflow drops

@@ -168,6 +168,23 @@ def test_same_step_autoreset_returns_the_first_observation_and_keeps_the_last() 
         warp_vec.WarpVecEnv("Crawl", num_envs=1, device="cpu", autoreset_mode="Disabled")
 
 
+def test_numpy_on_request_gives_the_same_values_on_the_host() -> None:
+    host = gymnasium.make_vec("beamloco/Crawl-v0", num_envs=2, vectorization_mode="vector_entry_point",
+                              device="cpu", numpy=True)
+    dev = warp_vec.WarpVecEnv("Crawl", num_envs=2, device="cpu")
+    (a, _), (b, _) = host.reset(seed=1), dev.reset(seed=1)
+    assert isinstance(a, np.ndarray) and a.dtype == np.float32 and host.observation_space.contains(a)
+    np.testing.assert_array_equal(a, b.numpy())
+    actions = np.full(host.action_space.shape, 0.5, dtype=np.float32)
+    out_host, out_dev = host.step(actions), dev.step(actions)
+    for x, y in zip(out_host[:4], out_dev[:4]):
+        assert isinstance(x, np.ndarray)
+        np.testing.assert_array_equal(x, y.numpy())
+    assert out_host[3].dtype == bool and isinstance(out_host[4]["reward_forward"], np.ndarray)
+    with pytest.raises(ValueError, match="numpy='yes'"):
+        warp_vec.WarpVecEnv("Crawl", num_envs=1, device="cpu", numpy="yes")
+
+
 def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
     for name, over, feature in (("SandSwim", {}, "DEM sand bed"), ("SlitherRough", {}, "height field"),
                                 ("SandSwim", {"medium": "rft"}, "between-step forces")):
