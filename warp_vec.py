@@ -30,9 +30,11 @@ per world), a non-finite state or a velocity above ``SPEED_LIMIT`` (truncation);
 **Supported**: the modes on the ground, on a structure or in water with body contact or the Poisson edge contact, and
 curvature actions.  The edge contact's sphere heights are written per world on the device before every control step
 (``Model.geom_pos`` batched: every world has its own), from that world's shape, as :class:`BeamEnv` writes its own.
-A sled's second beam follows the first's command on the device (:class:`BeamEnv`'s follower map).  What MuJoCo Warp
-or this backend cannot do yet raises ``NotImplementedError`` naming it: a medium's between-step forces (surface
-buoyancy, granular resistance, the DEM bed), the rough ground's height field, ``action_mode="gait"``.
+A sled's second beam follows the first's command on the device (:class:`BeamEnv`'s follower map), and
+``medium="rft"``'s dampers get their coefficients per world on the device from the same RFT law
+(:func:`beamloco.laws.rft.rft_damping` over the tensors).  What MuJoCo Warp or this backend cannot do yet raises
+``NotImplementedError`` naming it: a floating beam's surface buoyancy, the DEM bed, the rough ground's height field,
+``action_mode="gait"``.
 
 Install: ``pip install 'beamloco[warp]'`` (``make warp``): ``mujoco-warp`` and ``warp-lang`` at the lock's releases.
 """
@@ -51,6 +53,8 @@ from gymnasium import spaces
 from beamloco import versions
 from beamloco.envs.beam_env import MAX_SUBSTEPS, REFINE_MARGIN, SPEED_LIMIT, BeamEnv
 from beamloco.envs.gait import gait_targets
+from beamloco.envs.media.rft import GranularForces
+from beamloco.laws.rft import rft_damping
 from beamloco.envs.modes import MODES, ModeSpec, make_spec
 
 DEVICES = ("cpu", "cuda")
@@ -85,9 +89,27 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
         # measured before it was refused: SlitherRough's batched worlds left the C trajectory by 0.04 and 0.31 m
         # within 1 s of the paper gait where C moved 6 mm (MuJoCo Warp 4.1.0's convex height-field contacts)
         return f"the rough ground's height field (rough_rms={spec.terrain.rough_rms:g} m)"
-    if env is not None and env.between_steps is not None:
-        return f"the {spec.medium!r} medium's between-step forces (surface buoyancy, granular resistance)"
+    if env is not None and env.between_steps is not None and not isinstance(env.between_steps, GranularForces):
+        return (f"the {spec.medium!r} medium's between-step forces (a floating beam's surface buoyancy scales each "
+                "segment's fluid coefficients per world: MuJoCo Warp's put_model cannot batch geom_fluid)")
     return None
+
+
+class _TorchArrays:
+    """The numpy names :func:`beamloco.laws.rft.rft_damping` uses, over torch tensors on one device (its ``xp``)."""
+
+    def __init__(self, torch: Any, device: Any) -> None:
+        self._torch, self._device = torch, device
+        self.hypot, self.sqrt, self.abs, self.where = torch.hypot, torch.sqrt, torch.abs, torch.where
+
+    def asarray(self, x: Any, dtype: Any = None) -> Any:
+        return self._torch.as_tensor(x, dtype=self._torch.float32, device=self._device)
+
+    def maximum(self, x: Any, floor: float) -> Any:
+        return self._torch.clamp(x, min=floor)
+
+    def broadcast_to(self, x: Any, shape: tuple[int, ...]) -> Any:
+        return x.broadcast_to(shape)
 
 
 class WarpVecEnv(gymnasium.vector.VectorEnv):
@@ -183,6 +205,11 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
             drive2 = env._drive2 if env._drive2 is not None else np.ones(len(env._follow_limit))
             self._follow = (torch.as_tensor(env._follow.T, **f32), torch.as_tensor(env._follow_limit, **f32),
                             torch.as_tensor(drive2, **f32))
+        self._granular = None
+        if isinstance(env.between_steps, GranularForces):  # medium="rft": the same law, every world at once
+            g = env.between_steps
+            self._granular = (g, torch.as_tensor(g.bodies, **idx),
+                              torch.as_tensor(m.body_rootid[g.bodies], **idx), _TorchArrays(torch, dev))
         self._edges = None
         if env.mode.contact == "edges":  # the Poisson edge heights, per world (Model.geom_pos batched)
             self._edges = (self._geom_pos_z(), torch.as_tensor(env.edge_left, **idx),
@@ -235,6 +262,27 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         half, k = 0.5 * spec.width, -spec.poisson * 0.5 * spec.height
         z[:, left] = rest - k * (eps - kappa * half)
         z[:, right] = rest - k * (eps + kappa * half)
+
+    def _set_granular_damping(self) -> None:
+        """:class:`~beamloco.envs.media.rft.GranularForces` for every world: the rft dampers' coefficients from
+        each segment's current velocity and depth, by the same law (:func:`beamloco.laws.rft.rft_damping`, here
+        on the device's tensors), once per control step."""
+        if self._granular is None:
+            return
+        torch = self._torch
+        g, bodies, roots, xp = self._granular
+        n = len(g.bodies)
+        q = self._xquat[:, bodies]  # each segment's local x axis: the first column of its rotation (MuJoCo Warp
+        w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]  # keeps quaternions, not xmat)
+        tangent = torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], dim=-1)
+        w = self._cvel[:, bodies]
+        arm = self._xpos[:, bodies] - self._subtree_com[:, roots]
+        v = w[..., 3:] + torch.cross(w[..., :3], arm, dim=-1)  # segment_velocities: the origins' velocities
+        depth = g.surface - self._xpos[:, bodies, 2]
+        c_t, c_n = rft_damping(tangent.reshape(-1, 3), v.reshape(-1, 3), depth.reshape(-1), g.area, g.law, g.v_eps,
+                               xp=xp)
+        self._ctrl[:, g.first : g.first + n] = c_t.reshape(self.num_envs, n)
+        self._ctrl[:, g.first + n : g.first + 2 * n] = c_n.reshape(self.num_envs, n)
 
     # ----------------------------------------------------------------------------------------------- resets
     def _reset_worlds(self, worlds: list[int]) -> None:
@@ -298,6 +346,7 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
             self._ctrl[:, self._n_drive : self._n_drive + c2.shape[1]] = c2
         x_before = self._subtree_com[:, self._root_body, 0].clone()
         self._update_edges()  # once per control step, from the shape at its start, as BeamEnv
+        self._set_granular_damping()
         r = self._substeps
         self._timestep[:] = self._dt / r
         with self._wp.ScopedDevice(self.device):

@@ -80,6 +80,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 
@@ -293,7 +294,8 @@ def rft_forces(tangent, velocity, depth, area, model: GranularRFT, v_eps: float 
     return out
 
 
-def rft_damping(tangent, velocity, depth, area, model: GranularRFT, v_eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+def rft_damping(tangent, velocity, depth, area, model: GranularRFT, v_eps: float = 1e-6,
+                xp: Any = np) -> tuple[np.ndarray, np.ndarray]:
     """The RFT force of :func:`rft_forces` written as an anisotropic damping: ``(c_t, c_n)`` (N s/m, each ``(n,)``,
     >= 0) with ``f = -(c_t v_t t + c_n v_n n)``, ``v_t = v . t``, ``v_n = v . n``, ``n = z x t`` (horizontal parts).
 
@@ -303,25 +305,29 @@ def rft_damping(tangent, velocity, depth, area, model: GranularRFT, v_eps: float
     sqrt(1 + k^2 sin^2 psi))`` as ``v -> 0`` along psi; at exactly ``v = 0`` its psi = 0 limit, ``z A C_S k / v_eps``).
     A simulation that holds ``c`` over a time step and integrates the damping implicitly (MuJoCo ``damper``
     actuators) applies the RFT force without the chatter of a force held constant.  Tangents are taken horizontal and
-    normalised (assumed not vertical)."""
+    normalised (assumed not vertical).
+
+    ``xp``: the array namespace (numpy; or one with numpy's ``asarray``, ``maximum`` with a scalar, ``hypot``,
+    ``broadcast_to``, ``where``, ``sqrt`` and ``abs`` over another library's arrays: the batched MuJoCo Warp backend
+    evaluates this same law on its torch tensors, every world at once)."""
     _check_positive("v_eps", v_eps)
-    vel = np.asarray(velocity, dtype=float)
-    tan = np.asarray(tangent, dtype=float)
+    vel = xp.asarray(velocity, dtype=float)
+    tan = xp.asarray(tangent, dtype=float)
     n = vel.shape[0]
     tx, ty = tan[:, 0], tan[:, 1]
-    inv = 1.0 / np.maximum(np.hypot(tx, ty), 1e-12)
+    inv = 1.0 / xp.maximum(xp.hypot(tx, ty), 1e-12)
     tx, ty = tx * inv, ty * inv
     vt = vel[:, 0] * tx + vel[:, 1] * ty
     vn = vel[:, 1] * tx - vel[:, 0] * ty
-    depth = np.broadcast_to(np.asarray(depth, dtype=float), (n,))
-    weight = np.where(depth > 0, depth, 0.0) * np.broadcast_to(np.asarray(area, dtype=float), (n,))
+    depth = xp.broadcast_to(xp.asarray(depth, dtype=float), (n,))
+    weight = xp.where(depth > 0, depth, 0.0) * xp.broadcast_to(xp.asarray(area, dtype=float), (n,))
     k = model.k
-    speed = np.hypot(vt, vn)
-    q = np.sqrt(speed * speed + v_eps * v_eps)
-    abs_n = np.abs(vn)
-    c_t = weight * (model.c_f + model.c_l * np.abs(vt) / np.maximum(speed + abs_n, 1e-300)) / q
-    c_t = np.where(speed > 0, c_t, weight * (model.c_f + model.c_l) / q)
-    dd = np.sqrt(speed * speed + (k * vn) ** 2)
-    ratio = np.where(dd > 0, speed / np.where(dd > 0, dd, 1.0), 1.0)
+    speed = xp.hypot(vt, vn)
+    q = xp.sqrt(speed * speed + v_eps * v_eps)
+    abs_n = xp.abs(vn)
+    c_t = weight * (model.c_f + model.c_l * xp.abs(vt) / xp.maximum(speed + abs_n, 1e-300)) / q
+    c_t = xp.where(speed > 0, c_t, weight * (model.c_f + model.c_l) / q)
+    dd = xp.sqrt(speed * speed + (k * vn) ** 2)
+    ratio = xp.where(dd > 0, speed / xp.where(dd > 0, dd, 1.0), 1.0)
     c_n = weight * model.c_s * k * ratio / q
     return c_t, c_n

@@ -139,14 +139,14 @@ def _title(args: argparse.Namespace) -> list[str]:
     return ["# The MuJoCo Warp backend: throughput and parity with C MuJoCo", ""]
 
 
-def parity(name: str, seconds: float, seeds: tuple[int, ...] = (0, 3)) -> dict[str, Any]:
+def parity(name: str, seconds: float, seeds: tuple[int, ...] = (0, 3), **overrides: Any) -> dict[str, Any]:
     """Two worlds of ``name`` on Warp's CPU device and two C-backend envs, the same seeds and the C backend's
     paper-gait actions for both (a square wave switching exactly at a step's clock may switch one step apart on the
     two clocks: float32 against float64 time): the largest start difference of the observations, each world's
-    centre-of-mass difference (m) at the end, whether any world was truncated."""
-    venv = WarpVecEnv(name, num_envs=len(seeds), device="cpu")
+    centre-of-mass difference (m) at the end, whether any world was truncated.  ``overrides`` go to both."""
+    venv = WarpVecEnv(name, num_envs=len(seeds), device="cpu", **overrides)
     start, _ = venv.reset(seed=list(seeds))
-    envs = [BeamEnv(name) for _ in seeds]
+    envs = [BeamEnv(name, **overrides) for _ in seeds]
     obs = [e.reset(seed=s)[0] for e, s in zip(envs, seeds)]
     start_difference = float(np.abs(start.numpy() - np.array(obs)).max())
     gaits = [paper_gait(e) for e in envs]

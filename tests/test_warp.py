@@ -27,10 +27,10 @@ SUPPORTED = [n for n in MODES if warp_vec.unsupported(MODES[n]) is None]
 """The modes the backend runs (those with a between-step medium are refused once built; none is registered)."""
 
 
-def _follow_the_c_backend(name: str, seconds: float = SECONDS) -> np.ndarray:
+def _follow_the_c_backend(name: str, seconds: float = SECONDS, **overrides) -> np.ndarray:
     """Both backends from seeds 0 and 3 under the same paper-gait actions (``beamloco study warp --part parity``'s
     run): the same start, no world ended; the COM difference per world (m)."""
-    r = warp_backend.parity(name, seconds)
+    r = warp_backend.parity(name, seconds, **overrides)
     assert r["start_difference"] <= 1e-5  # the same start, in float32
     assert not r["truncated"]
     return np.array(r["com_differences"])
@@ -52,6 +52,11 @@ def test_the_batched_paper_gait_is_the_c_backends() -> None:
 FAMILIES = ("Crawl", "SledTurnLength", "Slither", "Wheel", "RingWheel", "PillarClimb", "Swim")
 """One mode of each family, in the fast suite: body contact, a sled's second beam following the first, the Poisson
 edge spheres (their heights per world on the device), the wheels, a ring's weld, a structure, the fluid."""
+
+
+def test_granular_resistance_follows_the_c_backend() -> None:
+    """SandSwim on ``medium="rft"``: the dampers' coefficients set per world on the device by the same RFT law."""
+    assert (_follow_the_c_backend("SandSwim", medium="rft") < COM_TOLERANCE).all()
 
 
 @pytest.mark.parametrize("name", ["Crawl", "Slither"])
@@ -187,7 +192,8 @@ def test_numpy_on_request_gives_the_same_values_on_the_host() -> None:
 
 def test_unsupported_modes_and_bad_input_are_refused_by_name() -> None:
     for name, over, feature in (("SandSwim", {}, "DEM sand bed"), ("SlitherRough", {}, "height field"),
-                                ("SandSwim", {"medium": "rft"}, "between-step forces")):
+                                ("Swim", {"immersion": "surface", "fluid_shape": "slice", "density": 499.0},
+                                 "geom_fluid")):
         with pytest.raises(NotImplementedError, match=feature):
             warp_vec.WarpVecEnv(name, num_envs=1, device="cpu", **over)
     with pytest.raises(ValueError, match="device='tpu'"):

@@ -67,16 +67,22 @@ class GranularForces:
     def __init__(self, beam: BeamHandles) -> None:
         spec, m = beam.spec, beam.model
         self._mj_model, self._data = beam.model, beam.data
-        self._bodies = beam.segment_bodies
-        first = m.actuator("rft_t0").id
+        self.bodies = beam.segment_bodies
+        """The segments the law acts on."""
+        self.first = first = m.actuator("rft_t0").id
+        """The first damper actuator: ``n`` along the segments (``rft_t*``), then ``n`` across (``rft_n*``)."""
         n = spec.n_segments
         self._ct = beam.data.ctrl[first : first + n]
         self._cn = beam.data.ctrl[first + n : first + 2 * n]
-        self._model = GranularRFT.from_material(grain_density=spec.sand.grain_density, packing=spec.rft.rft_packing,
-                                                friction=spec.sand.grain_friction)
-        self._area = spec.height * beam.ds
-        self._surface = bed_surface(spec)
-        self._v_eps = spec.rft.rft_v_eps
+        self.law = GranularRFT.from_material(grain_density=spec.sand.grain_density, packing=spec.rft.rft_packing,
+                                             friction=spec.sand.grain_friction)
+        """The RFT coefficients of the bed's material."""
+        self.area = spec.height * beam.ds
+        """Each segment's side area (m^2)."""
+        self.surface = bed_surface(spec)
+        """The bed's free surface height (m); depth = surface - the segment centre's height."""
+        self.v_eps = spec.rft.rft_v_eps
+        """The law's velocity regularisation (m/s)."""
 
     def reset(self) -> None:
         self._ct[:] = 0.0
@@ -84,7 +90,7 @@ class GranularForces:
 
     def before_step(self) -> None:
         d = self._data
-        tangent = d.xmat[self._bodies][:, [0, 3, 6]]  # local x axis (first column of each xmat)
-        v = segment_velocities(self._mj_model, d, self._bodies)
-        depth = self._surface - d.xpos[self._bodies, 2]
-        self._ct[:], self._cn[:] = rft_damping(tangent, v, depth, self._area, self._model, self._v_eps)
+        tangent = d.xmat[self.bodies][:, [0, 3, 6]]  # local x axis (first column of each xmat)
+        v = segment_velocities(self._mj_model, d, self.bodies)
+        depth = self.surface - d.xpos[self.bodies, 2]
+        self._ct[:], self._cn[:] = rft_damping(tangent, v, depth, self.area, self.law, self.v_eps)
