@@ -84,7 +84,10 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
     if action_mode != "curvature":
         return f"action_mode={action_mode!r} (only 'curvature' on the MuJoCo Warp backend)"
     if spec.medium == "sand":
-        return "the DEM sand bed (medium='sand')"
+        # measured with the refusal lifted (docs/warp.md): the suite's 3 cm test bed (1709 grains) steps and swims
+        # 5 % less far than on C; the default bed (8689 bodies) was killed for memory on a 24 GB machine at 1 world
+        return ("the DEM sand bed (medium='sand': its default bed's batched buffers outgrow a 24 GB machine at one "
+                "world)")
     if spec.terrain is not None and spec.terrain.rough_rms:
         # measured before it was refused: SlitherRough's batched worlds left the C trajectory by 0.04 and 0.31 m
         # within 1 s of the paper gait where C moved 6 mm (MuJoCo Warp 4.1.0's convex height-field contacts)
