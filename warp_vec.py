@@ -98,6 +98,15 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
     return None
 
 
+def _local_axis(q: Any, k: int) -> tuple[Any, Any, Any]:
+    """The world components of a body's local x (``k = 0``) or y (``k = 1``) axis from its quaternions ``q``
+    (w, x, y, z in the last dimension): a column of the rotation matrix."""
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    if k == 0:
+        return 1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)
+    return 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
+
+
 class _TorchArrays:
     """The numpy names :func:`beamloco.laws.rft.rft_damping` uses, over torch tensors on one device (its ``xp``)."""
 
@@ -275,9 +284,8 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         torch = self._torch
         g, bodies, roots, xp = self._granular
         n = len(g.bodies)
-        q = self._xquat[:, bodies]  # each segment's local x axis: the first column of its rotation (MuJoCo Warp
-        w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]  # keeps quaternions, not xmat)
-        tangent = torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], dim=-1)
+        # each segment's local x axis (MuJoCo Warp keeps quaternions, not xmat)
+        tangent = torch.stack(_local_axis(self._xquat[:, bodies], 0), dim=-1)
         w = self._cvel[:, bodies]
         arm = self._xpos[:, bodies] - self._subtree_com[:, roots]
         v = w[..., 3:] + torch.cross(w[..., :3], arm, dim=-1)  # segment_velocities: the origins' velocities
@@ -457,19 +465,12 @@ class WarpVecEnv(gymnasium.vector.VectorEnv):
         """:meth:`BeamEnv.heading` per world (from the tail's and head's poses; a ring from its tail's y axis)."""
         torch = self._torch
 
-        def axis(body: int, k: int):
-            q = self._xquat[:, body]
-            w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-            if k == 0:
-                return 1 - 2 * (y * y + z * z), 2 * (x * y + w * z)
-            return 2 * (x * y - w * z), 1 - 2 * (x * x + z * z)
-
         if self.mode.ring:
-            yx, yy = axis(self._tail, 1)
+            yx, yy = _local_axis(self._xquat[:, self._tail], 1)[:2]
             return torch.atan2(-yx, yy)
         half = 0.5 * self.template.layout.ds
-        hx, hy = axis(self._head, 0)
-        tx, ty = axis(self._tail, 0)
+        hx, hy = _local_axis(self._xquat[:, self._head], 0)[:2]
+        tx, ty = _local_axis(self._xquat[:, self._tail], 0)[:2]
         ph, pt = self._xpos[:, self._head], self._xpos[:, self._tail]
         return torch.atan2(ph[:, 1] - pt[:, 1] + half * (hy + ty), ph[:, 0] - pt[:, 0] + half * (hx + tx))
 
