@@ -30,6 +30,11 @@ def medium_for(spec: ModeSpec) -> Medium:
     return MEDIA[spec.medium]()
 
 
+def root_segment(spec: ModeSpec) -> int:
+    """Index of the segment that carries the free joint (``spec.kinematic_root``)."""
+    return 0 if spec.kinematic_root == "tail" else spec.n_segments // 2
+
+
 def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout, Medium]:
     """The MjSpec of a mode (compiled by the caller), the first beam's layout and the medium."""
     medium = medium_for(spec)
@@ -41,7 +46,7 @@ def build_model(spec: ModeSpec) -> tuple[mujoco.MjSpec, BeamLayout, Medium]:
     medium.add_scene(mj, spec)
     for part in structure_parts(spec) + terrain_parts(spec):
         part.add(mj, spec, medium)
-    lay = add_beam(mj, spec, medium)
+    lay = add_beam(mj, spec, medium, root_index=root_segment(spec))
     for part in beam_parts(spec):
         part.add(mj, spec, medium)
     medium.finish_beam(mj, spec)

@@ -20,6 +20,7 @@ STUDIES: dict[str, str] = {
     "gait-resolution": "gait_resolution",
     "helix-rolling": "helix_rolling",
     "jump-release": "jump_release",
+    "kinematic-root": "kinematic_root",
     "material-sensitivity": "material_sensitivity",
     "modes31-sensitivity": "modes31_sensitivity",
     "mujoco-versions": "mujoco_versions",

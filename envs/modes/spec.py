@@ -250,6 +250,15 @@ class ModeSpec:
     integrator: str = choice("discrete", "discrete", "implicitfast", "Euler")
     """MuJoCo integrator: ``discrete`` (implicit in joint stiffness and actuator gains), ``implicitfast`` or
     ``Euler``."""
+    kinematic_root: str = choice("tail", "tail", "middle")
+    """Which segment carries the beam's free joint, the root of its kinematic tree: ``"tail"`` (segment 0) or
+    ``"middle"`` (segment N // 2; hinge DOFs only, open beams lying free -- not a ring, a coil or a tilted start).  The
+    same physics in other coordinates, but not the same simulation: MuJoCo's contact solve leaves out the velocity
+    term J'(q, v) v of the contact points' acceleration (its manual: "Computation", the dual problem), and that term
+    depends on the tree, so a beam's contacts carry a velocity-dependent bias that grows with the chain's length from
+    the root to the contact.  Rooted in the middle, no contact is more than N / 2 joints from the root, and the step
+    is cheaper (shorter chains: fewer non-zeros in the mass matrix and the contact Jacobians).  Its effect on every
+    mode's result and speed: ``beamloco study kinematic-root``."""
     solver: str = choice("CG", "CG", "Newton")
     """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: Newton converges in a few
     iterations where CG runs to its cap (Crawl, Rise, Hop, the sleds, Slither); a CG solve cut off at its cap is
@@ -322,6 +331,8 @@ class ModeSpec:
             self._check_water()
         self._check_ends()
         self._check_metrics()
+        if self.kinematic_root != "tail":
+            self._check_inner_root()
         if self.contact_timeconst < 2 * self.timestep:
             raise ValueError(
                 f"timestep={self.timestep:g} s is too large for contact_timeconst={self.contact_timeconst:g} s: "
@@ -396,6 +407,15 @@ class ModeSpec:
                 raise ValueError("a sled's second beam needs a straight beam (rest_curvature_yaw = 0) and "
                                  f"contact='body', got rest_curvature_yaw={self.rest_curvature_yaw:g}, "
                                  f"contact={self.contact!r}")
+
+    def _check_inner_root(self) -> None:
+        """A beam rooted in its middle: the builder grows hinge chains toward both ends (an axial slide's position
+        along a reversed chain is not built), and only an open beam whose reset places the root segment itself."""
+        why = ("'axial' in dofs" if "axial" in self.dofs else "a ring" if self.ring else "a coil" if self.coiled
+               else f"init_tilt={self.init_tilt:g}" if self.init_tilt != 0.0 else "")
+        if why:
+            raise ValueError(f"kinematic_root={self.kinematic_root!r} is built for an open beam of hinge DOFs lying "
+                             f"free; this spec has {why}: use kinematic_root='tail'")
 
     def _check_dofs_and_pattern(self) -> None:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
