@@ -160,8 +160,6 @@ def add_beam(
     n = lay.n
     if not 0 <= root_index < n:
         raise ValueError(f"root_index={root_index} must be in [0, {n - 1}]")
-    if root_index > 0 and "axial" in spec.dofs:
-        raise ValueError("a beam rooted at an inner segment (root_index > 0) supports hinge DOFs only, not 'axial'")
     rgba = body_colours(n) if rgba is None else rgba
     mu = segment_friction(spec)
     z0 = medium.rest_height(spec) + spec.init_height

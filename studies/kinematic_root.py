@@ -67,7 +67,7 @@ def both(name: str, jobs: int) -> dict[str, dict[str, Any]]:
 def row(name: str, r: dict[str, dict[str, Any]]) -> str:
     tail, mid = r["tail"], r["middle"]
     if "refused" in mid:
-        reason = mid["refused"].split("this spec has ")[-1].split(":")[0]
+        reason = mid["refused"].split("this spec has ")[-1].split(",")[0]
         return (f"| {name} | `{tail['headline']}` | {fmt(tail['value'], '.4g')} | not built ({reason}) | - | - | "
                 f"{tail['real_time_factor']:.3g}x / - | - |")
     a, b = tail["value"], mid["value"]

@@ -24,10 +24,11 @@ def test_every_mode_is_rooted_at_its_tail_by_default() -> None:
         assert root_segment(spec) == 0
 
 
-@pytest.mark.parametrize("name", ["Crawl", "Slither", "CurvedTurn", "SledTurnLoad", "Swim", "HelixRoll", "Creep"])
+@pytest.mark.parametrize("name", ["Crawl", "Slither", "CurvedTurn", "SledTurnLoad", "Swim", "HelixRoll", "Creep",
+                                  "SlitherTurn", "Squirm"])
 def test_middle_root_builds_the_same_beam(name: str) -> None:
-    """Rooted in the middle (feet, a pre-curved arc, a sled's second beam, water, a helix), the beam starts in the
-    same place, and the free joint sits on segment N // 2."""
+    """Rooted in the middle (feet, a pre-curved arc, a sled's second beam, water, a helix, axial slides), the beam
+    starts in the same place, and the free joint sits on segment N // 2."""
     envs = [BeamEnv(name, kinematic_root=root, reset_noise_scale=0.0) for root in ("tail", "middle")]
     for env in envs:
         env.reset(seed=0)
@@ -42,7 +43,7 @@ def test_middle_root_builds_the_same_beam(name: str) -> None:
     assert m.nv == tail.model.nv
 
 
-@pytest.mark.parametrize("name, why", [("Squirm", "'axial' in dofs"), ("PillarClimb", "a coil"),
+@pytest.mark.parametrize("name, why", [("RingWheel", "a ring"), ("PillarClimb", "a coil"),
                                        ("WallClimb", "init_tilt=1.5708")])
 def test_middle_root_is_refused_where_it_is_not_built(name: str, why: str) -> None:
     with pytest.raises(ValueError, match=rf"kinematic_root='middle'.*{why}"):
@@ -51,13 +52,13 @@ def test_middle_root_is_refused_where_it_is_not_built(name: str, why: str) -> No
         make_spec(name, kinematic_root="head")
 
 
-def _matched_pair(n: int = 8, seed: int = 0, contact: bool = True):
-    """Creep's beam of ``n`` segments rooted at its tail and in its middle, put in the same physical state (random
+def _matched_pair(n: int = 8, seed: int = 0, contact: bool = True, mode: str = "Creep"):
+    """``mode``'s beam of ``n`` segments rooted at its tail and in its middle, put in the same physical state (random
     bends and rates, pressed 3 mm into the floor so that every contact is well inside it) and run through
     ``mj_forward``."""
     pair = []
     for root in ("tail", "middle"):
-        mj, _, _ = build_model(make_spec("Creep", n_segments=n, kinematic_root=root, integrator="implicitfast"))
+        mj, _, _ = build_model(make_spec(mode, n_segments=n, kinematic_root=root, integrator="implicitfast"))
         m = mj.compile()
         if not contact:
             m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -111,9 +112,11 @@ def _contact_rows(m, d) -> dict:
     return rows
 
 
-def test_the_two_trees_are_the_same_mechanics() -> None:
-    """Without contacts, the same state gives the same accelerations of every segment whichever tree holds it."""
-    (ma, da), (mb, db) = _matched_pair(contact=False)
+@pytest.mark.parametrize("mode", ["Creep", "SlitherTurn"])
+def test_the_two_trees_are_the_same_mechanics(mode: str) -> None:
+    """Without contacts, the same state gives the same accelerations of every segment whichever tree holds it (pitch
+    hinges; yaw hinges, axial slides and edge feet)."""
+    (ma, da), (mb, db) = _matched_pair(contact=False, mode=mode)
     acc_a, acc_b = _body_accelerations(ma, da, 8), _body_accelerations(mb, db, 8)
     np.testing.assert_allclose(acc_b, acc_a, atol=1e-9 * np.abs(acc_a).max())
 
@@ -142,9 +145,9 @@ def test_the_contact_solve_differs_by_the_omitted_jdot_v_term() -> None:
 def test_middle_root_is_measured_by_its_study(tmp_path) -> None:
     """``beamloco study kinematic-root`` runs both trees of a mode; the tail's value is the main table's."""
     out = tmp_path / "root.md"
-    text = get("kinematic-root").run(["--modes", "Hop,Squirm", "--jobs", "1", "--out", str(out)])
+    text = get("kinematic-root").run(["--modes", "Hop,RingWheel", "--jobs", "1", "--out", str(out)])
     data = json.loads(out.with_suffix(".json").read_text())
     hop = next(r for r in data["roots"] if r["mode"] == "Hop")
     assert hop["tail"]["value"] == run_paper_gait("Hop", cycles=MODES["Hop"].episode_cycles).metrics[bench_mode("Hop").metric]
     assert hop["middle"]["value"] > 0.0 and hop["middle"]["real_time_factor"] > 0.0
-    assert "| Squirm |" in text and "not built ('axial' in dofs)" in text
+    assert "| RingWheel |" in text and "not built (a ring)" in text

@@ -121,13 +121,17 @@ def _chain(spec, root_index: int):
     return m, mujoco.MjData(m)
 
 
-@pytest.mark.parametrize("kappa, dofs", [(0.0, ("pitch",)), (1.5, ("pitch",)), (1.5, ("pitch", "yaw"))])
+@pytest.mark.parametrize("kappa, dofs", [(0.0, ("pitch",)), (1.5, ("pitch",)), (1.5, ("pitch", "yaw")),
+                                         (0.0, ("yaw", "axial")), (1.5, ("pitch", "yaw", "axial"))])
 def test_chain_is_the_same_whichever_segment_is_the_root(kappa: float, dofs: tuple) -> None:
     """The builder grows the tree from any segment (the sled's second beam is rooted at its middle): the same joint
-    coordinates give the same shape, pre-curved or not, with one or two hinge DOFs per joint."""
+    coordinates give the same shape, pre-curved or not, with one or two hinge DOFs per joint and an axial slide (a
+    tail-ward child carries the inverse joints in reverse order, so a slide comes before the hinges there)."""
     spec = make_spec("Crawl", rest_curvature_yaw=kappa, dofs=dofs, n_segments=12)
-    q = {f"{d}{i}": v for (d, i), v in zip([(d, i) for d in dofs for i in range(1, 12)],
-                                            np.random.default_rng(0).normal(0.0, 0.3, 11 * len(dofs)))}
+    scale = {"axial": 0.1}  # strains of up to ~0.3, angles of up to ~1 rad
+    q = {f"{d}{i}": v * scale.get(d, 1.0)
+         for (d, i), v in zip([(d, i) for d in dofs for i in range(1, 12)],
+                              np.random.default_rng(0).normal(0.0, 0.3, 11 * len(dofs)))}
     shapes = []
     for root in (0, 5, 11):
         m, d = _chain(spec, root)

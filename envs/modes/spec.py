@@ -252,7 +252,7 @@ class ModeSpec:
     ``Euler``."""
     kinematic_root: str = choice("tail", "tail", "middle")
     """Which segment carries the beam's free joint, the root of its kinematic tree: ``"tail"`` (segment 0) or
-    ``"middle"`` (segment N // 2; hinge DOFs only, open beams lying free -- not a ring, a coil or a tilted start).  The
+    ``"middle"`` (segment N // 2; open beams lying free -- not a ring, a coil or a tilted start).  The
     same physics in other coordinates, but not the same simulation: MuJoCo's contact solve leaves out the velocity
     term J'(q, v) v of the contact points' acceleration (its manual: "Computation", the dual problem), and that term
     depends on the tree, so a beam's contacts carry a velocity-dependent bias that grows with the chain's length from
@@ -409,13 +409,14 @@ class ModeSpec:
                                  f"contact={self.contact!r}")
 
     def _check_inner_root(self) -> None:
-        """A beam rooted in its middle: the builder grows hinge chains toward both ends (an axial slide's position
-        along a reversed chain is not built), and only an open beam whose reset places the root segment itself."""
-        why = ("'axial' in dofs" if "axial" in self.dofs else "a ring" if self.ring else "a coil" if self.coiled
+        """A beam rooted in its middle: an open beam whose reset poses the root segment itself.  A ring's standing
+        pose and a tilted start are set on segment 0, and a coil's start is placed from the root segment's pose (its
+        turn about the coil's axis would follow the root), so those stay rooted at the tail."""
+        why = ("a ring" if self.ring else "a coil" if self.coiled
                else f"init_tilt={self.init_tilt:g}" if self.init_tilt != 0.0 else "")
         if why:
-            raise ValueError(f"kinematic_root={self.kinematic_root!r} is built for an open beam of hinge DOFs lying "
-                             f"free; this spec has {why}: use kinematic_root='tail'")
+            raise ValueError(f"kinematic_root={self.kinematic_root!r} is built for an open beam lying free; this spec "
+                             f"has {why}, whose start is posed from segment 0: use kinematic_root='tail'")
 
     def _check_dofs_and_pattern(self) -> None:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
