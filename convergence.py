@@ -128,12 +128,21 @@ def save(entries: dict[str, dict[str, Any]], path: pathlib.Path = STORE) -> None
         os.replace(tmp, path)
 
 
+def _added_since(recorded: dict[str, str]) -> dict[str, str]:
+    """The fields ``ModeSpec`` has gained since ``recorded`` was taken, at their declared defaults: every run before a
+    setting existed ran as its default does (a new field's default keeps the behaviour it adds a choice to), so a
+    rung does not go stale by a field added after it."""
+    return {f.name: repr(f.default) for f in dataclasses.fields(ModeSpec)
+            if f.name != "checks" and f.name not in recorded and f.default is not dataclasses.MISSING}
+
+
 def stale_reason(entry: dict[str, Any], spec: ModeSpec, cycles: float, seed: int) -> str | None:
     """Why the stored rung ``entry`` no longer measures ``spec``'s default run of ``cycles`` periods from ``seed``
     (its defaults, the run or the versions differ), or None where it still does."""
     now_defaults = defaults_key(spec)
-    if entry["defaults"] != now_defaults:
-        changed = sorted(k for k in {*now_defaults, *entry["defaults"]} if entry["defaults"].get(k) != now_defaults.get(k))
+    stored = {**_added_since(entry["defaults"]), **entry["defaults"]}
+    if stored != now_defaults:
+        changed = sorted(k for k in {*now_defaults, *stored} if stored.get(k) != now_defaults.get(k))
         return f"the mode's defaults changed since ({', '.join(changed)})"
     if not math.isclose(entry["cycles"], cycles) or entry["seed"] != seed:
         return f"measured over {entry['cycles']:g} cycles from seed {entry['seed']}, this run {cycles:g} from {seed}"

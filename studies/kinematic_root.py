@@ -46,6 +46,7 @@ def measure(name: str, root: str) -> dict[str, Any]:
     return {
         "mode": name, "root": root, "headline": metric, "value": res.metrics.get(metric),
         "checks": {c.quantity: c.verdict(c.measure(res.metrics)) for c in spec.checks},
+        "check_values": {c.quantity: c.measure(res.metrics) for c in spec.checks},
         "real_time_factor": res.real_time_factor, "wall_seconds": time.perf_counter() - t0,
         "warnings": res.warnings,
     }
@@ -68,22 +69,25 @@ def row(name: str, r: dict[str, dict[str, Any]]) -> str:
     tail, mid = r["tail"], r["middle"]
     if "refused" in mid:
         reason = mid["refused"].split("this spec has ")[-1].split(",")[0]
-        return (f"| {name} | `{tail['headline']}` | {fmt(tail['value'], '.4g')} | not built ({reason}) | - | - | "
+        return (f"| {name} | `{tail['headline']}` | {fmt(tail['value'], '.4g')} | not built ({reason}) | - | - | - | "
                 f"{tail['real_time_factor']:.3g}x / - | - |")
     a, b = tail["value"], mid["value"]
     diff = "-" if a in (None, 0) or b is None else f"{100.0 * (b - a) / abs(a):+.1f} %"
     moved = [q for q in tail["checks"] if tail["checks"][q] != mid["checks"].get(q)]
+    shifts = [abs(mid["check_values"][q] - v) / abs(v) for q, v in tail["check_values"].items()
+              if v is not None and v != 0 and mid["check_values"].get(q) is not None]
+    largest = f"{100.0 * max(shifts):.1f} %" if shifts else "-"
     verdicts = ", ".join(f"`{q}` {tail['checks'][q]} -> {mid['checks'][q]}" for q in moved) or "-"
     speed = mid["real_time_factor"] / tail["real_time_factor"]
-    return (f"| {name} | `{tail['headline']}` | {fmt(a, '.4g')} | {fmt(b, '.4g')} | {diff} | {verdicts} | "
+    return (f"| {name} | `{tail['headline']}` | {fmt(a, '.4g')} | {fmt(b, '.4g')} | {diff} | {largest} | {verdicts} | "
             f"{tail['real_time_factor']:.3g}x / {mid['real_time_factor']:.3g}x | {speed:.2f} |")
 
 
 def part_roots(args: argparse.Namespace) -> Table:
     return Table(
-        head=["| mode | headline metric | tail root (default) | middle root | middle vs tail | verdicts that move "
-              "| real-time factor, tail / middle | speed-up |",
-              "|---|---|---:|---:|---:|---|---|---:|"],
+        head=["| mode | headline metric | tail root | middle root | middle vs tail | largest move of a check's "
+              "quantity | verdicts that move | real-time factor, tail / middle | speed-up |",
+              "|---|---|---:|---:|---:|---:|---|---|---:|"],
         cases=list(args.modes),
         run=lambda name: both(name, args.jobs),
         row=row,

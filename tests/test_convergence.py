@@ -48,6 +48,16 @@ def test_compare_gives_the_error_and_names_a_stale_rung() -> None:
     assert convergence.compare(spec, {"flip": -3.0}, 1.0, 0, {}) is None
 
 
+def test_a_field_added_after_the_rung_keeps_it_current_at_its_default() -> None:
+    """A rung recorded before a spec field existed (here kinematic_root) still measures a mode that keeps the field's
+    default, and is stale for a mode that sets another value."""
+    older = {k: v for k, v in convergence.defaults_key(MODES["TurnOverLeft"]).items() if k != "kinematic_root"}
+    stored = {"TurnOverLeft": _rung("TurnOverLeft", -3.0, 1.0, defaults=older)}
+    assert convergence.compare(MODES["TurnOverLeft"], {"flip": -3.0}, 1.0, 0, stored)["stale"] is None
+    middle = make_spec("TurnOverLeft", kinematic_root="middle")
+    assert "kinematic_root" in convergence.stale_reason(stored["TurnOverLeft"], middle, 1.0, 0)
+
+
 def test_measure_runs_the_rung_and_measure_all_stores_each_and_keeps_fresh_ones(tmp_path) -> None:
     store = tmp_path / "convergence.json"
     entry = convergence.measure("TurnOverLeft", 0.25)  # a quarter period: the rung really runs, at 2N and dt / 2

@@ -85,6 +85,10 @@ add(
         # (4.2 %; 0.5 ms: 6.0 %, results/speed_error_square/speed_error.md): slow (~0.5-1x real time), the feet
         timestep=0.00025,
         frame_skip=80,
+        # rooted in its middle: the shorter chains make the step cheaper, and every check's quantity (here and in
+        # SquirmCrevice) stays where the tail-rooted beam put it, within its seeds' spread (beamloco study
+        # kinematic-root; ModeSpec.kinematic_root says why the root can matter)
+        kinematic_root="middle",
         # rigid out of plane (no pitch joints): the paper's squirm is 1-D; a beam bending under its weight onto the
         # ground beside the thickened region hands the load back to the rest (beamloco study square-waves)
         checks=(
