@@ -84,10 +84,12 @@ def unsupported(spec: ModeSpec, action_mode: str = "curvature", env: BeamEnv | N
     if action_mode != "curvature":
         return f"action_mode={action_mode!r} (only 'curvature' on the MuJoCo Warp backend)"
     if spec.medium == "sand":
-        # measured with the refusal lifted (docs/warp.md): the suite's 3 cm test bed (1709 grains) steps and swims
-        # 5 % less far than on C; the default bed (8689 bodies) was killed for memory on a 24 GB machine at 1 world
-        return ("the DEM sand bed (medium='sand': its default bed's batched buffers outgrow a 24 GB machine at one "
-                "world)")
+        # measured with the refusal lifted (docs/warp.md, scripts/warp_dem_probe.py): the suite's 3 cm test bed
+        # steps and swims 5 % less far than on C; the default bed does not load on a 24 GB machine: put_model
+        # builds a dense nv x nv index map of the mass matrix, whatever the contact buffers
+        return ("the DEM sand bed (medium='sand': the default bed's grains are free bodies, and MuJoCo Warp's "
+                "put_model builds a dense nv x nv index map of the mass matrix, 4 nv^2 bytes on the host; its 3 cm "
+                "test bed swims 5 % less far than on C, docs/warp.md)")
     if spec.terrain is not None and spec.terrain.rough_rms:
         # measured before it was refused: SlitherRough's batched worlds left the C trajectory by 0.04 and 0.31 m
         # within 1 s of the paper gait where C moved 6 mm (MuJoCo Warp 4.1.0's convex height-field contacts)
