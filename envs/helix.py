@@ -84,19 +84,40 @@ def _rotation_onto(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _formed(model: mujoco.MjModel, data: mujoco.MjData, segment_bodies: np.ndarray, root_qpos: int,
             joint_qpos: np.ndarray, joint_angles: np.ndarray) -> tuple[np.ndarray, HelixFit]:
-    """``qpos`` of the beam formed to ``joint_angles`` at the origin, and the helix fitted to its segment centres."""
+    """``qpos`` of the beam formed to ``joint_angles`` with its tail segment at the origin in the world's orientation
+    (whichever segment carries the free joint, :attr:`ModeSpec.kinematic_root`), and the helix fitted to its segment
+    centres."""
     qpos = model.qpos0.copy()
     qpos[joint_qpos] = joint_angles
     qpos[root_qpos : root_qpos + 7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
+    tail = segment_bodies[0]
+    if model.jnt_bodyid[_free_joint(model, root_qpos)] != tail:  # root elsewhere: move it so the tail sits as above
+        rot = data.xmat[tail].reshape(3, 3).T
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, rot.ravel())
+        qpos[root_qpos : root_qpos + 3] = -rot @ data.xpos[tail]
+        qpos[root_qpos + 3 : root_qpos + 7] = quat
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(model, data)
     return qpos, fit_helix(data.xpos[segment_bodies])
+
+
+def _free_joint(model: mujoco.MjModel, root_qpos: int) -> int:
+    """The id of the free joint whose qpos starts at ``root_qpos``."""
+    return int(np.flatnonzero((model.jnt_qposadr == root_qpos) & (model.jnt_type == mujoco.mjtJoint.mjJNT_FREE))[0])
 
 
 def _place(model: mujoco.MjModel, data: mujoco.MjData, qpos: np.ndarray, root_qpos: int, rot: np.ndarray,
            shift: np.ndarray) -> np.ndarray:
-    """``qpos`` with the free joint at ``root_qpos`` set to rotate the formed beam by ``rot`` and move it by
-    ``shift``; kinematics run on it."""
+    """``qpos`` with the free joint at ``root_qpos`` set to rotate the formed beam (:func:`_formed`) by ``rot`` about
+    the origin and move it by ``shift``; kinematics run on it."""
+    pos, formed = qpos[root_qpos : root_qpos + 3].copy(), qpos[root_qpos + 3 : root_qpos + 7].copy()
+    if np.any(pos != 0.0) or np.any(formed != [1.0, 0.0, 0.0, 0.0]):  # a root other than the tail: compose
+        mat = np.empty(9)
+        mujoco.mju_quat2Mat(mat, formed)
+        shift, rot = rot @ pos + shift, rot @ mat.reshape(3, 3)
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, rot.ravel())
     qpos[root_qpos : root_qpos + 3] = shift

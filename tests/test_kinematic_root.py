@@ -17,18 +17,25 @@ from beamloco.envs.runner import run_paper_gait
 from beamloco.studies import get
 
 
-def test_every_mode_is_rooted_at_its_tail_by_default() -> None:
-    """The default keeps every published figure: segment 0 carries the free joint."""
+MIDDLE_ROOTED = {"Squirm", "SquirmCrevice"}
+"""The modes rooted in the middle by default: every check's quantity where the tail-rooted beam put it, faster
+(docs/benchmarks.md, "The kinematic root")."""
+
+
+def test_every_other_mode_is_rooted_at_its_tail() -> None:
+    """The tail (segment 0) carries the free joint but where the middle was measured to keep every figure."""
     for name, spec in MODES.items():
-        assert spec.kinematic_root == "tail", name
-        assert root_segment(spec) == 0
+        middle = name in MIDDLE_ROOTED
+        assert spec.kinematic_root == ("middle" if middle else "tail"), name
+        assert root_segment(spec) == (spec.n_segments // 2 if middle else 0)
 
 
 @pytest.mark.parametrize("name", ["Crawl", "Slither", "CurvedTurn", "SledTurnLoad", "Swim", "HelixRoll", "Creep",
-                                  "SlitherTurn", "Squirm"])
+                                  "SlitherTurn", "Squirm", "PillarClimb", "WireRoll"])
 def test_middle_root_builds_the_same_beam(name: str) -> None:
-    """Rooted in the middle (feet, a pre-curved arc, a sled's second beam, water, a helix, axial slides), the beam
-    starts in the same place, and the free joint sits on segment N // 2."""
+    """Rooted in the middle (feet, a pre-curved arc, a sled's second beam, water, a helix, axial slides, a coil round
+    a pillar or a wire: placed from its tail segment's pose, whichever segment is the root), the beam starts in the
+    same place, and the free joint sits on segment N // 2."""
     envs = [BeamEnv(name, kinematic_root=root, reset_noise_scale=0.0) for root in ("tail", "middle")]
     for env in envs:
         env.reset(seed=0)
@@ -43,8 +50,7 @@ def test_middle_root_builds_the_same_beam(name: str) -> None:
     assert m.nv == tail.model.nv
 
 
-@pytest.mark.parametrize("name, why", [("RingWheel", "a ring"), ("PillarClimb", "a coil"),
-                                       ("WallClimb", "init_tilt=1.5708")])
+@pytest.mark.parametrize("name, why", [("RingWheel", "a ring"), ("WallClimb", "init_tilt=1.5708")])
 def test_middle_root_is_refused_where_it_is_not_built(name: str, why: str) -> None:
     with pytest.raises(ValueError, match=rf"kinematic_root='middle'.*{why}"):
         make_spec(name, kinematic_root="middle")

@@ -252,13 +252,15 @@ class ModeSpec:
     ``Euler``."""
     kinematic_root: str = choice("tail", "tail", "middle")
     """Which segment carries the beam's free joint, the root of its kinematic tree: ``"tail"`` (segment 0) or
-    ``"middle"`` (segment N // 2; open beams lying free -- not a ring, a coil or a tilted start).  The
+    ``"middle"`` (segment N // 2; not a ring or a tilted start).  The
     same physics in other coordinates, but not the same simulation: MuJoCo's contact solve leaves out the velocity
     term J'(q, v) v of the contact points' acceleration (its manual: "Computation", the dual problem), and that term
     depends on the tree, so a beam's contacts carry a velocity-dependent bias that grows with the chain's length from
     the root to the contact.  Rooted in the middle, no contact is more than N / 2 joints from the root, and the step
-    is cheaper (shorter chains: fewer non-zeros in the mass matrix and the contact Jacobians).  Its effect on every
-    mode's result and speed: ``beamloco study kinematic-root``."""
+    is cheaper (shorter chains: fewer non-zeros in the mass matrix and the contact Jacobians).  The reset's noise is
+    drawn the same on the same joints, but it is the root segment that keeps its rest pose, so a noisy start differs
+    slightly between the roots (without noise they start in the same place).  Its effect on every mode's result and
+    speed: ``beamloco study kinematic-root``."""
     solver: str = choice("CG", "CG", "Newton")
     """MuJoCo constraint solver, ``CG`` or ``Newton``, chosen per mode by measurement: Newton converges in a few
     iterations where CG runs to its cap (Crawl, Rise, Hop, the sleds, Slither); a CG solve cut off at its cap is
@@ -409,14 +411,12 @@ class ModeSpec:
                                  f"contact={self.contact!r}")
 
     def _check_inner_root(self) -> None:
-        """A beam rooted in its middle: an open beam whose reset poses the root segment itself.  A ring's standing
-        pose and a tilted start are set on segment 0, and a coil's start is placed from the root segment's pose (its
-        turn about the coil's axis would follow the root), so those stay rooted at the tail."""
-        why = ("a ring" if self.ring else "a coil" if self.coiled
-               else f"init_tilt={self.init_tilt:g}" if self.init_tilt != 0.0 else "")
+        """A beam rooted in its middle: a ring's standing pose and a tilted start are set on segment 0 as the root,
+        so those stay rooted at the tail (a coil's start is placed from the tail segment's pose, whatever the root)."""
+        why = "a ring" if self.ring else f"init_tilt={self.init_tilt:g}" if self.init_tilt != 0.0 else ""
         if why:
-            raise ValueError(f"kinematic_root={self.kinematic_root!r} is built for an open beam lying free; this spec "
-                             f"has {why}, whose start is posed from segment 0: use kinematic_root='tail'")
+            raise ValueError(f"kinematic_root={self.kinematic_root!r}: this spec has {why}, whose start is posed on "
+                             f"segment 0 as the root: use kinematic_root='tail'")
 
     def _check_dofs_and_pattern(self) -> None:
         bad = [d for d in self.dofs if d not in DOFS] or ([] if self.dofs else ["(none)"])
