@@ -100,6 +100,8 @@ def headline_settings(spec: ModeSpec) -> str:
             parts.append(f"ring of circumference L = {format_value(value)} m")
             continue
         parts.append(f"{symbol} = {format_value(value)}{' ' + units if units else ''}")
+    if spec.kinematic_root != "tail":  # the tail is every other mode's, and moving it moves figures
+        parts.append(f"kinematic root = {spec.kinematic_root}")
     return ", ".join(parts) + f"; pattern {pattern_summary(spec.pattern)}"
 
 

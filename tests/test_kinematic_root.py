@@ -14,6 +14,7 @@ from beamloco.envs.model import build_model, root_segment
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
+from beamloco.report import headline_settings
 from beamloco.studies import get
 
 
@@ -28,6 +29,7 @@ def test_every_other_mode_is_rooted_at_its_tail() -> None:
         middle = name in MIDDLE_ROOTED
         assert spec.kinematic_root == ("middle" if middle else "tail"), name
         assert root_segment(spec) == (spec.n_segments // 2 if middle else 0)
+        assert ("kinematic root = middle" in headline_settings(spec)) == middle  # REPORT.md's settings line says so
 
 
 @pytest.mark.parametrize("name", ["Crawl", "Slither", "CurvedTurn", "SledTurnLoad", "Swim", "HelixRoll", "Creep",
