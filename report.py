@@ -460,7 +460,9 @@ def convergence_note(doc: dict[str, Any]) -> str:
         groups.setdefault(key, []).append(e["name"])
     text = ("Error vs converged: the headline metric at the default against the same run at twice the segments and "
             "half the timestep (with the mode's reference solver settings), stored in `assets/convergence.json`; "
-            "real-time factor: the run's / the converged rung's.")
+            "real-time factor: the run's / the converged rung's. The rung keeps the mode's kinematic tree, so the "
+            "error leaves out how far a figure moves with the tree's root (several per cent where the beam creeps or "
+            "slides on many contacts: `beamloco study kinematic-root`, docs/benchmarks.md, \"The kinematic root\").")
     for (date, vers), names in groups.items():
         text += f" Rungs measured {date} ({vers}): {len(names)} modes."
     if missing:
