@@ -5,6 +5,7 @@ root").
 
     python scripts/jdot_correction.py Crawl                 # two periods
     python scripts/jdot_correction.py Creep --cycles 2 --timestep 0.00025
+    python scripts/jdot_correction.py HelixRoll --cycles 5 --metrics lateral_to_forward,speed_heading
 
 MuJoCo solves each contact for a reference acceleration of ``J a`` and leaves out ``J'(q, v) v`` (its manual,
 "Computation"), a term that depends on the kinematic tree.  The corrected step adds it: after ``mj_fwdVelocity`` has
@@ -13,7 +14,8 @@ point, in the contact frame), so the solver drives the contact point's true acce
 ``mj_forward`` and MuJoCo's implicit integration (so the corrected runs use ``integrator="implicitfast"``: the
 discrete integrator's solve runs inside its step, beyond reach).  Python per contact: several times slower; a probe,
 not a backend.  Were J'v the only tree-dependent term, the two corrected runs would agree up to the integrators'
-own O(dt) difference; they print next to the two plain ones, the centre-of-mass displacement along x after the run.
+own O(dt) difference; they print next to the two plain ones, the centre-of-mass displacement along x and y after
+the run.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import beamloco.envs.beam_env as beam_env
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES
+from beamloco.envs.runner import run_paper_gait
 
 
 def corrected_step(m: mujoco.MjModel, d: mujoco.MjData, nstep: int = 1) -> None:
@@ -58,19 +61,31 @@ class _CorrectedMujoco:
         return corrected_step if name == "mj_step" else getattr(mujoco, name)
 
 
-def run(name: str, root: str, corrected: bool, cycles: float, **overrides) -> tuple[float, float]:
-    """(centre-of-mass x displacement in m, CPU seconds) of ``cycles`` periods of the paper gait from the rest shape
+def run(name: str, root: str, corrected: bool, cycles: float, **overrides) -> tuple[float, float, float]:
+    """(centre-of-mass x and y displacement in m, CPU seconds) of ``cycles`` periods of the paper gait from the rest shape
     without reset noise (under ``implicitfast`` Crawl's displacement moves by 10 % between reset seeds; the discrete
     integrator's by 0.01 %)."""
     beam_env.mujoco = _CorrectedMujoco() if corrected else mujoco
     try:
         env = BeamEnv(name, kinematic_root=root, integrator="implicitfast", reset_noise_scale=0.0, **overrides)
         obs, _ = env.reset(seed=0)
-        x0 = env.com()[0]
+        start = env.com()[:2].copy()
         gait, t0 = paper_gait(env), time.process_time()
         for _ in range(int(round(cycles * env.mode.period / env.mode.control_dt))):
             obs, *_ = env.step(gait(obs))
-        return env.com()[0] - x0, time.process_time() - t0
+        dx, dy = env.com()[:2] - start
+        return float(dx), float(dy), time.process_time() - t0
+    finally:
+        beam_env.mujoco = mujoco
+
+
+def metrics(name: str, root: str, corrected: bool, cycles: float, names: list[str], **overrides) -> dict:
+    """The runner's metrics ``names`` of ``cycles`` periods of the paper gait (seed 0, no reset noise), as above."""
+    beam_env.mujoco = _CorrectedMujoco() if corrected else mujoco
+    try:
+        res = run_paper_gait(name, cycles=cycles, seed=0, kinematic_root=root, integrator="implicitfast",
+                             reset_noise_scale=0.0, **overrides)
+        return {m: res.metrics[m] for m in names}
     finally:
         beam_env.mujoco = mujoco
 
@@ -81,16 +96,25 @@ def main() -> None:
     ap.add_argument("mode", choices=list(MODES))
     ap.add_argument("--cycles", type=float, default=2.0, help="periods of the paper gait (default: %(default)s)")
     ap.add_argument("--timestep", type=float, default=None, help="physics step (s; default: the mode's)")
+    ap.add_argument("--metrics", type=lambda v: [m for m in v.split(",") if m], default=None,
+                    help="instead of the displacement: these metrics of the runner (its settling and all), "
+                         "comma-separated")
     args = ap.parse_args()
     over = {} if args.timestep is None else {"timestep": args.timestep,
                                              "frame_skip": round(MODES[args.mode].control_dt / args.timestep)}
     print(f"{args.mode}, {args.cycles:g} periods, implicitfast, dt = {over.get('timestep', MODES[args.mode].timestep):g} s")
     for corrected in (False, True):
-        values = {root: run(args.mode, root, corrected, args.cycles, **over) for root in ("tail", "middle")}
-        (xt, ct), (xm, cm) = values["tail"], values["middle"]
         label = "with J'v" if corrected else "MuJoCo  "
-        print(f"{label}: tail {xt:.5f} m, middle {xm:.5f} m, middle vs tail "
-              f"{100 * (xm - xt) / abs(xt):+.2f} % (CPU {ct:.1f} / {cm:.1f} s)")
+        if args.metrics:
+            got = {root: metrics(args.mode, root, corrected, args.cycles, args.metrics, **over)
+                   for root in ("tail", "middle")}
+            print(f"{label}: " + "; ".join(f"{m} tail {got['tail'][m]:.5g}, middle {got['middle'][m]:.5g}"
+                                          for m in args.metrics))
+            continue
+        values = {root: run(args.mode, root, corrected, args.cycles, **over) for root in ("tail", "middle")}
+        (xt, yt, ct), (xm, ym, cm) = values["tail"], values["middle"]
+        print(f"{label}: x tail {xt:.5f} m, middle {xm:.5f} m, middle vs tail {100 * (xm - xt) / abs(xt):+.2f} %; "
+              f"y tail {yt:.5f} m, middle {ym:.5f} m (CPU {ct:.1f} / {cm:.1f} s)")
 
 
 if __name__ == "__main__":

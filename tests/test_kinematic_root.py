@@ -3,7 +3,9 @@ and why the simulations still differ -- MuJoCo's contact solve leaves out the tr
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import pathlib
 
 import mujoco
 import numpy as np
@@ -159,3 +161,17 @@ def test_middle_root_is_measured_by_its_study(tmp_path) -> None:
     assert hop["tail"]["value"] == run_paper_gait("Hop", cycles=MODES["Hop"].episode_cycles).metrics[bench_mode("Hop").metric]
     assert hop["middle"]["value"] > 0.0 and hop["middle"]["real_time_factor"] > 0.0
     assert "| RingWheel |" in text and "not built (a ring)" in text
+
+
+def test_putting_jdot_back_closes_crawls_tree_gap() -> None:
+    """``scripts/jdot_correction.py``: with every contact row's J'v put back, Crawl's two trees crawl the same
+    distance over two periods to a tenth of the gap MuJoCo's own step leaves between them (docs/benchmarks.md)."""
+    path = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "jdot_correction.py"
+    spec = importlib.util.spec_from_file_location("jdot_correction", path)
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    plain = [probe.run("Crawl", root, False, 2.0)[0] for root in ("tail", "middle")]
+    fixed = [probe.run("Crawl", root, True, 2.0)[0] for root in ("tail", "middle")]
+    assert abs(plain[1] - plain[0]) > 0.01 * abs(plain[0])
+    assert abs(fixed[1] - fixed[0]) < 0.15 * abs(plain[1] - plain[0])
+    assert probe.beam_env.mujoco is mujoco  # the probe hands the real module back
