@@ -21,6 +21,7 @@ the run.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import time
 
 import mujoco
@@ -61,12 +62,21 @@ class _CorrectedMujoco:
         return corrected_step if name == "mj_step" else getattr(mujoco, name)
 
 
-def run(name: str, root: str, corrected: bool, cycles: float, **overrides) -> tuple[float, float, float]:
-    """(centre-of-mass x and y displacement in m, CPU seconds) of ``cycles`` periods of the paper gait from the rest shape
-    without reset noise (under ``implicitfast`` Crawl's displacement moves by 10 % between reset seeds; the discrete
-    integrator's by 0.01 %)."""
+@contextlib.contextmanager
+def stepping(corrected: bool):
+    """BeamEnv steps with :func:`corrected_step` inside the block (``corrected``), with ``mj_step`` otherwise."""
     beam_env.mujoco = _CorrectedMujoco() if corrected else mujoco
     try:
+        yield
+    finally:
+        beam_env.mujoco = mujoco
+
+
+def run(name: str, root: str, corrected: bool, cycles: float, **overrides) -> tuple[float, float, float]:
+    """(centre-of-mass x and y displacement in m, CPU seconds) of ``cycles`` periods of the paper gait from the rest
+    shape without reset noise (under ``implicitfast`` Crawl's displacement moves by 10 % between reset seeds; the discrete
+    integrator's by 0.01 %)."""
+    with stepping(corrected):
         env = BeamEnv(name, kinematic_root=root, integrator="implicitfast", reset_noise_scale=0.0, **overrides)
         obs, _ = env.reset(seed=0)
         start = env.com()[:2].copy()
@@ -75,19 +85,14 @@ def run(name: str, root: str, corrected: bool, cycles: float, **overrides) -> tu
             obs, *_ = env.step(gait(obs))
         dx, dy = env.com()[:2] - start
         return float(dx), float(dy), time.process_time() - t0
-    finally:
-        beam_env.mujoco = mujoco
 
 
 def metrics(name: str, root: str, corrected: bool, cycles: float, names: list[str], **overrides) -> dict:
     """The runner's metrics ``names`` of ``cycles`` periods of the paper gait (seed 0, no reset noise), as above."""
-    beam_env.mujoco = _CorrectedMujoco() if corrected else mujoco
-    try:
+    with stepping(corrected):
         res = run_paper_gait(name, cycles=cycles, seed=0, kinematic_root=root, integrator="implicitfast",
                              reset_noise_scale=0.0, **overrides)
         return {m: res.metrics[m] for m in names}
-    finally:
-        beam_env.mujoco = mujoco
 
 
 def main() -> None:
@@ -102,7 +107,8 @@ def main() -> None:
     args = ap.parse_args()
     over = {} if args.timestep is None else {"timestep": args.timestep,
                                              "frame_skip": round(MODES[args.mode].control_dt / args.timestep)}
-    print(f"{args.mode}, {args.cycles:g} periods, implicitfast, dt = {over.get('timestep', MODES[args.mode].timestep):g} s")
+    dt = over.get("timestep", MODES[args.mode].timestep)
+    print(f"{args.mode}, {args.cycles:g} periods, implicitfast, dt = {dt:g} s")
     for corrected in (False, True):
         label = "with J'v" if corrected else "MuJoCo  "
         if args.metrics:

@@ -14,14 +14,12 @@ converged rung does not share.
 from __future__ import annotations
 
 import argparse
-import time
 from typing import Any
 
 from beamloco.convergence import fine_overrides
 from beamloco.envs.modes import MODES
 from beamloco.envs.modes.spec import bench_mode
-from beamloco.envs.runner import run_paper_gait
-from beamloco.studies.harness import Study, Table, fmt
+from beamloco.studies.harness import Study, Table, check_modes, checks_run, fmt
 
 MODES_DEFAULT = ("JumpBackward", "JumpObstacle", "Spin", "SlitherRough", "SquirmCrevice", "CreepCrevice",
                  "HelixRoll")
@@ -40,20 +38,8 @@ def rungs(name: str, seeds: tuple[int, ...]) -> list[tuple[str, dict[str, Any], 
             + [("2N", {"n_segments": fine["n_segments"]}, 0), ("dt / 2", half_dt, 0), ("2N and dt / 2", fine, 0)])
 
 
-def measure(name: str, overrides: dict[str, Any], seed: int) -> dict[str, Any]:
-    """One paper-gait run of the main table's length: every check's quantity and verdict, the headline metric."""
-    spec = MODES[name]
-    t0 = time.perf_counter()
-    res = run_paper_gait(name, cycles=spec.episode_cycles, seed=seed, **overrides)
-    metric = bench_mode(name).metric
-    return {
-        "mode": name, "overrides": overrides, "seed": seed,
-        "headline": metric, "value": res.metrics.get(metric),
-        "checks": [{"quantity": c.quantity, "value": c.measure(res.metrics), "verdict": c.verdict(c.measure(res.metrics))}
-                   for c in spec.checks],
-        "real_time_factor": res.real_time_factor, "wall_seconds": time.perf_counter() - t0,
-        "warnings": res.warnings,
-    }
+measure = checks_run
+"""One paper-gait run of the main table's length: every check's quantity and verdict, the headline metric."""
 
 
 def part_spread(args: argparse.Namespace) -> list[Table]:
@@ -97,10 +83,7 @@ def _arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def _title(args: argparse.Namespace) -> list[str]:
-    unknown = [m for m in args.modes if m not in MODES]
-    if unknown:
-        raise SystemExit(f"beamloco study default-spread: unknown mode(s) {', '.join(unknown)}; known: "
-                         f"{', '.join(MODES)}")
+    check_modes("default-spread", args.modes)
     return ["# Defaults against the converged rung, split", "",
             "Each check's quantity (and its verdict) at the default, at other reset seeds, at 2N alone, at dt / 2 "
             "alone and at both (the converged rung); the main table's cycles.", ""]

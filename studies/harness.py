@@ -28,6 +28,8 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from beamloco.envs.modes import MODES
+from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
 from beamloco.versions import versions_line, versions_record
 
@@ -225,6 +227,30 @@ def paper_run(mode: str, cycles: float, **overrides: Any) -> dict[str, Any]:
         rt=r.real_time_factor,
         warnings=r.warnings,
     )
+
+
+def checks_run(name: str, overrides: dict[str, Any], seed: int) -> dict[str, Any]:
+    """One paper-gait run of the main table's length (the mode's ``episode_cycles``) from ``seed``: every check's
+    quantity and verdict, the headline metric, the real-time factor, wall seconds and warnings."""
+    spec = MODES[name]
+    t0 = time.perf_counter()
+    res = run_paper_gait(name, cycles=spec.episode_cycles, seed=seed, **overrides)
+    metric = bench_mode(name).metric
+    return {
+        "mode": name, "overrides": overrides, "seed": seed,
+        "headline": metric, "value": res.metrics.get(metric),
+        "checks": [{"quantity": c.quantity, "value": c.measure(res.metrics),
+                    "verdict": c.verdict(c.measure(res.metrics))} for c in spec.checks],
+        "real_time_factor": res.real_time_factor, "wall_seconds": time.perf_counter() - t0,
+        "warnings": res.warnings,
+    }
+
+
+def check_modes(study: str, modes: Sequence[str] | None) -> None:
+    """``SystemExit`` naming the modes of ``--modes`` that are not registered, and the ones that are."""
+    unknown = [m for m in modes or () if m not in MODES]
+    if unknown:
+        raise SystemExit(f"beamloco study {study}: unknown mode(s) {', '.join(unknown)}; known: {', '.join(MODES)}")
 
 
 def machine() -> dict[str, Any]:

@@ -17,14 +17,11 @@ of a middle root buy in speed (both runs of a mode side by side, under the same 
 from __future__ import annotations
 
 import argparse
-import time
 from typing import Any
 
 from beamloco.executor import run_tasks
 from beamloco.envs.modes import MODES, make_spec
-from beamloco.envs.modes.spec import bench_mode
-from beamloco.envs.runner import run_paper_gait
-from beamloco.studies.harness import Study, Table, fmt
+from beamloco.studies.harness import Study, Table, check_modes, checks_run, fmt
 
 ROOTS = ("tail", "middle")
 """The two trees compared: ``ModeSpec.kinematic_root``."""
@@ -35,21 +32,14 @@ SKIPPED = {"SandSwim": "its DEM bed runs at ~0.07x real time: ask for it with --
 def measure(name: str, root: str) -> dict[str, Any]:
     """One paper-gait run of the main table's length (seed 0) with the tree rooted at ``root``; a root the spec
     refuses is returned as ``{"refused": reason}``."""
-    spec = MODES[name]
     try:
         make_spec(name, kinematic_root=root)
     except ValueError as exc:
         return {"mode": name, "root": root, "refused": str(exc)}
-    t0 = time.perf_counter()
-    res = run_paper_gait(name, cycles=spec.episode_cycles, seed=0, kinematic_root=root)
-    metric = bench_mode(name).metric
-    return {
-        "mode": name, "root": root, "headline": metric, "value": res.metrics.get(metric),
-        "checks": {c.quantity: c.verdict(c.measure(res.metrics)) for c in spec.checks},
-        "check_values": {c.quantity: c.measure(res.metrics) for c in spec.checks},
-        "real_time_factor": res.real_time_factor, "wall_seconds": time.perf_counter() - t0,
-        "warnings": res.warnings,
-    }
+    r = checks_run(name, {"kinematic_root": root}, 0)
+    checks = r.pop("checks")
+    return {**r, "root": root, "checks": {c["quantity"]: c["verdict"] for c in checks},
+            "check_values": {c["quantity"]: c["value"] for c in checks}}
 
 
 def both(name: str, jobs: int) -> dict[str, dict[str, Any]]:
@@ -105,10 +95,7 @@ def _arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def _title(args: argparse.Namespace) -> list[str]:
-    unknown = [m for m in args.modes if m not in MODES]
-    if unknown:
-        raise SystemExit(f"beamloco study kinematic-root: unknown mode(s) {', '.join(unknown)}; known: "
-                         f"{', '.join(MODES)}")
+    check_modes("kinematic-root", args.modes)
     if args.jobs < 1:
         raise SystemExit(f"beamloco study kinematic-root: --jobs {args.jobs} must be at least 1")
     return ["# The kinematic root: tail against middle", "",

@@ -34,7 +34,7 @@ from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
-from beamloco.studies.harness import Study, Table
+from beamloco.studies.harness import Study, Table, check_modes
 
 SLOW_MODES = ("Squirm", "Creep", "SquirmCrevice", "CreepCrevice", "SlitherTurn", "SledTurnLoad", "PipeClimb",
               "PillarClimb", "Slither", "Crawl")
@@ -119,9 +119,7 @@ def _parse_set(items: list[str]) -> dict[str, Any]:
 
 
 def part_profile(args: argparse.Namespace) -> Table:
-    unknown = [n for n in args.modes if n not in MODES]
-    if unknown:
-        raise SystemExit(f"beamloco study step-profile: unknown mode(s) {', '.join(unknown)}; known: {', '.join(MODES)}")
+    check_modes("step-profile", args.modes)
     over = _parse_set(args.set)
 
     def row(name: str, r: dict[str, Any]) -> str:

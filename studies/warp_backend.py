@@ -32,7 +32,7 @@ import numpy as np
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES
-from beamloco.studies.harness import Study, Table
+from beamloco.studies.harness import Study, Table, check_modes
 from beamloco.warp_vec import WarpVecEnv, unsupported
 
 MODES_DEFAULT = ("Crawl", "Slither", "Swim", "SandSwim")
@@ -131,9 +131,7 @@ def _arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def _title(args: argparse.Namespace) -> list[str]:
-    unknown = [m for m in args.modes or () if m not in MODES]
-    if unknown:
-        raise SystemExit(f"beamloco study warp: unknown mode(s) {', '.join(unknown)}")
+    check_modes("warp", args.modes)
     if min(args.num_envs) < 1 or args.steps < 1 or args.cpus < 1 or not args.seconds > 0:
         raise SystemExit("beamloco study warp: --num-envs, --steps and --cpus must be >= 1, --seconds > 0")
     return ["# The MuJoCo Warp backend: throughput and parity with C MuJoCo", ""]
