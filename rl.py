@@ -6,13 +6,11 @@ needs neither (but :func:`trained_policy`, which loads a saved Stable-Baselines3
 measurement are tested with the core install.
 
 **Training settings.**  Exploration starts near bang-bang (Stable-Baselines3's default Gaussian action noise has unit
-width, clipped to +-1; scripts/train.py starts at 0.37).  At
-the defaults, 30 s of them run clean on every mode but those of :data:`BANG_BANG_TRUNCATES` (``beamloco study
-random-actions`` measures every mode, ``pytest --long -k random_max_actions_30s`` asserts it), where the physics
-leaves its limits (Crawl's colliding ends overlap more than half its thickness), so
-:func:`training_settings` gives, per mode, overrides under which 30 s of bang-bang run clean: half the mode's timestep
-(the same control period) and a contact time constant of at most 2 ms (``test_random_max_actions_30s_resolved``
-runs exactly these).  SandSwim has none (:data:`NO_CLEAN_SETTINGS`).
+width, clipped to +-1; scripts/train.py starts at 0.37).  At the defaults 30 s of them run clean on every mode but
+those of :data:`BANG_BANG_UNCLEAN` (``beamloco study random-actions`` measures every mode, ``pytest --long -k
+random_max_actions_30s`` asserts it; Crawl's step and contact were moved to 1 ms / 2 ms for it), so
+:func:`training_settings` gives, for those, the measured overrides of :data:`CLEAN_SETTINGS` under which they do
+(``test_random_max_actions_30s_resolved`` runs exactly these).  SandSwim has none (:data:`NO_CLEAN_SETTINGS`).
 """
 
 from __future__ import annotations
@@ -30,12 +28,19 @@ from beamloco.envs.render import VideoRecorder
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.runner import Policy, RunResult, run_policy
 
-BANG_BANG_TRUNCATES: dict[str, str] = {
-    "Crawl": "its beam runs into itself at ~10 m/s and the boxes overlap 28 / 34 mm at its 4 ms contact (seeds 0 / 3, "
-    "30 s; the step refinement keeps the episode going, the soft contact is the limit)",
+BANG_BANG_UNCLEAN: dict[str, str] = {
+    "PipeClimb": "its head, whipped into the pipe's wall at several m/s, sinks 30-32 mm into it at the 2 ms contact "
+    "(seeds 3 / 0; the limit is 25 mm, half the beam's thickness)",
 }
 """Modes whose 30 s of bang-bang at the defaults do not run clean (tests/test_stability.py RANDOM_30S_XFAIL), and
-how.  The step refinement on the segments' turn rate (up to timestep / 64) ends none of them early any more."""
+how; their defaults stay for the paper gait's speed (PipeClimb at half its timestep runs at half the speed)."""
+
+CLEAN_SETTINGS: dict[str, dict[str, Any]] = {
+    # 10.8 / 13.1 mm (seeds 0 / 3); the paper gait's climb per cycle +1.5 % (docs: Benchmarks, Stability)
+    "PipeClimb": {"timestep": 0.0005, "frame_skip": 40, "contact_timeconst": 0.001},
+}
+"""Overrides, measured, under which the modes of :data:`BANG_BANG_UNCLEAN` run 30 s of bang-bang clean (the same
+control period; a contact twice the halved step)."""
 
 NO_CLEAN_SETTINGS: dict[str, str] = {
     "SandSwim": "bang-bang whips it to ~100 rad/s within 0.2 s; the step refinement follows (4 ms / 16-64), but the "
@@ -44,12 +49,10 @@ NO_CLEAN_SETTINGS: dict[str, str] = {
 }
 """Modes for which no setting is known under which bang-bang runs clean, with the measurement that says so."""
 
-MAX_CONTACT_TIMECONST = 0.002
-"""s: the stiffest contact the halved steps resolve (2 dt at 1 ms); Crawl's 4 ms let violent landings sink 20-41 mm."""
-
 
 def training_settings(mode: str) -> dict[str, Any]:
-    """Overrides of ``mode`` under which 30 s of bang-bang actions run clean (empty where the defaults do).
+    """Overrides of ``mode`` under which 30 s of bang-bang actions run clean (:data:`CLEAN_SETTINGS`; empty where the
+    defaults do).
 
     Raises ``ValueError`` for an unknown mode and for one in :data:`NO_CLEAN_SETTINGS`."""
     if mode not in MODES:
@@ -57,15 +60,7 @@ def training_settings(mode: str) -> dict[str, Any]:
     if mode in NO_CLEAN_SETTINGS:
         raise ValueError(f"mode={mode!r}: no settings known under which bang-bang actions run clean: "
                          f"{NO_CLEAN_SETTINGS[mode]}")
-    if mode not in BANG_BANG_TRUNCATES:
-        return {}
-    spec = MODES[mode]
-    dt = 0.5 * spec.timestep
-    return {
-        "timestep": dt,
-        "frame_skip": max(1, int(round(spec.control_dt / dt))),  # the same control period
-        "contact_timeconst": min(spec.contact_timeconst, MAX_CONTACT_TIMECONST),
-    }
+    return dict(CLEAN_SETTINGS.get(mode, {}))
 
 
 def constant_action(action: Any) -> Callable[[BeamEnv], Policy]:

@@ -132,11 +132,14 @@ class Pipe:
     """A vertical pipe round x = y = 0 on the floor, ``CLIMB_HEIGHT`` tall, of ``pipe_pieces`` flat boxes whose inner
     faces are tangent to the circle of radius ``pipe_radius`` (a regular polygon; a pipe is concave, which MuJoCo's
     convex collision cannot take as one geom).  Each piece is a little wider than its side of the polygon so
-    neighbours overlap and no gap opens at the corners; drawn translucent, so a camera sees the beam inside."""
+    neighbours overlap and no gap opens at the corners; drawn translucent, so a camera sees the beam inside.  The
+    wall is as thick as the beam (``spec.height``): through 10 mm plates the head, whipped by bang-bang actions,
+    passed right out of the pipe (its corners 0.13-0.26 m beyond the inner radius within 30 s) while the contacts
+    reported 25-36 mm; a segment cannot cross a wall as thick as itself (docs: Benchmarks, Stability)."""
 
     def add(self, mj: mujoco.MjSpec, spec: ModeSpec, medium: Medium) -> None:
         st = spec.structure
-        n, r, wall = st.pipe_pieces, st.pipe_radius, 0.01
+        n, r, wall = st.pipe_pieces, st.pipe_radius, spec.height
         half_side = r * math.tan(math.pi / n) + wall
         for i in range(n):
             phi = 2.0 * math.pi * i / n

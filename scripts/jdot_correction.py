@@ -6,6 +6,7 @@ root").
     python scripts/jdot_correction.py Crawl                 # two periods
     python scripts/jdot_correction.py Creep --cycles 2 --timestep 0.00025
     python scripts/jdot_correction.py HelixRoll --cycles 5 --metrics lateral_to_forward,speed_heading
+    python scripts/jdot_correction.py Crawl --timestep 0.002 --set contact_timeconst=0.004   # Crawl's former numerics
 
 MuJoCo solves each contact for a reference acceleration of ``J a`` and leaves out ``J'(q, v) v`` (its manual,
 "Computation"), a term that depends on the kinematic tree.  The corrected step adds it: after ``mj_fwdVelocity`` has
@@ -32,6 +33,7 @@ from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES
 from beamloco.envs.runner import run_paper_gait
+from beamloco.studies.harness import parse_set
 
 
 def corrected_step(m: mujoco.MjModel, d: mujoco.MjData, nstep: int = 1) -> None:
@@ -101,14 +103,18 @@ def main() -> None:
     ap.add_argument("mode", choices=list(MODES))
     ap.add_argument("--cycles", type=float, default=2.0, help="periods of the paper gait (default: %(default)s)")
     ap.add_argument("--timestep", type=float, default=None, help="physics step (s; default: the mode's)")
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="further spec overrides, e.g. contact_timeconst=0.004")
     ap.add_argument("--metrics", type=lambda v: [m for m in v.split(",") if m], default=None,
                     help="instead of the displacement: these metrics of the runner (its settling and all), "
                          "comma-separated")
     args = ap.parse_args()
     over = {} if args.timestep is None else {"timestep": args.timestep,
                                              "frame_skip": round(MODES[args.mode].control_dt / args.timestep)}
+    over |= parse_set("scripts/jdot_correction.py", args.set)
     dt = over.get("timestep", MODES[args.mode].timestep)
-    print(f"{args.mode}, {args.cycles:g} periods, implicitfast, dt = {dt:g} s")
+    print(f"{args.mode}, {args.cycles:g} periods, implicitfast, dt = {dt:g} s"
+          + "".join(f", {k} = {v}" for k, v in over.items() if k not in ("timestep", "frame_skip")))
     for corrected in (False, True):
         label = "with J'v" if corrected else "MuJoCo  "
         if args.metrics:

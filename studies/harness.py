@@ -253,6 +253,26 @@ def check_modes(study: str, modes: Sequence[str] | None) -> None:
         raise SystemExit(f"beamloco study {study}: unknown mode(s) {', '.join(unknown)}; known: {', '.join(MODES)}")
 
 
+def parse_set(prog: str, items: Sequence[str] | None) -> dict[str, Any]:
+    """``--set`` items, ``["timestep=0.001", "solver=CG"]`` -> ``{"timestep": 0.001, "solver": "CG"}`` (ints, floats,
+    else strings; later keys win), or ``SystemExit`` from ``prog`` (the command) naming an item that is not
+    KEY=VALUE.  The spec checks the values when the env is built."""
+    out: dict[str, Any] = {}
+    for item in items or ():
+        key, sep, raw = item.partition("=")
+        if not sep or not key.isidentifier():
+            raise SystemExit(f"{prog}: --set {item!r}: write KEY=VALUE")
+        try:
+            value: Any = int(raw)
+        except ValueError:
+            try:
+                value = float(raw)
+            except ValueError:
+                value = raw
+        out[key] = value
+    return out
+
+
 def machine() -> dict[str, Any]:
     """Where a timing ran: CPU count, processor, Python, the versions record and the date."""
     import mujoco

@@ -120,9 +120,13 @@ def build_model(cfg: TrainConfig, vec_env: Any) -> Any:
 
 def _announce(cfg: TrainConfig, settings: dict[str, Any]) -> None:
     mode, spec = cfg.mode, make_spec(cfg.mode, **settings)
-    print(f"{mode}: training settings {settings or '(the defaults)'}"
-          + (f" -- at the defaults 30 s of bang-bang truncate: {rl.BANG_BANG_TRUNCATES[mode]}"
-             if mode in rl.BANG_BANG_TRUNCATES else " -- 30 s of bang-bang run clean at the defaults"))
+    if mode in rl.NO_CLEAN_SETTINGS:
+        why = f" -- bang-bang does not run clean: {rl.NO_CLEAN_SETTINGS[mode]}"
+    elif mode in rl.BANG_BANG_UNCLEAN:
+        why = f" -- at the defaults 30 s of bang-bang are not clean: {rl.BANG_BANG_UNCLEAN[mode]}"
+    else:
+        why = " -- 30 s of bang-bang run clean at the defaults"
+    print(f"{mode}: training settings {settings or '(the defaults)'}{why}")
     print(f"  timestep {spec.timestep * 1e3:g} ms, control period {spec.control_dt * 1e3:g} ms, episode "
           f"{rl.episode_steps(mode)} steps ({spec.episode_seconds:g} s), {cfg.envs} worker(s), {cfg.algo.upper()}, "
           f"action_mode={cfg.action_mode}")

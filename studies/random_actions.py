@@ -5,7 +5,11 @@ Every actuator target +-1 at random, new each control step (the most energy an a
 the physical bound (:func:`energy_bound`), deepest ground penetration, how long the episode ran and the named warning
 if it was truncated.
 
-    beamloco study random-actions [--seconds 30] [--seeds 0 3] [--modes Crawl Hop] [--out results/random_actions.md]
+    beamloco study random-actions [--seconds 30] [--seeds 0 3] [--modes Crawl Hop] [--set KEY=VALUE ...]
+                                  [--out results/random_actions.md]
+
+``--set`` overrides every mode's spec (``--set timestep=0.001 contact_timeconst=0.002 frame_skip=20``): how a
+setting fares before it becomes a default.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from beamloco.envs.constants import GRAVITY
 from beamloco.envs.beam_env import BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES
-from beamloco.studies.harness import Study, Table
+from beamloco.studies.harness import Study, Table, check_modes, parse_set
 
 PENETRATION_LIMIT = 0.010
 """Deepest ground penetration (m) accepted on any case (the beam is 50 mm thick)."""
@@ -43,8 +47,14 @@ class Outcome:
     clearance_max: float
     energy_bound: float
     com_final: np.ndarray
+    height: float
+    """The beam's thickness h (m)."""
     penetration_bound: float = PENETRATION_LIMIT
     """The default penetration limit of the mode (:func:`penetration_bound`)."""
+    pipe_escape: float = -math.inf
+    """In a pipe: the farthest any segment centre came beyond the pipe's inner radius (m; -inf without a pipe).
+    Beyond half the beam's thickness a segment is wholly in the wall, leaving the pipe: a failure the contacts' depth
+    cannot show once it is through."""
 
     def assert_clean(self, penetration_limit: float | None = None) -> None:
         """AssertionError naming the first of: a physics warning, a non-finite observation, kinetic energy over the
@@ -54,6 +64,8 @@ class Outcome:
         assert self.finite, "non-finite observation"
         assert self.ke_max <= self.energy_bound, f"kinetic energy {self.ke_max:.4g} J > bound {self.energy_bound:.4g} J"
         assert self.penetration_max <= penetration_limit, f"penetration {1e3 * self.penetration_max:.1f} mm"
+        assert self.pipe_escape <= 0.5 * self.height, (
+            f"a segment centre {1e3 * self.pipe_escape:.1f} mm beyond the pipe's inner radius: leaving the pipe")
 
 
 def penetration_bound(spec: Any) -> float:
@@ -81,7 +93,9 @@ def play(env: BeamEnv, seconds: float, policy: str = "gait", seed: int = 0) -> O
     gait = paper_gait(env)
     rng = np.random.default_rng(seed)
     n = int(round(seconds / env.mode.control_dt))
-    ke_max, pen, clear = 0.0, 0.0, -math.inf
+    ke_max, pen, clear, escape = 0.0, 0.0, -math.inf, -math.inf
+    pipe = None if env.mode.structure is None else env.mode.structure.pipe_radius
+    segs = env.all_segment_bodies
     truncated, warnings, finite = False, [], True
     for _ in range(n):
         if policy == "gait":
@@ -100,6 +114,8 @@ def play(env: BeamEnv, seconds: float, policy: str = "gait", seed: int = 0) -> O
         if d.ncon:
             pen = max(pen, -float(np.min(d.contact.dist[: d.ncon])))
         clear = max(clear, env.lowest_point())
+        if pipe is not None:
+            escape = max(escape, float(np.max(np.hypot(d.xpos[segs, 0], d.xpos[segs, 1]))) - pipe)
     return Outcome(
         truncated=truncated,
         warnings=warnings,
@@ -111,32 +127,43 @@ def play(env: BeamEnv, seconds: float, policy: str = "gait", seed: int = 0) -> O
         clearance_max=clear,
         energy_bound=energy_bound(env),
         com_final=env.com().copy(),
+        height=env.mode.height,
         penetration_bound=penetration_bound(env.mode),
+        pipe_escape=escape,
     )
 
 
-def random_actions(case: tuple[str, int], seconds: float) -> dict[str, Any]:
-    """``seconds`` of random maximum actions on mode ``case[0]`` at its defaults, seed ``case[1]``."""
+def random_actions(case: tuple[str, int], seconds: float, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """``seconds`` of random maximum actions on mode ``case[0]`` at its defaults (with ``overrides``), seed
+    ``case[1]``."""
     name, seed = case
-    env = BeamEnv(name)
+    env = BeamEnv(name, **(overrides or {}))
     out = play(env, seconds, policy="random", seed=seed)
     env.close()
+    try:  # the stability suite's verdict (tests/test_stability.py: penetration up to half the thickness)
+        out.assert_clean(penetration_limit=0.5 * env.mode.height)
+        verdict = "clean"
+    except AssertionError as err:
+        verdict = f"not clean: {err}"
     return dict(mode=name, seed=seed, seconds=out.seconds, truncated=out.truncated, warnings=out.warnings,
-                ke_max=out.ke_max, energy_bound=out.energy_bound, penetration_mm=1e3 * out.penetration_max)
+                ke_max=out.ke_max, energy_bound=out.energy_bound, penetration_mm=1e3 * out.penetration_max,
+                verdict=verdict)
 
 
 def row(case: tuple[str, int], r: dict[str, Any]) -> str:
-    end = "truncated: " + "; ".join(w.split(":")[0] for w in r["warnings"]) if r["truncated"] else "clean"
+    end = "truncated: " + "; ".join(w.split(":")[0] for w in r["warnings"]) if r["truncated"] else r["verdict"]
     return (f"| {r['mode']} | {r['seed']} | {r['seconds']:.1f} | {r['ke_max']:.0f} | {r['energy_bound']:.0f} "
             f"| {r['penetration_mm']:.1f} | {end} |")
 
 
 def cases(args: argparse.Namespace) -> Table:
+    check_modes("random-actions", args.modes)
+    over = parse_set("beamloco study random-actions", args.set)
     return Table(
         head=["| mode | seed | ran (s) | peak kinetic energy (J) | bound (J) | max penetration (mm) | end |",
               "|---|---:|---:|---:|---:|---:|---|"],
         cases=list(itertools.product(args.modes, args.seeds)),
-        run=lambda case: random_actions(case, args.seconds),
+        run=lambda case: random_actions(case, args.seconds, over),
         row=row,
         record=lambda case, r: r,
     )
@@ -146,6 +173,8 @@ def _arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per case (default 30)")
     ap.add_argument("--seeds", type=int, nargs="*", default=[0, 3])
     ap.add_argument("--modes", nargs="*", default=list(MODES))
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="overrides for every mode, e.g. timestep=0.001 contact_timeconst=0.002 frame_skip=20")
 
 
 STUDY = Study(
@@ -156,9 +185,11 @@ STUDY = Study(
     title=lambda args: [
         "# Random maximum actions",
         "",
-        f"{args.seconds:g} s per case.  Every target +-1 at random, new each control step, at each mode's defaults;"
+        f"{args.seconds:g} s per case.  Every target +-1 at random, new each control step, at each mode's defaults"
+        + ("" if not args.set else f" with {' '.join(args.set)}") + ";"
         " energy bound = the elastic energy of one full reversal of every actuator target plus m g (drop height + L),"
-        " as in tests/test_stability.py.",
+        " as in tests/test_stability.py; \"clean\": its verdict (no warning, energy within the bound, penetration up"
+        " to half the beam's thickness, in a pipe no segment centre beyond half the thickness into the wall).",
         "",
     ],
     parts={"cases": cases},

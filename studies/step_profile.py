@@ -34,7 +34,7 @@ from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
 from beamloco.envs.modes.spec import bench_mode
 from beamloco.envs.runner import run_paper_gait
-from beamloco.studies.harness import Study, Table, check_modes
+from beamloco.studies.harness import Study, Table, check_modes, parse_set
 
 SLOW_MODES = ("Squirm", "Creep", "SquirmCrevice", "CreepCrevice", "SlitherTurn", "SledTurnLoad", "PipeClimb",
               "PillarClimb", "Slither", "Crawl")
@@ -101,26 +101,9 @@ def profile(name: str, overrides: dict[str, Any], cycles: float, seed: int = 0) 
     return out
 
 
-def _parse_set(items: list[str]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for item in items:
-        key, sep, raw = item.partition("=")
-        if not sep or not key:
-            raise SystemExit(f"beamloco study step-profile: --set {item!r}: write KEY=VALUE")
-        try:
-            value: Any = int(raw)
-        except ValueError:
-            try:
-                value = float(raw)
-            except ValueError:
-                value = raw
-        out[key] = value
-    return out
-
-
 def part_profile(args: argparse.Namespace) -> Table:
     check_modes("step-profile", args.modes)
-    over = _parse_set(args.set)
+    over = parse_set("beamloco study step-profile", args.set)
 
     def row(name: str, r: dict[str, Any]) -> str:
         dofs = ", ".join(f"{k} {v}" for k, v in sorted(r["dofs"].items(), key=lambda kv: -kv[1]))

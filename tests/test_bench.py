@@ -53,7 +53,7 @@ def test_reference_setting_is_the_finest_solved_to_convergence() -> None:
 
 
 def test_speed_error_end_to_end(tmp_path) -> None:
-    res = se.speed_error(["Crawl"], segments=(10,), timesteps=(0.001, 0.002), variants=False, cycles=1.5,
+    res = se.speed_error(["Crawl"], segments=(10,), timesteps=(0.0005, 0.001), variants=False, cycles=1.5,
                             progress=False)
     paths = se.write_speed_error(res, tmp_path, plot=False)
     data = json.loads(paths["json"].read_text())

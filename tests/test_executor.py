@@ -104,7 +104,7 @@ def test_the_main_job_on_ray_gives_the_serial_outputs(ray_cluster, tmp_path) -> 
 def test_a_ladder_run_in_parallel_measures_what_the_serial_one_does() -> None:
     from beamloco.studies import speed_error as se
 
-    kw = dict(segments=(10,), timesteps=(0.001, 0.002), variants=False, cycles=1.5, progress=False)
+    kw = dict(segments=(10,), timesteps=(0.0005, 0.001), variants=False, cycles=1.5, progress=False)
     serial, parallel = se.speed_error(["Crawl"], **kw), se.speed_error(["Crawl"], jobs=2, **kw)
     values = [[r["value"] for r in res["modes"]["Crawl"]["rows"]] for res in (serial, parallel)]
     assert values[0] == values[1] and len(values[0]) == 3 and parallel["jobs"] == 2

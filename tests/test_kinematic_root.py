@@ -165,13 +165,16 @@ def test_middle_root_is_measured_by_its_study(tmp_path) -> None:
 
 def test_putting_jdot_back_closes_crawls_tree_gap() -> None:
     """``scripts/jdot_correction.py``: with every contact row's J'v put back, Crawl's two trees crawl the same
-    distance over two periods to a tenth of the gap MuJoCo's own step leaves between them (docs/benchmarks.md)."""
+    distance over two periods to a tenth of the gap MuJoCo's own step leaves between them (docs/benchmarks.md), at
+    Crawl's former 2 ms step and 4 ms contact, where implicitfast's own step error is small beside the gap (at its
+    1 ms step and 2 ms contact it is not: the corrected pair then agrees only as dt shrinks)."""
+    former = {"timestep": 0.002, "frame_skip": 10, "contact_timeconst": 0.004}
     path = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "jdot_correction.py"
     spec = importlib.util.spec_from_file_location("jdot_correction", path)
     probe = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(probe)
-    plain = [probe.run("Crawl", root, False, 2.0)[0] for root in ("tail", "middle")]
-    fixed = [probe.run("Crawl", root, True, 2.0)[0] for root in ("tail", "middle")]
+    plain = [probe.run("Crawl", root, False, 2.0, **former)[0] for root in ("tail", "middle")]
+    fixed = [probe.run("Crawl", root, True, 2.0, **former)[0] for root in ("tail", "middle")]
     assert abs(plain[1] - plain[0]) > 0.01 * abs(plain[0])
     assert abs(fixed[1] - fixed[0]) < 0.15 * abs(plain[1] - plain[0])
     assert probe.beam_env.mujoco is mujoco  # the probe hands the real module back

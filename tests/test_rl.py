@@ -17,14 +17,6 @@ from beamloco.studies import evaluate_policy, gait_resolution, learning, rl_tabl
 
 
 # ------------------------------------------------------------------------------------------------ settings
-def test_training_settings_halve_the_step_and_keep_the_control_period() -> None:
-    s = rl.training_settings("Crawl")
-    assert s["timestep"] == pytest.approx(0.5 * MODES["Crawl"].timestep)
-    assert s["frame_skip"] * s["timestep"] == pytest.approx(MODES["Crawl"].control_dt)
-    assert s["contact_timeconst"] <= rl.MAX_CONTACT_TIMECONST
-    assert rl.training_settings("Slither") == {}  # 30 s of bang-bang run clean at its defaults
-
-
 @pytest.mark.parametrize("mode, word", [("SandSwim", "'SandSwim': no settings known"), ("Nope", "'Nope'")])
 def test_training_settings_refuse_named(mode: str, word: str) -> None:
     with pytest.raises(ValueError, match=word):
@@ -54,14 +46,18 @@ def test_zero_gait_action_is_the_paper_gait() -> None:
     assert bigger["efficiency"] > 1.3 * zero["efficiency"]  # 1.5 x the strain: it crawls farther per cycle
 
 
-def test_crawl_per_cycle_does_not_depend_on_the_rate() -> None:
-    """Friction-driven crawling is quasi-static: played at twice the frequency it goes twice as far per period and as
-    far per cycle played (``eta_per_gait_cycle``), within 5 % (the beam's inertia)."""
-    paper = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=4)
+def test_crawl_rate_action_plays_the_gait_at_a_shorter_period() -> None:
+    """The gait's rate action at +1 plays the paper gait at twice its frequency: the same crawl as the mode with half
+    its period (P = 1 s), per gait cycle played (to the phase's rounding), and so twice as far per period of the
+    mode's own P = 2 s.  Crawling is dynamic (docs: crawling, efficiency against the period), so the efficiency per
+    gait cycle does move with the rate."""
     fast = rl.evaluate("Crawl", rl.constant_action([0.0, 1.0, 0.0]), action_mode="gait", cycles=4)
-    assert fast["gait_cycles"] == pytest.approx(2 * paper["gait_cycles"]) == pytest.approx(8.0)
-    assert fast["eta_forward"] == pytest.approx(2 * paper["eta_forward"], rel=0.05)
-    assert fast["eta_per_gait_cycle"] == pytest.approx(paper["eta_per_gait_cycle"], rel=0.05)
+    half_period = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=8,
+                              period=0.5 * MODES["Crawl"].period)
+    assert fast["gait_cycles"] == pytest.approx(half_period["gait_cycles"]) == pytest.approx(8.0)
+    assert fast["eta_per_gait_cycle"] == pytest.approx(half_period["eta_per_gait_cycle"], rel=1e-4)
+    assert fast["eta_forward"] == pytest.approx(2 * fast["eta_per_gait_cycle"], rel=1e-9)
+    paper = rl.evaluate("Crawl", rl.constant_action([0.0, 0.0, 0.0]), action_mode="gait", cycles=4)
     assert paper["eta_per_gait_cycle"] == pytest.approx(paper["eta_forward"], rel=1e-9)
 
 

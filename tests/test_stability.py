@@ -13,6 +13,7 @@ Fast cases run in the normal ``pytest``; the heavy ones are marked ``long`` (``p
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import gymnasium
@@ -24,7 +25,7 @@ from beamloco.envs.constants import GRAVITY
 from beamloco.envs.beam_env import MAX_SUBSTEPS, BeamEnv
 from beamloco.envs.gait import paper_gait
 from beamloco.envs.modes import MODES, make_spec
-from beamloco.rl import BANG_BANG_TRUNCATES, NO_CLEAN_SETTINGS, training_settings
+from beamloco.rl import BANG_BANG_UNCLEAN, CLEAN_SETTINGS, NO_CLEAN_SETTINGS, training_settings
 from beamloco.studies import random_actions
 from beamloco.studies.random_actions import play  # the suite's stepping loop, energy bound and penetration limit
 
@@ -213,19 +214,12 @@ def test_random_max_actions(name: str, seed: int, seconds: float) -> None:
     play(env, seconds, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
-CRAWL_SELF_CONTACT = (
-    "30 s of bang-bang drive Crawl's beam into itself (tail or a segment near it onto the head) at ~10 m/s: at its "
-    "4 ms contact time constant (2 dt, the stiffest its 2 ms step resolves) the boxes overlap 28 / 34 mm (seeds 0 / "
-    "3; energy within the bound, no warning), more than half the 50 mm thickness.  At dt = 1 ms with a 2 ms contact "
-    "they stay below 17 mm (test_random_max_actions_30s_resolved), but that moves the paper gait's eta from 0.1432 "
-    "to 0.1488"
-)
 RANDOM_30S_XFAIL = {
-    ("Crawl", 0): CRAWL_SELF_CONTACT,
-    ("Crawl", 3): CRAWL_SELF_CONTACT,
-    ("PipeClimb", 0): "a segment driven into the pipe's wall sinks 25.2 mm into it after 16 s (limit 25 mm, half "
-    "the thickness; energy 23 J of a 1.1 kJ bound, no warning), 23.1 mm under the former |qvel| criterion, whose norm "
-    "counted the segments' linear speed the turn-rate criterion leaves out",
+    ("PipeClimb", 0): "the head, whipped into the pipe's wall, sinks 32.4 mm into it (limit 25 mm, half the "
+    "thickness; energy 27 J of a 1.1 kJ bound, no warning) at the 2 ms contact; clean at half the step with a 1 ms "
+    "contact (test_random_max_actions_30s_resolved)",
+    ("PipeClimb", 3): "the head, whipped into the pipe's wall, sinks 30.0 mm into it (limit 25 mm; energy 32 J of "
+    "a 1.1 kJ bound, no warning) at the 2 ms contact; clean at half the step with a 1 ms contact",
 }
 """Known 30 s bang-bang failures at the defaults (strict: a fix shows as XPASS); SandSwim's are not run."""
 
@@ -240,27 +234,26 @@ def test_random_max_actions_30s(name: str, seed: int, seconds: float) -> None:
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("name, seed", [(name, seed) for name in sorted(BANG_BANG_TRUNCATES) for seed in (0, 3)])
+@pytest.mark.parametrize("name, seed", [(name, seed) for name in sorted(CLEAN_SETTINGS) for seed in (0, 3)])
 def test_random_max_actions_30s_resolved(name: str, seed: int) -> None:
-    """What training runs under (``beamloco.rl.training_settings``) where the defaults are not clean: half the
-    mode's timestep and a contact time constant of at most 2 ms (Crawl's 4 ms lets its colliding ends overlap
-    28-34 mm)."""
+    """What training runs under (``beamloco.rl.training_settings``) where the defaults are not clean: the measured
+    overrides of ``CLEAN_SETTINGS``, at the mode's control period."""
     settings = training_settings(name)
-    assert settings["timestep"] == 0.5 * MODES[name].timestep and settings["contact_timeconst"] <= 0.002
     env = BeamEnv(name, **settings)
     assert env.mode.control_dt == pytest.approx(MODES[name].control_dt)
     play(env, 30.0, policy="random", seed=seed).assert_clean(penetration_limit=0.5 * env.mode.height)
 
 
 def test_training_settings_name_every_unclean_mode() -> None:
-    """``beamloco.rl`` knows the same modes as this suite: those not clean at the defaults get settings, SandSwim
-    none."""
+    """``beamloco.rl`` knows the same modes as this suite: those not clean at the defaults get measured settings,
+    every other mode trains at its defaults, SandSwim, whose bang-bang no setting runs clean, is refused."""
     unclean = {name for name, _ in RANDOM_30S_XFAIL}
-    assert set(BANG_BANG_TRUNCATES) <= unclean  # PipeClimb's 0.2 mm past the limit trains at its defaults
+    assert set(BANG_BANG_UNCLEAN) == set(CLEAN_SETTINGS) == unclean
     assert set(NO_CLEAN_SETTINGS) == {name for name in MODE_NAMES if MODES[name].medium == "sand"}
     for name in MODE_NAMES:
         if name not in unclean | set(NO_CLEAN_SETTINGS):
             assert training_settings(name) == {}, name
+    assert training_settings("PipeClimb") == CLEAN_SETTINGS["PipeClimb"]
 
 
 def test_fast_motion_refines_the_step_and_calms_back() -> None:
@@ -333,3 +326,32 @@ def test_random_actions_study_on_a_tiny_setting(tmp_path) -> None:
     random_actions.STUDY.run(["--seconds", "0.2", "--modes", "Hop", "--seeds", "0", "--out", str(out)])
     text = out.read_text()
     assert "| Hop | 0 | 0.2 |" in text and "| clean |" in text
+
+
+def test_random_actions_study_applies_its_overrides(tmp_path) -> None:
+    """``--set`` reaches the env (an out-of-range value is refused by the spec, named) and the table's header names
+    it; a malformed item or an unknown mode is refused, named."""
+    out = tmp_path / "random.md"
+    random_actions.STUDY.run(["--seconds", "0.1", "--modes", "Hop", "--seeds", "0", "--out", str(out),
+                              "--set", "timestep=0.00025", "frame_skip=80"])
+    text = out.read_text()
+    assert "with timestep=0.00025 frame_skip=80;" in text and "| Hop | 0 | 0.1 |" in text
+    with pytest.raises(ValueError, match="young"):
+        random_actions.random_actions(("Hop", 0), 0.02, {"young": -1.0})
+    with pytest.raises(SystemExit, match="'timestep'"):
+        random_actions.STUDY.run(["--seconds", "0.1", "--modes", "Hop", "--out", str(out), "--set", "timestep"])
+    with pytest.raises(SystemExit, match="Hopp"):
+        random_actions.STUDY.run(["--seconds", "0.1", "--modes", "Hopp", "--out", str(out)])
+
+
+def test_a_segment_leaving_the_pipe_is_not_clean() -> None:
+    """In the pipe the suite also watches the segment centres: a head whipped through the wall (as through the 10 mm
+    plates the pipe had: 0.13-0.26 m out within 30 s of bang-bang) fails however shallow the contacts read; inside,
+    the distance is measured (negative: the centres stay off the wall)."""
+    env = BeamEnv("PipeClimb")
+    out = play(env, 0.1, policy="random", seed=0)
+    assert -env.mode.structure.pipe_radius < out.pipe_escape < 0.0
+    out.assert_clean(penetration_limit=0.5 * env.mode.height)
+    with pytest.raises(AssertionError, match="leaving the pipe"):
+        dataclasses.replace(out, pipe_escape=0.6 * env.mode.height).assert_clean()
+    assert play(BeamEnv("Hop"), 0.02, policy="random", seed=0).pipe_escape == -math.inf

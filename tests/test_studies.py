@@ -138,7 +138,7 @@ def test_step_profile_accounts_for_every_dof_and_times_the_step(tmp_path) -> Non
         step_profile.profile("Crawl", {"solver": "Jacobi"}, 0.25)
     text = studies.get("step-profile").run(["--part", "profile", "--modes", "Crawl", "--cycles", "0.25",
                                              "--set", "solver_iterations=10", "--out", str(tmp_path / "p.md")])
-    assert "| Crawl | N = 20, dt = 2 ms, NEWTON (cap 10) |" in text and "`solver_iterations=10`" in text
+    assert "| Crawl | N = 20, dt = 1 ms, NEWTON (cap 10) |" in text and "`solver_iterations=10`" in text
 
 
 def test_step_profile_tried_gives_the_error_against_the_stored_rung() -> None:

@@ -36,9 +36,9 @@ add(
         length=1.0,
         height=0.05,
         width=0.05,
-        # N = 20, dt = 2 ms: the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on eta
-        # (results/speed_error.md) that also passes the stability suite: N = 10 is within 5 % on eta but whips
-        # under bang-bang random actions beyond what 2 ms / 16 resolves within 3 s (|qvel| 276 rad/s: truncated, see
+        # N = 20: the cheapest N within 5 % of the finest (N = 80, dt = 0.25 ms) on eta (beamloco study speed-error)
+        # that also passes the stability suite: N = 10 is within 5 % on eta but whips under bang-bang random actions
+        # beyond what timestep / 16 resolves within 3 s (|qvel| 276 rad/s: truncated, see
         # ModeSpec.max_step_rotation), and its arch sags 6 % more (theta 2.66 vs 2.82 rad).
         n_segments=20,
         young=1.0e7,
@@ -52,13 +52,16 @@ add(
         # P = 2 s (the paper's period for Figs 3h and 5): quasi-static P >= 4 s gives eta ~ 0 (unbending undoes
         # bending), P <= 2 s crawls with eta 0.11-0.21 (beamloco study crawl-period, results/crawl_period.md).
         period=2.0,
-        timestep=0.002,
-        # the stiffest contact a 2 ms step resolves (2 dt): violent landings (bang-bang actions, ~10 m/s) sank 38 mm
-        # at the former 5 ms, 20 mm at 4 ms; eta 0.1426 -> 0.1432
-        contact_timeconst=0.004,
-        # 20 ms control period (env/raw 0.965, results/overhead.md); 40 ms let bang-bang random actions blow the
-        # beam up before the step refinement existed (tests/test_stability.py)
-        frame_skip=10,
+        # dt = 1 ms with a 2 ms contact (2 dt, the stiffest it resolves): the longest step whose 30 s of bang-bang
+        # random actions pass the stability suite with room.  The beam slaps into itself at ~10 m/s, and a softer
+        # contact lets the boxes overlap more than half the thickness: 2 ms / 4 ms fails, 1.25 ms / 2.5 ms passes by
+        # half a millimetre on one seed (beamloco study random-actions --modes Crawl --set timestep=...
+        # contact_timeconst=... frame_skip=...; docs: Benchmarks, Stability).  Within 5 % of the converged rung.
+        timestep=0.001,
+        contact_timeconst=0.002,
+        # 20 ms control period (results/overhead.md); 40 ms let bang-bang random actions blow the beam up before
+        # the step refinement existed (tests/test_stability.py)
+        frame_skip=20,
         # Newton: 1.4x faster than CG at 50 iterations with the same eta to 4 digits (it converges in a few
         # iterations where CG runs to its cap); 10 CG iterations were 1.3x faster too but diverged (BADQACC at
         # 2.9 s) under bang-bang random actions (tests/test_stability.py), Newton passes that suite

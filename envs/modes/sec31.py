@@ -23,11 +23,11 @@ from beamloco.envs.modes.spec import Check, add, add_bench, family
 #   back by self-contact, not weight, and is left out).  The rule came after seeing Hop fail at 1e7 Pa, so the
 #   outcome at every E on the ladder is published with it (results/modes31_sensitivity.md): at 1e7 Pa Hop does not
 #   leave the ground and SledRollOver does not roll.  Crawl keeps 1e7 Pa: its arcs form to 97 % there, and its
-#   dynamic P = 2 s gait crawls less on a stiffer beam (eta 0.143 / 0.106 / 0.085 at 1e7 / 2e7 / 5e7 Pa).
+#   dynamic P = 2 s gait crawls less on a stiffer beam (docs: crawling, the section 3.1 material).
 # * N and dt: the cheapest setting within 5 % of the finest (N = 80, dt = 0.25 ms) on each mode's key metric
 #   (results/speed_error_sec31/speed_error.md); the impulsive modes are measured on their defining event from rest
 #   (a jump's apex, a quick bend's rise speed, the sled's roll), since their multi-cycle landings do not converge.
-# * contact time constant 2 ms (Crawl: 4 ms): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
+# * contact time constant 2 ms (as Crawl's): the jumps' landings (1.1 m high backward, 0.44 m forward) sank 16 /
 #   11 mm into the floor at 5 ms, 6 / 1 mm at 2 ms, 4 / 1 mm at 1 ms (measured at E = 1e7 Pa, N = 40, dt = 0.5 ms;
 #   at the defaults the landings sink <= 4 mm); a timestep of at most 1 ms resolves 2 ms (the spec refuses
 #   timestep > contact_timeconst / 2).
