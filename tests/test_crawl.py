@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from beamloco import BeamEnv, paper_gait
 from beamloco.envs.runner import run_paper_gait

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from beamloco.actuation import BendPattern, triangle
+from beamloco.actuation import triangle
 from beamloco.envs.beam import add_beam, rest_shape, second_beam
 from beamloco.envs.media.ground import Ground
 from beamloco.envs.options import configure_options
