@@ -31,16 +31,22 @@ from beamloco.envs.runner import Policy, RunResult, run_policy
 BANG_BANG_UNCLEAN: dict[str, str] = {
     "PipeClimb": "its head, whipped into the pipe's wall at several m/s, sinks 30-32 mm into it at the 2 ms contact "
     "(seeds 3 / 0; the limit is 25 mm, half the beam's thickness)",
+    "Spin": "its axial strains (+-0.4 per joint, switching at 50 Hz) tilt an edge sphere 26.5 mm into the floor at the "
+    "slithering family's 5 ms contact (seed 3); a finer step refinement scatters it (23.9 / 31.5 mm "
+    "at max_step_rotation 0.0125 / 0.00625) rather than closing it",
 }
 """Modes whose 30 s of bang-bang at the defaults do not run clean (tests/test_stability.py RANDOM_30S_XFAIL), and
-how; their defaults stay for the paper gait's speed (PipeClimb at half its timestep runs at half the speed)."""
+how; their defaults stay for the paper gait (PipeClimb at half its timestep runs at half the speed; Spin's stiffer
+contact would move the slithering family's figures)."""
 
 CLEAN_SETTINGS: dict[str, dict[str, Any]] = {
-    # 10.8 / 13.1 mm (seeds 0 / 3); the paper gait's climb per cycle +1.5 % (docs: Benchmarks, Stability)
+    # beamloco study random-actions --modes PipeClimb --set timestep=0.0005 frame_skip=40 contact_timeconst=0.001
     "PipeClimb": {"timestep": 0.0005, "frame_skip": 40, "contact_timeconst": 0.001},
+    # beamloco study random-actions --modes Spin --set contact_timeconst=0.002 (docs: Benchmarks, Stability)
+    "Spin": {"contact_timeconst": 0.002},
 }
 """Overrides, measured, under which the modes of :data:`BANG_BANG_UNCLEAN` run 30 s of bang-bang clean (the same
-control period; a contact twice the halved step)."""
+control period; a stiffer contact, at half the step where the step must resolve it)."""
 
 NO_CLEAN_SETTINGS: dict[str, str] = {
     "SandSwim": "bang-bang whips it to ~100 rad/s within 0.2 s; the step refinement follows (4 ms / 16-64), but the "

@@ -220,6 +220,9 @@ RANDOM_30S_XFAIL = {
     "contact (test_random_max_actions_30s_resolved)",
     ("PipeClimb", 3): "the head, whipped into the pipe's wall, sinks 30.0 mm into it (limit 25 mm; energy 32 J of "
     "a 1.1 kJ bound, no warning) at the 2 ms contact; clean at half the step with a 1 ms contact",
+    ("Spin", 3): "the axial strains (+-0.4 per joint at 50 Hz) tilt an edge sphere 26.5 mm into the floor (limit 25 mm; "
+    "energy 66 J of a 2.1 kJ bound, no warning) at the 5 ms contact; a finer step refinement scatters it (23.9 / "
+    "31.5 mm at max_step_rotation 0.0125 / 0.00625), a 2 ms contact runs it clean (8.3 mm)",
 }
 """Known 30 s bang-bang failures at the defaults (strict: a fix shows as XPASS); SandSwim's are not run."""
 
@@ -253,7 +256,8 @@ def test_training_settings_name_every_unclean_mode() -> None:
     for name in MODE_NAMES:
         if name not in unclean | set(NO_CLEAN_SETTINGS):
             assert training_settings(name) == {}, name
-    assert training_settings("PipeClimb") == CLEAN_SETTINGS["PipeClimb"]
+    for name in unclean:
+        assert training_settings(name) == CLEAN_SETTINGS[name], name
 
 
 def test_fast_motion_refines_the_step_and_calms_back() -> None:
