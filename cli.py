@@ -18,9 +18,7 @@ OpenGL for video.
 from __future__ import annotations
 
 import argparse
-import ast
 import math
-import operator
 import os
 import pathlib
 import subprocess
@@ -39,6 +37,7 @@ from beamloco.report import (
 from beamloco.executor import EXECUTORS, check_executor
 from beamloco.reproduce import default_jobs, progress_bar, reproduce, run_mode
 from beamloco.studies import main as study_main
+from beamloco.studies.harness import BadItem, parse_items, parse_value  # noqa: F401  (parse_value: the CLI's API)
 
 EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_RENDER = 0, 1, 2, 3
 PROG = "beamloco"
@@ -56,63 +55,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 # --------------------------------------------------------------------------------------------- input parsing
-_BINOPS: dict[type, Callable[[Any, Any], Any]] = {
-    ast.Add: operator.add,
-    ast.Sub: operator.sub,
-    ast.Mult: operator.mul,
-    ast.Div: operator.truediv,
-    ast.Pow: operator.pow,
-}
-_NAMES = {"pi": math.pi, "inf": math.inf}
-
-
-def _eval_number(node: ast.AST) -> float:
-    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
-        return node.value
-    if isinstance(node, ast.Name) and node.id in _NAMES:
-        return _NAMES[node.id]
-    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
-        v = _eval_number(node.operand)
-        return -v if isinstance(node.op, ast.USub) else v
-    if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-        return _BINOPS[type(node.op)](_eval_number(node.left), _eval_number(node.right))
-    raise ValueError("not a number")
-
-
-def parse_value(text: str) -> Any:
-    """A ``--set`` value: ``none`` -> None, ``true``/``false`` -> bool, ``20`` -> int, ``1e7``, ``pi/2`` -> float,
-    ``a,b`` -> tuple (of parsed items), anything else -> the string itself."""
-    t = text.strip()
-    low = t.lower()
-    if low in ("none", "null"):
-        return None
-    if low in ("true", "yes", "on"):
-        return True
-    if low in ("false", "no", "off"):
-        return False
-    if "," in t:
-        return tuple(parse_value(p) for p in t.split(",") if p.strip())
-    try:
-        return int(t)
-    except ValueError:
-        pass
-    try:
-        value = _eval_number(ast.parse(t, mode="eval").body)
-    except (SyntaxError, ValueError, ZeroDivisionError, OverflowError, TypeError):
-        return t
-    return int(value) if isinstance(value, int) else float(value)
-
-
 def parse_overrides(items: Sequence[str] | None) -> dict[str, Any]:
-    """``["poisson=-0.3", "n_waves=3"]`` -> ``{"poisson": -0.3, "n_waves": 3}`` (later keys win)."""
-    out: dict[str, Any] = {}
-    for item in items or ():
-        key, sep, value = item.partition("=")
-        key = key.strip()
-        if not sep or not key.isidentifier():
-            raise UsageError(f"--set expects key=value, got {item!r}")
-        out[key] = parse_value(value)
-    return out
+    """``["poisson=-0.3", "n_waves=3"]`` -> ``{"poisson": -0.3, "n_waves": 3}`` (later keys win; values by
+    :func:`~beamloco.studies.harness.parse_value`)."""
+    try:
+        return parse_items(items)
+    except BadItem as err:
+        raise UsageError(f"--set expects key=value, got {err.item!r}") from None
 
 
 def resolve_mode(name: str) -> str:

@@ -16,9 +16,11 @@ A study whose report is not a list of tables (the speed-error ladder, the learne
 from __future__ import annotations
 
 import argparse
+import ast
 import dataclasses
 import json
 import math
+import operator
 import os
 import platform
 import sys
@@ -253,24 +255,82 @@ def check_modes(study: str, modes: Sequence[str] | None) -> None:
         raise SystemExit(f"beamloco study {study}: unknown mode(s) {', '.join(unknown)}; known: {', '.join(MODES)}")
 
 
-def parse_set(prog: str, items: Sequence[str] | None) -> dict[str, Any]:
-    """``--set`` items, ``["timestep=0.001", "solver=CG"]`` -> ``{"timestep": 0.001, "solver": "CG"}`` (ints, floats,
-    else strings; later keys win), or ``SystemExit`` from ``prog`` (the command) naming an item that is not
-    KEY=VALUE.  The spec checks the values when the env is built."""
+_BINOPS: dict[type, Callable[[Any, Any], Any]] = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
+_NAMES = {"pi": math.pi, "inf": math.inf}
+
+
+def _eval_number(node: ast.AST) -> float:
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+        return node.value
+    if isinstance(node, ast.Name) and node.id in _NAMES:
+        return _NAMES[node.id]
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
+        v = _eval_number(node.operand)
+        return -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+        return _BINOPS[type(node.op)](_eval_number(node.left), _eval_number(node.right))
+    raise ValueError("not a number")
+
+
+def parse_value(text: str) -> Any:
+    """A ``--set`` value: ``none`` -> None, ``true``/``false`` -> bool, ``20`` -> int, ``1e7``, ``pi/2`` -> float,
+    ``a,b`` -> tuple (of parsed items), anything else -> the string itself."""
+    t = text.strip()
+    low = t.lower()
+    if low in ("none", "null"):
+        return None
+    if low in ("true", "yes", "on"):
+        return True
+    if low in ("false", "no", "off"):
+        return False
+    if "," in t:
+        return tuple(parse_value(p) for p in t.split(",") if p.strip())
+    try:
+        return int(t)
+    except ValueError:
+        pass
+    try:
+        value = _eval_number(ast.parse(t, mode="eval").body)
+    except (SyntaxError, ValueError, ZeroDivisionError, OverflowError, TypeError):
+        return t
+    return int(value) if isinstance(value, int) else float(value)
+
+
+class BadItem(ValueError):
+    """A ``--set`` item that is not KEY=VALUE (``item``: the item as given)."""
+
+    def __init__(self, item: str) -> None:
+        super().__init__(item)
+        self.item = item
+
+
+def parse_items(items: Sequence[str] | None) -> dict[str, Any]:
+    """``--set`` items, ``["timestep=0.001", "solver=CG"]`` -> ``{"timestep": 0.001, "solver": "CG"}`` (values by
+    :func:`parse_value`; later keys win), or :class:`BadItem` for an item that is not KEY=VALUE.  The spec checks
+    the values when the env is built.  The one parser of ``beamloco run / reproduce --set``, the studies' and the
+    scripts'."""
     out: dict[str, Any] = {}
     for item in items or ():
-        key, sep, raw = item.partition("=")
+        key, sep, value = item.partition("=")
+        key = key.strip()
         if not sep or not key.isidentifier():
-            raise SystemExit(f"{prog}: --set {item!r}: write KEY=VALUE")
-        try:
-            value: Any = int(raw)
-        except ValueError:
-            try:
-                value = float(raw)
-            except ValueError:
-                value = raw
-        out[key] = value
+            raise BadItem(item)
+        out[key] = parse_value(value)
     return out
+
+
+def parse_set(prog: str, items: Sequence[str] | None) -> dict[str, Any]:
+    """:func:`parse_items` for a study or script ``prog`` (the command): ``SystemExit`` naming a bad item."""
+    try:
+        return parse_items(items)
+    except BadItem as err:
+        raise SystemExit(f"{prog}: --set {err.item!r}: write KEY=VALUE") from None
 
 
 def machine() -> dict[str, Any]:
